@@ -1,0 +1,57 @@
+//! Culling: is one polygon wholly behind another?
+
+use crate::error::Error;
+use crate::math::Libm;
+use crate::plane::{check_vertices, max_abs_coordinate, polygon_normal, prescale_exponent};
+use crate::vec3::Vec3;
+
+/// Whether every vertex of `polygon` lies on or behind the plane of
+/// `reference`.
+///
+/// ```text
+/// wholly behind  ⇔  N · (v − r₀) ≤ 0 for every vertex v of polygon
+///     N = right-hand-rule normal of reference, r₀ its first vertex
+/// ```
+///
+/// The front of `reference` is the side its right-hand-rule normal points
+/// to (the side from which its vertices run counter-clockwise), as for the
+/// sources of [`point_to_polygon`](crate::point_to_polygon). When the
+/// answer is `true`, nothing on `polygon` sees the front of `reference`, so
+/// no energy passes between them in either direction; see
+/// [`pair_is_culled`] for the test that a radiosity solver runs per pair.
+/// Vertices exactly in the plane count as behind, so a polygon that only
+/// touches the plane is culled.
+///
+/// # Errors
+///
+/// [`Error::TooFewVertices`] and [`Error::NonFinite`] for either polygon;
+/// [`Error::ZeroArea`] and [`Error::NonPlanar`] for `reference`, which must
+/// have a plane.
+pub fn is_wholly_behind(polygon: &[Vec3], reference: &[Vec3]) -> Result<bool, Error> {
+    check_vertices(polygon)?;
+    let normal = polygon_normal::<Libm>(reference)?;
+    let Some(&origin) = reference.first() else {
+        return Err(Error::TooFewVertices);
+    };
+    let pre = prescale_exponent(max_abs_coordinate(polygon).max(max_abs_coordinate(reference)));
+    let o = origin.scaled_by_pow2(pre);
+    Ok(polygon
+        .iter()
+        .all(|v| normal.dot(v.scaled_by_pow2(pre) - o) <= 0.0))
+}
+
+/// Whether a pair of one-sided polygons can be skipped: either one is wholly
+/// behind the other ([`is_wholly_behind`] in both directions).
+///
+/// Two one-sided surfaces exchange energy only if each is at least partly
+/// in front of the other. When this returns `true`, the form factors between
+/// `a` and `b` are zero both ways. When it returns `false` they may still be
+/// zero (occlusion is the caller's), but the pair needs evaluating, with
+/// the per-evaluation orientation checks that the point functions make.
+///
+/// # Errors
+///
+/// Those of [`is_wholly_behind`], for both polygons as reference.
+pub fn pair_is_culled(a: &[Vec3], b: &[Vec3]) -> Result<bool, Error> {
+    Ok(is_wholly_behind(a, b)? || is_wholly_behind(b, a)?)
+}

@@ -1,0 +1,140 @@
+//! A polygon approximated as a set of disks, one visibility query each.
+
+use crate::error::Error;
+use crate::math::{Backend, Libm};
+use crate::plane::{check_vertices, max_abs_coordinate, polygon_normal, prescale_exponent};
+use crate::point_to_disk::disk_term;
+use crate::point_to_polygon::unit_interval;
+use crate::scale::{exponent_of, length, unit};
+use crate::vec3::Vec3;
+use crate::visibility::{Visibility, checked_fraction};
+
+/// The form factor from a differential receiver to a polygon, approximated
+/// by [`point_to_disk`](crate::point_to_disk) over disks sampled across its
+/// area, each weighted by the caller's visibility.
+///
+/// ```text
+/// F ≈ Σⱼ sⱼ · Aⱼ · cos θr,j · cos θs,j · vis(p, cⱼ) / (π dⱼ² + Aⱼ)
+/// ```
+///
+/// The polygon is fanned into triangles from its first vertex, and each
+/// triangle cut into `subdivisions²` equal sub-triangles; disk `j` sits at a
+/// sub-triangle's centroid `cⱼ` with its area `Aⱼ` and the polygon's normal.
+/// `sⱼ = ±1` is the orientation of its fan triangle: all `+1` for a convex
+/// polygon; a non-convex polygon's fan has negatively oriented triangles
+/// whose disks are subtracted (their centroids may then lie outside the
+/// polygon, and are queried there). Each disk with a non-zero geometric
+/// term asks `visibility` once, which is how a ray tracer spends one ray per
+/// disk; disks facing away or behind the receiver's tangent plane give 0
+/// and are not queried.
+///
+/// This is the ray-tracing method the exact [`point_to_polygon`](crate::point_to_polygon)
+/// improves on: use it when occlusion varies across the source. It converges to the exact value as
+/// `subdivisions` grows (error roughly proportional to `1 / subdivisions²`
+/// for a source in front of the tangent plane; the test suite checks 1 % at
+/// `subdivisions = 8` on the unit square at height 1), and it shows corner
+/// artefacts when the source is close to the receiver. It does not clip the
+/// disks themselves to the tangent plane. With `|_, _| 1.0` or
+/// [`Unoccluded`](crate::Unoccluded) it is the unoccluded approximation.
+///
+/// # Conventions
+///
+/// As for [`point_to_polygon`](crate::point_to_polygon): the front of the
+/// source is the side from which its vertices run counter-clockwise; a
+/// receiver behind it gets `0.0`.
+///
+/// # Errors
+///
+/// Those of [`point_to_polygon`](crate::point_to_polygon), plus
+/// [`Error::ZeroSubdivisions`] for `subdivisions == 0` and
+/// [`Error::InvalidVisibility`] when the hook returns NaN or a value outside
+/// `[0, 1]`. The cost is `(n − 2) · subdivisions²` disk evaluations.
+pub fn point_to_polygon_disks<V: Visibility + ?Sized>(
+    receiver: Vec3,
+    receiver_normal: Vec3,
+    vertices: &[Vec3],
+    subdivisions: u16,
+    visibility: &mut V,
+) -> Result<f32, Error> {
+    sampled::<Libm, V>(
+        receiver,
+        receiver_normal,
+        vertices,
+        subdivisions,
+        visibility,
+    )
+}
+
+/// The disk sampling, generic over the math backend.
+pub(crate) fn sampled<M: Backend, V: Visibility + ?Sized>(
+    receiver: Vec3,
+    receiver_normal: Vec3,
+    vertices: &[Vec3],
+    subdivisions: u16,
+    visibility: &mut V,
+) -> Result<f32, Error> {
+    check_vertices(vertices)?;
+    if !receiver.is_finite() || !receiver_normal.is_finite() {
+        return Err(Error::NonFinite);
+    }
+    let nr = unit::<M>(receiver_normal).ok_or(Error::ZeroNormal)?;
+    let ns = polygon_normal::<M>(vertices)?;
+    if subdivisions == 0 {
+        return Err(Error::ZeroSubdivisions);
+    }
+    // Receiver-relative, power-of-two-scaled frame, as in point_to_polygon.
+    let pre = prescale_exponent(max_abs_coordinate(vertices).max(receiver.max_abs()));
+    let p = receiver.scaled_by_pow2(pre);
+    let reach = vertices
+        .iter()
+        .fold(0.0_f32, |m, v| m.max((v.scaled_by_pow2(pre) - p).max_abs()));
+    let post = exponent_of(reach).saturating_neg();
+    let rel = |v: Vec3| (v.scaled_by_pow2(pre) - p).scaled_by_pow2(post);
+    let side: f32 = vertices.iter().map(|&v| ns.dot(rel(v))).sum();
+    if !(side < 0.0) {
+        return Ok(0.0);
+    }
+
+    let k = u32::from(subdivisions);
+    let inv_k = 1.0 / f32::from(subdivisions);
+    let count = f32::from(subdivisions) * f32::from(subdivisions);
+    let Some((&w0, rest)) = vertices.split_first() else {
+        return Err(Error::TooFewVertices);
+    };
+    let r0 = rel(w0);
+    let mut sum = 0.0_f32;
+    for (&w1, &w2) in rest.iter().zip(rest.iter().skip(1)) {
+        let (e1, e2) = (rel(w1) - r0, rel(w2) - r0);
+        let t = e1.cross(e2);
+        let orientation = if ns.dot(t) >= 0.0 { 1.0 } else { -1.0 };
+        // Area of each sub-triangle, in the scaled frame.
+        let area = 0.5 * length::<M>(t) / count;
+        // World-space edges for the visibility queries.
+        let (f1, f2) = (w1 - w0, w2 - w0);
+        let mut disk = |a: f32, b: f32| -> Result<f32, Error> {
+            let c = r0 + e1 * a + e2 * b;
+            let m = c.max_abs();
+            if !(m > 0.0) {
+                return Ok(0.0);
+            }
+            let e = exponent_of(m);
+            let g = disk_term::<M>(nr, ns, c.scaled_by_pow2(e.saturating_neg()), e, area);
+            if g == 0.0 {
+                return Ok(0.0);
+            }
+            let center = w0 + f1 * a + f2 * b;
+            Ok(g * checked_fraction(visibility.visible_fraction(receiver, center))?)
+        };
+        for i in 0..k {
+            let row = k.saturating_sub(i);
+            for j in 0..row {
+                let (fi, fj) = (i as f32, j as f32);
+                sum += orientation * disk((fi + 1.0 / 3.0) * inv_k, (fj + 1.0 / 3.0) * inv_k)?;
+                if j.saturating_add(1) < row {
+                    sum += orientation * disk((fi + 2.0 / 3.0) * inv_k, (fj + 2.0 / 3.0) * inv_k)?;
+                }
+            }
+        }
+    }
+    Ok(unit_interval(sum))
+}

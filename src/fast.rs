@@ -1,0 +1,84 @@
+//! The same functions on micromath's fast approximations (feature
+//! `micromath`).
+//!
+//! micromath's `atan2` is off by up to about `2.8e-3` rad and its `sqrt` by
+//! up to a few percent, so these functions trade accuracy for speed on
+//! cores without an FPU. Measured by `tests/fast.rs` against the accurate
+//! functions on the published cases and on random poses: form factors
+//! within 5 % relative (or `1e-4` absolute). Results stay in `[0, 1]`, the
+//! orientation traps, clipping and errors behave exactly as in the accurate
+//! functions.
+
+use crate::error::Error;
+use crate::math::Micromath;
+use crate::vec3::Vec3;
+use crate::visibility::Visibility;
+
+/// [`point_to_point`](crate::point_to_point) on micromath's approximations.
+///
+/// # Errors
+///
+/// As for [`point_to_point`](crate::point_to_point).
+#[inline]
+pub fn point_to_point(
+    receiver: Vec3,
+    receiver_normal: Vec3,
+    source: Vec3,
+    source_normal: Vec3,
+) -> Result<f32, Error> {
+    crate::point_to_point::kernel::<Micromath>(receiver, receiver_normal, source, source_normal)
+}
+
+/// [`point_to_disk`](crate::point_to_disk) on micromath's approximations.
+///
+/// # Errors
+///
+/// As for [`point_to_disk`](crate::point_to_disk).
+#[inline]
+pub fn point_to_disk(
+    receiver: Vec3,
+    receiver_normal: Vec3,
+    center: Vec3,
+    disk_normal: Vec3,
+    area: f32,
+) -> Result<f32, Error> {
+    crate::point_to_disk::disk::<Micromath>(receiver, receiver_normal, center, disk_normal, area)
+}
+
+/// [`point_to_polygon`](crate::point_to_polygon) on micromath's
+/// approximations.
+///
+/// # Errors
+///
+/// As for [`point_to_polygon`](crate::point_to_polygon).
+#[inline]
+pub fn point_to_polygon(
+    receiver: Vec3,
+    receiver_normal: Vec3,
+    vertices: &[Vec3],
+) -> Result<f32, Error> {
+    crate::point_to_polygon::form_factor::<Micromath>(receiver, receiver_normal, vertices)
+}
+
+/// [`point_to_polygon_disks`](crate::point_to_polygon_disks) on micromath's
+/// approximations.
+///
+/// # Errors
+///
+/// As for [`point_to_polygon_disks`](crate::point_to_polygon_disks).
+#[inline]
+pub fn point_to_polygon_disks<V: Visibility + ?Sized>(
+    receiver: Vec3,
+    receiver_normal: Vec3,
+    vertices: &[Vec3],
+    subdivisions: u16,
+    visibility: &mut V,
+) -> Result<f32, Error> {
+    crate::disk_sampling::sampled::<Micromath, V>(
+        receiver,
+        receiver_normal,
+        vertices,
+        subdivisions,
+        visibility,
+    )
+}

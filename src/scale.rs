@@ -1,0 +1,84 @@
+//! Exact power-of-two scaling, so that no intermediate overflows or
+//! underflows for any finite input.
+
+use crate::math::Backend;
+use crate::vec3::Vec3;
+
+/// The exponent `e` with `m · 2^-e ∈ [1, 2)`, for finite `m > 0`
+/// (subnormals included). Returns 0 for zero, NaN or infinity.
+#[inline]
+pub(crate) fn exponent_of(m: f32) -> i32 {
+    if !(m > 0.0) || !m.is_finite() {
+        return 0;
+    }
+    let bits = m.to_bits();
+    let biased = (bits >> 23) & 0xff;
+    if biased != 0 {
+        // Normal: biased ∈ [1, 254].
+        (biased as i32).saturating_sub(127)
+    } else {
+        // Subnormal: m = mantissa · 2^-149, mantissa ∈ [1, 2^23).
+        let mantissa = bits & 0x007f_ffff;
+        let top = 31_i32.saturating_sub(mantissa.leading_zeros() as i32);
+        top.saturating_sub(149)
+    }
+}
+
+/// `2^e` for `e ∈ [-126, 127]` (clamped), exactly.
+#[inline]
+fn pow2(e: i32) -> f32 {
+    let e = e.clamp(-126, 127);
+    // e + 127 ∈ [1, 254]: a normal biased exponent.
+    f32::from_bits((e.saturating_add(127) as u32) << 23)
+}
+
+/// `x · 2^e`, exact unless the result overflows or is subnormal.
+#[inline]
+pub(crate) fn mul_pow2(x: f32, e: i32) -> f32 {
+    // Beyond ±300 every finite non-zero f32 overflows or flushes anyway.
+    let mut e = e.clamp(-300, 300);
+    let mut x = x;
+    // At most two large steps, then the remainder.
+    while e > 127 {
+        x *= pow2(127);
+        e = e.saturating_sub(127);
+    }
+    while e < -126 {
+        x *= pow2(-126);
+        e = e.saturating_add(126);
+    }
+    x * pow2(e)
+}
+
+/// The unit vector along `v`, or `None` for a zero or non-finite `v`.
+#[inline]
+pub(crate) fn unit<M: Backend>(v: Vec3) -> Option<Vec3> {
+    if !v.is_finite() {
+        return None;
+    }
+    let m = v.max_abs();
+    if !(m > 0.0) {
+        return None;
+    }
+    let s = v.scaled_by_pow2(exponent_of(m).saturating_neg());
+    // Components of s lie in (-2, 2) with the largest of magnitude ≥ 1, so
+    // s · s ∈ [1, 12) and nothing overflows or underflows.
+    let len = M::sqrt(s.length_squared());
+    Some(s / len)
+}
+
+/// The Euclidean length of a finite vector, without intermediate overflow
+/// or underflow.
+#[inline]
+pub(crate) fn length<M: Backend>(v: Vec3) -> f32 {
+    let m = v.max_abs();
+    if !(m > 0.0) || !m.is_finite() {
+        // Zero, or NaN / infinity passed through.
+        return if m == 0.0 { 0.0 } else { m };
+    }
+    let e = exponent_of(m);
+    mul_pow2(
+        M::sqrt(v.scaled_by_pow2(e.saturating_neg()).length_squared()),
+        e,
+    )
+}
