@@ -53,5 +53,9 @@ pub fn is_wholly_behind(polygon: &[Vec3], reference: &[Vec3]) -> Result<bool, Er
 ///
 /// Those of [`is_wholly_behind`], for both polygons as reference.
 pub fn pair_is_culled(a: &[Vec3], b: &[Vec3]) -> Result<bool, Error> {
-    Ok(is_wholly_behind(a, b)? || is_wholly_behind(b, a)?)
+    // Both directions are evaluated, so that an invalid `b` is reported
+    // even when `a` is already known to be behind it.
+    let a_behind_b = is_wholly_behind(a, b)?;
+    let b_behind_a = is_wholly_behind(b, a)?;
+    Ok(a_behind_b || b_behind_a)
 }

@@ -150,8 +150,57 @@ pub fn assert_close(got: f32, want: f64, rel: f64, abs: f64, ctx: &dyn core::fmt
     );
 }
 
-/// The crate's default tolerance for the polygon form factor against the
-/// oracle on generic poses (issue 2: 1e-5 relative). Values below 1e-3 get
-/// an absolute floor of 1e-9, as the published-case contract does.
+/// The crate's tolerance for the polygon form factor against the oracle on
+/// well-conditioned poses: 1e-5 relative, with an absolute floor of 1e-9
+/// for values below 1e-3 (the published-case contract).
 pub const POLY_REL: f64 = 1e-5;
 pub const POLY_ABS: f64 = 1e-9;
+
+/// Poses whose contour sum cancels by more than this factor
+/// (`mass / F > POLY_KAPPA`, see `oracle::polygon_contour_mass`) are
+/// ill-conditioned: slivers above the tangent plane, sources seen nearly
+/// edge-on. There no f32 formulation can promise a relative bound, since
+/// rounding the inputs alone moves `F` by about `ε · mass`.
+pub const POLY_KAPPA: f64 = 8.0;
+
+/// The bound for ill-conditioned poses: `POLY_COND · ε₃₂ · mass`.
+pub const POLY_COND: f64 = 64.0;
+
+/// Which regime a checked pose fell in.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Regime {
+    WellConditioned,
+    IllConditioned,
+}
+
+/// Asserts the crate's `point_to_polygon` against the contour oracle on the
+/// same (f32) inputs: within `POLY_REL` relative (or `POLY_ABS`) when the
+/// pose is well-conditioned, within `POLY_COND · ε · mass` otherwise.
+#[track_caller]
+pub fn check_polygon(p: Vec3, n: Vec3, poly: &[Vec3]) -> (Regime, f64) {
+    let got = formfactor::point_to_polygon(p, n, poly).expect("valid polygon");
+    let (p64, n64, q) = (v64(p), v64(n), poly64(poly));
+    let want = oracle::polygon_contour(p64, n64, &q);
+    let mass = oracle::polygon_contour_mass(p64, n64, &q);
+    assert!(
+        (0.0..=1.0).contains(&got),
+        "out of range: {got} for {p:?} {n:?} {poly:?}"
+    );
+    if mass <= POLY_KAPPA * want {
+        assert_close(got, want, POLY_REL, POLY_ABS, &(p, n, poly));
+        (Regime::WellConditioned, (got as f64 - want).abs() / want)
+    } else {
+        let bound = POLY_COND * f32::EPSILON as f64 * mass;
+        assert_close(
+            got,
+            want,
+            0.0,
+            bound,
+            &(p, n, poly, "ill-conditioned", mass),
+        );
+        (
+            Regime::IllConditioned,
+            (got as f64 - want).abs() / (f32::EPSILON as f64 * mass),
+        )
+    }
+}

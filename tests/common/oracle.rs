@@ -310,3 +310,32 @@ pub fn howell_perpendicular_corner(a: f64, b: f64, c: f64) -> f64 {
     let t = 1.0 / (1.0 + y * y).sqrt();
     (x.atan() - t * (x * t).atan()) / (2.0 * PI)
 }
+
+/// The condition of the contour sum: `(1/2π) Σ |θᵢ (n · ĉᵢ)|` over the
+/// clipped polygon's edges. Rounding the terms of the sum to `f32` can
+/// change `F` by about `ε₃₂` times this, whatever the formulation, when
+/// the terms cancel (slivers above the tangent plane, sources seen almost
+/// edge-on); for a source wholly in front it is about `F`.
+pub fn polygon_contour_mass(p: V3, n: V3, poly: &[V3]) -> f64 {
+    let n = n.unit();
+    if !receiver_in_front(p, poly) {
+        return 0.0;
+    }
+    let clipped = clip(poly, p, n);
+    if clipped.len() < 3 {
+        return 0.0;
+    }
+    let len = clipped.len();
+    let mut s = 0.0;
+    for i in 0..len {
+        let ra = clipped[i].sub(p);
+        let rb = clipped[(i + 1) % len].sub(p);
+        let c = ra.cross(rb.sub(ra));
+        let cl = c.norm();
+        if cl == 0.0 {
+            continue;
+        }
+        s += (cl.atan2(ra.dot(rb)) * (n.dot(c) / cl)).abs();
+    }
+    s / (2.0 * PI)
+}
