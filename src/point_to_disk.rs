@@ -43,8 +43,10 @@ use crate::visibility::{Visibility, checked_fraction};
 /// # Accuracy
 ///
 /// In `[0, 1]` for every valid input and free of overflow at any scale;
-/// within a few ulp of the same formula in `f64` (tested at `1e-6`
-/// relative in `tests/point_to_disk.rs`).
+/// against the same formula in `f64` on the same inputs, within
+/// `1e-6 + 8ε · (1/cos θr + 1/cos θs)` relative (ε = 2⁻²³; the second term
+/// is the conditioning of the two `f32` cosines at grazing angles), checked
+/// on 5000 random poses by `tests/point_to_disk.rs`.
 #[inline]
 pub fn point_to_disk(
     receiver: Vec3,
@@ -124,9 +126,10 @@ pub(crate) fn disk_term<M: Backend>(nr: Vec3, nd: Vec3, d: Vec3, k: i32, area: f
     if !(cr > 0.0 && cs > 0.0 && area > 0.0) {
         return 0.0;
     }
-    // A / (π d² + A) = 1 / (1 + π / ρ) with ρ = A / d², the true d² being
-    // d2 · 2^(2k). ρ may overflow to ∞ (→ 1) or underflow to 0 (→ 0).
+    // A / (π d² + A) with ρ = A / d², the true d² being d2 · 2^(2k):
+    // ρ / (ρ + π) for small ρ (subnormal ρ stays exact), 1 / (1 + π / ρ)
+    // for large ρ (an infinite ρ gives 1).
     let rho = mul_pow2(area / d2, k.saturating_mul(-2));
-    let g = 1.0 / (1.0 + PI / rho);
+    let g = if rho < 1.0 { rho / (rho + PI) } else { 1.0 / (1.0 + PI / rho) };
     unit_interval(cr * cs * g)
 }

@@ -39,9 +39,10 @@ use crate::vec3::Vec3;
 /// # Accuracy
 ///
 /// Computed on the power-of-two-scaled separation, so no intermediate
-/// overflows or underflows; within a few ulp of the formula evaluated in
-/// `f64` on the same inputs (tested at `1e-6` relative in
-/// `tests/point_to_point.rs`).
+/// overflows or underflows. Against the formula in `f64` on the same
+/// inputs, within `1e-6 + 8ε · (1/cos θr + 1/cos θs)` relative (ε = 2⁻²³;
+/// the second term is the conditioning of the two `f32` cosines at grazing
+/// angles), checked on 5000 random pairs by `tests/point_to_point.rs`.
 #[inline]
 pub fn point_to_point(
     receiver: Vec3,
