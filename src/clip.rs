@@ -18,8 +18,9 @@ use crate::vec3::Vec3;
 ///     t = h_a / (h_a − h_b),  h = n · (v − plane_point)
 /// ```
 ///
-/// The output keeps the input's vertex order (and so its winding and front
-/// side). `point_to_polygon` does not need this function: it streams the
+/// The output keeps the input's vertex order, starting from the first kept
+/// vertex (and so its winding and front side); a polygon wholly in front
+/// comes back unchanged. `point_to_polygon` does not need this function: it streams the
 /// same clip into its sum. This is for callers that want the clipped
 /// polygon itself, for instance to draw or subdivide it.
 ///
@@ -85,6 +86,9 @@ pub fn clip_polygon<const N: usize>(
         let (a, b) = (a0.scaled_by_pow2(pre), b0.scaled_by_pow2(pre));
         let (ha, hb) = (height(a), height(b));
         let (a_in, b_in) = (ha >= 0.0, hb >= 0.0);
+        if a_in {
+            push(a0)?;
+        }
         if a_in != b_in {
             // Interpolate from the kept endpoint.
             let x = if a_in {
@@ -93,9 +97,6 @@ pub fn clip_polygon<const N: usize>(
                 b + (a - b) * (hb / (hb - ha))
             };
             push(x.scaled_by_pow2(back))?;
-        }
-        if b_in {
-            push(b0)?;
         }
     }
     Ok(out)

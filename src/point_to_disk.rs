@@ -130,6 +130,10 @@ pub(crate) fn disk_term<M: Backend>(nr: Vec3, nd: Vec3, d: Vec3, k: i32, area: f
     // ρ / (ρ + π) for small ρ (subnormal ρ stays exact), 1 / (1 + π / ρ)
     // for large ρ (an infinite ρ gives 1).
     let rho = mul_pow2(area / d2, k.saturating_mul(-2));
-    let g = if rho < 1.0 { rho / (rho + PI) } else { 1.0 / (1.0 + PI / rho) };
+    let g = if rho < 1.0 {
+        rho / (rho + PI)
+    } else {
+        1.0 / (1.0 + PI / rho)
+    };
     unit_interval(cr * cs * g)
 }

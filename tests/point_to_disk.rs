@@ -39,7 +39,14 @@ fn exact_on_the_axis_of_a_parallel_disk() {
     for _ in 0..200 {
         let (r, h) = (rng.range(0.01, 10.0), rng.range(0.01, 10.0));
         let area = (core::f64::consts::PI * r * r) as f32;
-        let got = point_to_disk(Vec3::ZERO, Vec3::Z, Vec3::new(0.0, 0.0, h as f32), -Vec3::Z, area).unwrap();
+        let got = point_to_disk(
+            Vec3::ZERO,
+            Vec3::Z,
+            Vec3::new(0.0, 0.0, h as f32),
+            -Vec3::Z,
+            area,
+        )
+        .unwrap();
         assert_close(got, coaxial_disk(r, h), 2e-6, 0.0, &(r, h));
     }
 }
@@ -47,14 +54,48 @@ fn exact_on_the_axis_of_a_parallel_disk() {
 #[test]
 fn extreme_areas_and_distances() {
     // A huge disk close by tends to 1, a tiny far one to A/(π d²).
-    let f = point_to_disk(Vec3::ZERO, Vec3::Z, Vec3::new(0.0, 0.0, 1e-20), -Vec3::Z, 1e30).unwrap();
+    let f = point_to_disk(
+        Vec3::ZERO,
+        Vec3::Z,
+        Vec3::new(0.0, 0.0, 1e-20),
+        -Vec3::Z,
+        1e30,
+    )
+    .unwrap();
     assert_eq!(f, 1.0);
-    let f = point_to_disk(Vec3::ZERO, Vec3::Z, Vec3::new(0.0, 0.0, 1e10), -Vec3::Z, 1e-10).unwrap();
-    assert_close(f, 1e-10 / (core::f64::consts::PI * 1e20), 1e-6, 0.0, &"tiny far");
+    let f = point_to_disk(
+        Vec3::ZERO,
+        Vec3::Z,
+        Vec3::new(0.0, 0.0, 1e10),
+        -Vec3::Z,
+        1e-10,
+    )
+    .unwrap();
+    assert_close(
+        f,
+        1e-10 / (core::f64::consts::PI * 1e20),
+        1e-6,
+        0.0,
+        &"tiny far",
+    );
     // Below the smallest f32 the true value rounds to 0, which is what comes back.
-    let f = point_to_disk(Vec3::ZERO, Vec3::Z, Vec3::new(0.0, 0.0, 1e20), -Vec3::Z, 1e-30).unwrap();
+    let f = point_to_disk(
+        Vec3::ZERO,
+        Vec3::Z,
+        Vec3::new(0.0, 0.0, 1e20),
+        -Vec3::Z,
+        1e-30,
+    )
+    .unwrap();
     assert_eq!(f, 0.0);
-    let f = point_to_disk(Vec3::new(0.0, 0.0, -3e38), Vec3::Z, Vec3::new(0.0, 0.0, 3e38), -Vec3::Z, 3e38).unwrap();
+    let f = point_to_disk(
+        Vec3::new(0.0, 0.0, -3e38),
+        Vec3::Z,
+        Vec3::new(0.0, 0.0, 3e38),
+        -Vec3::Z,
+        3e38,
+    )
+    .unwrap();
     assert!(f > 0.0 && f < 1e-38, "{f}");
 }
 
@@ -70,13 +111,19 @@ fn visibility_scales_and_is_asked_once_with_the_centre() {
     let plain = point_to_disk(Vec3::ZERO, Vec3::Z, c, -Vec3::Z, 0.5).unwrap();
     assert_eq!(f, 0.25 * plain);
     assert_eq!(asked, vec![(Vec3::ZERO, c)]);
-    assert_eq!(point_to_disk_visible(Vec3::ZERO, Vec3::Z, c, -Vec3::Z, 0.5, &mut Unoccluded).unwrap(), plain);
+    assert_eq!(
+        point_to_disk_visible(Vec3::ZERO, Vec3::Z, c, -Vec3::Z, 0.5, &mut Unoccluded).unwrap(),
+        plain
+    );
     // Facing away: not asked.
     let mut count = 0;
     let mut counting = |_: Vec3, _: Vec3| {
         count += 1;
         1.0
     };
-    assert_eq!(point_to_disk_visible(Vec3::ZERO, Vec3::Z, c, Vec3::Z, 0.5, &mut counting).unwrap(), 0.0);
+    assert_eq!(
+        point_to_disk_visible(Vec3::ZERO, Vec3::Z, c, Vec3::Z, 0.5, &mut counting).unwrap(),
+        0.0
+    );
     assert_eq!(count, 0);
 }

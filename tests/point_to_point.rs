@@ -12,7 +12,10 @@ fn random_pairs_match_the_f64_formula() {
     for _ in 0..5000 {
         let p = v32(rng.direction().scale(rng.range(0.0, 3.0)));
         let q = v32(rng.direction().scale(rng.range(0.1, 3.0)));
-        let (np, nq) = (v32(rng.direction().scale(rng.range(0.1, 10.0))), v32(rng.direction()));
+        let (np, nq) = (
+            v32(rng.direction().scale(rng.range(0.1, 10.0))),
+            v32(rng.direction()),
+        );
         if p == q {
             continue;
         }
@@ -36,7 +39,12 @@ fn random_pairs_match_the_f64_formula() {
 #[test]
 fn scale_invariance_of_the_density() {
     // K scales as 1/length²: exact under power-of-two scaling.
-    let (p, np, q, nq) = (Vec3::ZERO, Vec3::new(0.3, 0.1, 1.0), Vec3::new(0.4, -0.2, 1.3), Vec3::new(-0.2, 0.1, -1.0));
+    let (p, np, q, nq) = (
+        Vec3::ZERO,
+        Vec3::new(0.3, 0.1, 1.0),
+        Vec3::new(0.4, -0.2, 1.3),
+        Vec3::new(-0.2, 0.1, -1.0),
+    );
     let base = point_to_point(p, np, q, nq).unwrap();
     for k in [-40, -10, 10, 40] {
         let s = 2.0_f32.powi(k);
@@ -44,16 +52,40 @@ fn scale_invariance_of_the_density() {
         assert_eq!(got, base / (s * s), "scale 2^{k}");
     }
     // Huge separations: |d|² would overflow, the kernel does not.
-    let far = point_to_point(Vec3::new(-1e18, 0.0, 0.0), Vec3::X, Vec3::new(1e18, 0.0, 0.0), -Vec3::X).unwrap();
-    assert_close(far, 1.0 / (core::f64::consts::PI * 4e36), 1e-6, 0.0, &"2e18 apart");
+    let far = point_to_point(
+        Vec3::new(-1e18, 0.0, 0.0),
+        Vec3::X,
+        Vec3::new(1e18, 0.0, 0.0),
+        -Vec3::X,
+    )
+    .unwrap();
+    assert_close(
+        far,
+        1.0 / (core::f64::consts::PI * 4e36),
+        1e-6,
+        0.0,
+        &"2e18 apart",
+    );
     // Beyond the f32 range the value rounds to 0, never NaN.
-    let gone = point_to_point(Vec3::new(-1e38, 0.0, 0.0), Vec3::X, Vec3::new(1e38, 0.0, 0.0), -Vec3::X).unwrap();
+    let gone = point_to_point(
+        Vec3::new(-1e38, 0.0, 0.0),
+        Vec3::X,
+        Vec3::new(1e38, 0.0, 0.0),
+        -Vec3::X,
+    )
+    .unwrap();
     assert_eq!(gone, 0.0);
 }
 
 #[test]
 fn edge_on_is_zero() {
     // The source lies in the receiver's plane: cos θr = 0 exactly.
-    assert_eq!(point_to_point(Vec3::ZERO, Vec3::Z, Vec3::X, -Vec3::X).unwrap(), 0.0);
-    assert_eq!(point_to_point(Vec3::ZERO, Vec3::X, Vec3::X, Vec3::Z).unwrap(), 0.0);
+    assert_eq!(
+        point_to_point(Vec3::ZERO, Vec3::Z, Vec3::X, -Vec3::X).unwrap(),
+        0.0
+    );
+    assert_eq!(
+        point_to_point(Vec3::ZERO, Vec3::X, Vec3::X, Vec3::Z).unwrap(),
+        0.0
+    );
 }

@@ -84,12 +84,12 @@ pub fn clip(poly: &[V3], p: V3, n: V3) -> Vec<V3> {
         let b = poly[(i + 1) % len];
         let ha = n.dot(a.sub(p));
         let hb = n.dot(b.sub(p));
+        if ha >= 0.0 {
+            out.push(a);
+        }
         if (ha >= 0.0) != (hb >= 0.0) {
             let t = ha / (ha - hb);
             out.push(a.add(b.sub(a).scale(t)));
-        }
-        if hb >= 0.0 {
-            out.push(b);
         }
     }
     out
