@@ -44,7 +44,7 @@ fn random_generic_poses_match_the_oracle() {
     }
     println!(
         "generic poses: {well} well-conditioned, max rel error {worst_rel:.3e}; \
-         {ill} ill-conditioned, max error {worst_cond:.2} eps x mass"
+         {ill} ill-conditioned, max abs error {worst_cond:.3e}"
     );
     assert!(well > 1500 && ill > 50, "{well} {ill}");
 }

@@ -339,3 +339,46 @@ pub fn polygon_contour_mass(p: V3, n: V3, poly: &[V3]) -> f64 {
     }
     s / (2.0 * PI)
 }
+
+/// The sensitivity of `F` to relative perturbations of every input
+/// coordinate: `Σⱼ |∂F/∂xⱼ| · |xⱼ|` over the vertices' coordinates
+/// relative to `p` and the normal's, by central differences of
+/// [`polygon_contour`]. Rounding each input to `f32` (or any intermediate
+/// of the same size) moves `F` by about `ε₃₂` times this: the floor that no
+/// `f32` formulation goes below.
+pub fn polygon_sensitivity(p: V3, n: V3, poly: &[V3]) -> f64 {
+    let base: Vec<V3> = poly.iter().map(|v| v.sub(p)).collect();
+    let o = V3::default();
+    let get = |v: V3, k: usize| [v.x, v.y, v.z][k];
+    let set = |v: &mut V3, k: usize, x: f64| match k {
+        0 => v.x = x,
+        1 => v.y = x,
+        _ => v.z = x,
+    };
+    let mut s = 0.0;
+    for i in 0..=base.len() {
+        for k in 0..3 {
+            let x = if i < base.len() {
+                get(base[i], k)
+            } else {
+                get(n, k)
+            };
+            if x == 0.0 {
+                continue;
+            }
+            let h = 1e-7 * x.abs();
+            let (mut a, mut b) = (base.clone(), base.clone());
+            let (mut na, mut nb) = (n, n);
+            if i < base.len() {
+                set(&mut a[i], k, x + h);
+                set(&mut b[i], k, x - h);
+            } else {
+                set(&mut na, k, x + h);
+                set(&mut nb, k, x - h);
+            }
+            let d = (polygon_contour(o, na, &a) - polygon_contour(o, nb, &b)) / (2.0 * h);
+            s += d.abs() * x.abs();
+        }
+    }
+    s
+}
