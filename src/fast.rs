@@ -4,10 +4,17 @@
 //! micromath's `atan2` is off by up to about `2.8e-3` rad and its `sqrt` by
 //! up to a few percent, so these functions trade accuracy for speed on
 //! cores without an FPU. Measured by `tests/fast.rs` against the accurate
-//! functions on the published cases and on random poses: form factors
-//! within 5 % relative (or `1e-4` absolute). Results stay in `[0, 1]`, the
-//! orientation traps, clipping and errors behave exactly as in the accurate
-//! functions.
+//! functions on 3000 random poses (`cargo test --features micromath --test
+//! fast -- --nocapture` prints the figures):
+//!
+//! | function | worst error measured | bound the test asserts |
+//! |---|---|---|
+//! | `point_to_polygon` | 3.0 % of the sum of the contour terms' magnitudes (≈ F for a source wholly in front; more where terms cancel, up to 31 % of F for a source mostly behind the tangent plane) | 5 % of that sum |
+//! | `point_to_disk` | 16 % relative (grazing angles) | 25 % |
+//! | `point_to_point` | 5.7 % relative | 25 % |
+//!
+//! Results stay in `[0, 1]`; dark configurations stay exactly 0; clipping,
+//! culling and errors behave as in the accurate functions.
 
 use crate::error::Error;
 use crate::math::Micromath;
