@@ -125,3 +125,8 @@ pub use visibility::{Unoccluded, Visibility, with_visibility};
 pub fn projected_solid_angle(form_factor: f32) -> f32 {
     core::f32::consts::PI * form_factor
 }
+
+// The README's code blocks are compiled and run as doc tests.
+#[cfg(doctest)]
+#[doc = include_str!("../README.md")]
+struct ReadmeDoctests;

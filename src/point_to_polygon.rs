@@ -54,15 +54,27 @@ use crate::vec3::Vec3;
 ///
 /// # Accuracy
 ///
-/// The result is in `[0, 1]` for every valid input and finite at every
-/// coordinate scale (power-of-two prescaling). Measured by the test suite
-/// (`cargo test --test accuracy -- --nocapture` prints the figures) against
-/// an independent `f64` oracle: within `1e-5` relative on random generic
-/// poses, within `2e-6` relative (or `1e-9` absolute below `1e-3`) on the
-/// published closed-form cases. The error grows for sources far smaller than
-/// their distance (cancellation in the sum, about `ε · distance / size`
-/// relative) and near the singular poses (receiver almost in the source's
-/// plane, an edge passing through `p`).
+/// The result is in `[0, 1]` for every valid input, and finite at every
+/// coordinate scale (power-of-two prescaling: scaling a scene by `2^k`
+/// gives bit-identical results). Measured by `tests/point_to_polygon.rs`
+/// and `tests/properties.rs` against an independent `f64` oracle on the
+/// same `f32` inputs (`cargo test --release --test point_to_polygon --
+/// --nocapture` prints the figures):
+///
+/// - published closed-form cases: within `2e-6` relative (or `1e-9`
+///   absolute below `1e-3`);
+/// - well-conditioned poses, where the contour terms' magnitudes sum to at
+///   most `8 F` (sources in front of the receiver, and most straddling
+///   ones): within `1e-5` relative (or `1e-9` absolute below `1e-3`);
+///   measured worst `9.2e-7` on 1970 random poses;
+/// - ill-conditioned poses (slivers just above the tangent plane, sources
+///   seen nearly edge-on, where the terms cancel): within
+///   `max(64 ε (mass + sensitivity), 1e-8)` absolute, where `mass` is the
+///   sum of the terms' magnitudes and `sensitivity` the effect of rounding
+///   the inputs; measured worst `3.9e-8` absolute on 1030 random poses.
+///
+/// The error grows for sources far smaller than their distance
+/// (cancellation in the sum, about `ε · distance / size` relative).
 ///
 /// # Example
 ///
