@@ -26,12 +26,27 @@ use oracle::V3;
 /// Seed of the random cases (SplitMix64).
 const SEED: u64 = 0xC0A7_E3F4_2026_0004;
 
-/// Tolerances, as in the host tests.
-const POLY_REL: f64 = 1e-5;
-const POLY_ABS: f64 = 1e-9;
+// Tolerances: the host tests' (`tests/verification.rs`,
+// `tests/common/mod.rs`, `tests/point_to_point.rs`, `tests/point_to_disk.rs`).
+/// Published cases: 2e-6 relative, or 1e-9 absolute below 1e-3.
 const PUB_REL: f64 = 2e-6;
 const PUB_ABS: f64 = 1e-9;
+/// Well-conditioned polygon poses (contour mass at most `POLY_KAPPA · F`):
+/// 1e-5 relative, or 1e-9 absolute below 1e-3.
+const POLY_REL: f64 = 1e-5;
+const POLY_ABS: f64 = 1e-9;
+const POLY_KAPPA: f64 = 8.0;
+/// Ill-conditioned poses: `max(POLY_COND · ε₃₂ · (mass + sensitivity),
+/// POLY_ILL_ABS)` absolute.
+const POLY_COND: f64 = 64.0;
+const POLY_ILL_ABS: f64 = 1e-8;
+/// Kernel and disk against their own f64 formulas: 1e-6 relative plus the
+/// conditioning of the two f32 cosines, `8 ε (1/cos θr + 1/cos θs)`.
 const FORMULA_REL: f64 = 1e-6;
+
+fn formula_rel(cr: f64, cs: f64) -> f64 {
+    FORMULA_REL + 8.0 * f64::from(f32::EPSILON) * (1.0 / cr + 1.0 / cs)
+}
 
 fn main() {
     let out = PathBuf::from(env::var("OUT_DIR").expect("OUT_DIR"));
@@ -76,6 +91,15 @@ enum W {
 impl Table {
     fn push(&mut self, name: &str, op: Op, want: W) {
         let host = fingerprint(&evaluate(&op));
+        // The contour mass of polygon cases (the sum of the magnitudes of
+        // the contour terms), against which the `fast` module's error is
+        // bounded.
+        let mass = match op {
+            Op::Polygon { p, n, verts } | Op::PolygonDisks { p, n, verts, .. } => {
+                oracle::polygon_contour_mass(to64(p), to64(n), &poly64(verts))
+            }
+            _ => 0.0,
+        };
         let want = match want {
             W::Value(x, rel, abs) => format!(
                 "Want::Value {{ x: {}, rel: {}, abs: {} }}",
@@ -92,12 +116,13 @@ impl Table {
                 write!(s, "], tol: {} }}", f64lit(tol)).unwrap();
                 s
             }
-            W::Err(e) => format!("Want::Err(Error::{e:?})"),
+            W::Err(e) => format!("Want::Err(formfactor::Error::{e:?})"),
         };
         writeln!(
             self.body,
-            "    Case {{ name: {name:?}, op: {}, want: {want}, host: {host:#010x} }},",
-            op_text(&op)
+            "    Case {{ name: {name:?}, op: {}, want: {want}, host: {host:#010x}, mass: {} }},",
+            op_text(&op),
+            f64lit(mass)
         )
         .unwrap();
         self.count += 1;
@@ -287,12 +312,12 @@ fn published(t: &mut Table) {
     // The disk sampling converges to the exact value: 1 % at 8 subdivisions
     // on the unit square at height 1 (as the host tests check).
     t.push(
-        "published: unit square as 8x8 disks per triangle",
+        "disk sampling: unit square, 8 subdivisions",
         Op::PolygonDisks { p: o, n: z, verts: square(1.0, 1.0), sub: 8, vis: 1.0 },
         W::Value(0.2394564705, 1e-2, 0.0),
     );
     t.push(
-        "published: unit square as disks, half visible",
+        "disk sampling: unit square, half visible",
         Op::PolygonDisks { p: o, n: z, verts: square(1.0, 1.0), sub: 8, vis: 0.5 },
         W::Value(0.5 * 0.2394564705, 1e-2, 0.0),
     );
@@ -416,14 +441,25 @@ fn random(t: &mut Table) {
         let crosses = heights.iter().any(|&h| h < 0.0) && heights.iter().any(|&h| h > 0.0);
         straddling += usize::from(crosses);
         let want = oracle::polygon_contour(p64, n64, &q64);
-        let name = match (back > 0.0, crosses, k) {
-            (true, _, _) => "random back-facing polygon",
-            (false, true, 4) => "random clipped quad",
-            (false, false, 4) => "random quad",
-            (false, true, _) => "random clipped polygon",
-            (false, false, _) => "random polygon",
+        let mass = oracle::polygon_contour_mass(p64, n64, &q64);
+        let ill = mass > POLY_KAPPA * want;
+        let name = match (back > 0.0, ill, crosses, k) {
+            (true, _, _, _) => "random back-facing polygon",
+            (false, true, _, _) => "random ill-conditioned polygon",
+            (false, false, true, 4) => "random clipped quad",
+            (false, false, false, 4) => "random quad",
+            (false, false, true, _) => "random clipped polygon",
+            (false, false, false, _) => "random polygon",
         };
-        let want = if back > 0.0 { W::Value(0.0, 0.0, 0.0) } else { W::Value(want, POLY_REL, POLY_ABS) };
+        let want = if back > 0.0 {
+            W::Value(0.0, 0.0, 0.0)
+        } else if ill {
+            let floor = oracle::polygon_sensitivity(p64, n64, &q64);
+            let bound = (POLY_COND * f64::from(f32::EPSILON) * (mass + floor)).max(POLY_ILL_ABS);
+            W::Value(want, 0.0, bound)
+        } else {
+            W::Value(want, POLY_REL, if want < 1e-3 { POLY_ABS } else { 0.0 })
+        };
         t.push(name, Op::Polygon { p, n, verts: leak(poly) }, want);
         kept += 1;
     }
@@ -444,7 +480,7 @@ fn random(t: &mut Table) {
             continue;
         }
         let want = oracle::kernel(to64(p), to64(n), to64(q), to64(nq));
-        t.push("random kernel", Op::Kernel { p, n, q, nq }, W::Value(want, FORMULA_REL, 0.0));
+        t.push("random kernel", Op::Kernel { p, n, q, nq }, W::Value(want, formula_rel(cr, cs), 0.0));
         kernels += 1;
     }
     let mut disks = 0;
@@ -467,10 +503,10 @@ fn random(t: &mut Table) {
             t.push(
                 "random disk, visible quarter",
                 Op::DiskVisible { p, n, c, nc, area, vis },
-                W::Value(want * f64::from(vis), FORMULA_REL, 0.0),
+                W::Value(want * f64::from(vis), formula_rel(cr, cs), 0.0),
             );
         } else {
-            t.push("random disk", Op::Disk { p, n, c, nc, area }, W::Value(want, FORMULA_REL, 0.0));
+            t.push("random disk", Op::Disk { p, n, c, nc, area }, W::Value(want, formula_rel(cr, cs), 0.0));
         }
         disks += 1;
     }

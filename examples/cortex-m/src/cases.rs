@@ -133,7 +133,13 @@ pub fn evaluate(op: &Op) -> Outcome {
         Op::DiskVisible { p, n, c, nc, area, vis } => call::disk_visible(p, n, c, nc, area, vis),
         Op::Polygon { p, n, verts } => call::polygon(p, n, verts),
         Op::PolygonDisks { p, n, verts, sub, vis } => call::polygon_disks(p, n, verts, sub, vis),
-        Op::Clip { verts, at, normal, small } => call::clip(verts, at, normal, small),
+        Op::Clip { verts, at, normal, small } => {
+            let mut v = [Vec3::ZERO; CLIP_N];
+            match call::clip(verts, at, normal, small, &mut v) {
+                Ok(len) => Outcome::Clipped { len, v },
+                Err(e) => Outcome::Err(e),
+            }
+        }
         Op::Behind { a, b } => call::behind(a, b),
         Op::Culled { a, b } => call::culled(a, b),
         Op::WithVisibility { f, vis } => call::visibility(f, vis),
@@ -193,21 +199,21 @@ pub mod call {
         }
     }
 
+    /// The clip, its output copied to the caller's buffer: the wrapper's
+    /// frame holds only what `clip_polygon` itself returns.
     #[inline(never)]
-    pub fn clip(verts: &[Vec3], at: Vec3, normal: Vec3, small: bool) -> Outcome {
-        let mut v = [Vec3::ZERO; CLIP_N];
-        let len = if small {
-            match clip_polygon::<4>(verts, at, normal) {
-                Ok(out) => copy(&mut v, &out),
-                Err(e) => return Outcome::Err(e),
-            }
+    pub fn clip(
+        verts: &[Vec3],
+        at: Vec3,
+        normal: Vec3,
+        small: bool,
+        to: &mut [Vec3; CLIP_N],
+    ) -> Result<usize, Error> {
+        if small {
+            clip_polygon::<4>(verts, at, normal).map(|out| copy(to, &out))
         } else {
-            match clip_polygon::<CLIP_N>(verts, at, normal) {
-                Ok(out) => copy(&mut v, &out),
-                Err(e) => return Outcome::Err(e),
-            }
-        };
-        Outcome::Clipped { len, v }
+            clip_polygon::<CLIP_N>(verts, at, normal).map(|out| copy(to, &out))
+        }
     }
 
     #[inline(never)]
@@ -317,6 +323,9 @@ pub struct Case {
     pub want: Want,
     /// [`fingerprint`] of the host's `f32` result.
     pub host: u32,
+    /// For polygon cases, the oracle's contour mass (the sum of the
+    /// magnitudes of the contour terms); 0 otherwise.
+    pub mass: f64,
 }
 
 /// How a result compares with its expectation: `Ok(error)` where `error`

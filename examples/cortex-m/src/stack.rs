@@ -28,16 +28,29 @@ fn floor(top: usize) -> usize {
     top.saturating_sub(WINDOW).max(heap) & !3
 }
 
-/// Paints the window below this function's own frame (a leaf: it keeps
-/// everything in registers, so the words it paints are free).
+/// Paints the window below this function's own frame. The loop is
+/// assembly that reads the stack pointer itself and touches no stack, so
+/// nothing the compiler saves (before or after) can land in painted words.
 #[inline(never)]
 pub fn paint() {
-    let here = sp();
-    let mut a = floor(here);
-    while a + 4 <= here {
-        // SAFETY: free stack between the heap start and the stack pointer.
-        unsafe { core::ptr::write_volatile(a as *mut u32, PAINT) };
-        a += 4;
+    let start = floor(sp());
+    // SAFETY: writes only the free stack between `start` (at or above the
+    // heap start) and the stack pointer, using r0-r2 and no stack.
+    unsafe {
+        core::arch::asm!(
+            "mov r1, sp",
+            "2:",
+            "cmp r0, r1",
+            "bhs 3f",
+            "str r2, [r0]",
+            "adds r0, #4",
+            "b 2b",
+            "3:",
+            inout("r0") start => _,
+            out("r1") _,
+            in("r2") PAINT,
+            options(nostack),
+        );
     }
 }
 
