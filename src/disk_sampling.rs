@@ -2,7 +2,7 @@
 
 use crate::error::Error;
 use crate::math::{Backend, Libm};
-use crate::plane::{check_vertices, max_abs_coordinate, polygon_normal, prescale_exponent};
+use crate::plane::{ReceiverFrame, check_vertices, polygon_normal};
 use crate::point_to_disk::disk_term;
 use crate::point_to_polygon::unit_interval;
 use crate::scale::{exponent_of, length, unit};
@@ -82,16 +82,9 @@ pub(crate) fn sampled<M: Backend, V: Visibility + ?Sized>(
     if subdivisions == 0 {
         return Err(Error::ZeroSubdivisions);
     }
-    // Receiver-relative, power-of-two-scaled frame, as in point_to_polygon.
-    let pre = prescale_exponent(max_abs_coordinate(vertices).max(receiver.max_abs()));
-    let p = receiver.scaled_by_pow2(pre);
-    let reach = vertices
-        .iter()
-        .fold(0.0_f32, |m, v| m.max((v.scaled_by_pow2(pre) - p).max_abs()));
-    let post = exponent_of(reach).saturating_neg();
-    let rel = |v: Vec3| (v.scaled_by_pow2(pre) - p).scaled_by_pow2(post);
-    let side: f32 = vertices.iter().map(|&v| ns.dot(rel(v))).sum();
-    if !(side < 0.0) {
+    let frame = ReceiverFrame::new(receiver, vertices);
+    let rel = |v: Vec3| frame.rel(v);
+    if !frame.sees_front(ns, vertices) {
         return Ok(0.0);
     }
 

@@ -93,3 +93,53 @@ pub(crate) fn polygon_normal<M: Backend>(vertices: &[Vec3]) -> Result<Vec3, Erro
         Err(Error::NonPlanar)
     }
 }
+
+/// Receiver-relative coordinates `(v − p) · 2^k`, with the power of two
+/// chosen so that the farthest vertex has its largest component in
+/// `[1, 2)`: no product of two coordinates overflows or underflows, for any
+/// finite input. Form factors are scale-free, so nothing needs undoing.
+pub(crate) struct ReceiverFrame {
+    pre: i32,
+    post: i32,
+    p: Vec3,
+}
+
+impl ReceiverFrame {
+    /// The frame of `receiver` for a validated polygon.
+    #[inline]
+    pub(crate) fn new(receiver: Vec3, vertices: &[Vec3]) -> ReceiverFrame {
+        let pre = prescale_exponent(max_abs_coordinate(vertices).max(receiver.max_abs()));
+        let p = receiver.scaled_by_pow2(pre);
+        let reach = vertices
+            .iter()
+            .fold(0.0_f32, |m, v| m.max((v.scaled_by_pow2(pre) - p).max_abs()));
+        let post = exponent_of(reach).saturating_neg();
+        ReceiverFrame { pre, post, p }
+    }
+
+    /// `v − p` in the frame.
+    #[inline]
+    pub(crate) fn rel(&self, v: Vec3) -> Vec3 {
+        (v.scaled_by_pow2(self.pre) - self.p).scaled_by_pow2(self.post)
+    }
+
+    /// The edge vector `b − a` in the frame, taken from the input
+    /// coordinates (not from `rel(b) − rel(a)`, which would carry the
+    /// rounding of both differences).
+    #[inline]
+    pub(crate) fn edge(&self, a: Vec3, b: Vec3) -> Vec3 {
+        (b.scaled_by_pow2(self.pre) - a.scaled_by_pow2(self.pre)).scaled_by_pow2(self.post)
+    }
+
+    /// Whether the receiver is strictly in front of a one-sided polygon
+    /// with unit normal `source_normal` (the sign of the normal's dot
+    /// product with `p − v`, summed over the vertices).
+    #[inline]
+    pub(crate) fn sees_front(&self, source_normal: Vec3, vertices: &[Vec3]) -> bool {
+        let side: f32 = vertices
+            .iter()
+            .map(|&v| source_normal.dot(self.rel(v)))
+            .sum();
+        side < 0.0
+    }
+}

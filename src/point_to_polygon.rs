@@ -12,8 +12,8 @@ use core::f32::consts::PI;
 
 use crate::error::Error;
 use crate::math::{Backend, Libm};
-use crate::plane::{check_vertices, max_abs_coordinate, polygon_normal, prescale_exponent};
-use crate::scale::{exponent_of, length, unit};
+use crate::plane::{ReceiverFrame, check_vertices, polygon_normal};
+use crate::scale::{length, unit};
 use crate::vec3::Vec3;
 
 /// The form factor from a differential area at `receiver` to a planar
@@ -114,21 +114,12 @@ pub(crate) fn form_factor<M: Backend>(
     let n = unit::<M>(receiver_normal).ok_or(Error::ZeroNormal)?;
     let source_normal = polygon_normal::<M>(vertices)?;
 
-    // Vertex-relative coordinates, prescaled by powers of two so that the
-    // farthest vertex has its largest component in [1, 2).
-    let pre = prescale_exponent(max_abs_coordinate(vertices).max(receiver.max_abs()));
-    let p = receiver.scaled_by_pow2(pre);
-    let reach = vertices
-        .iter()
-        .fold(0.0_f32, |m, v| m.max((v.scaled_by_pow2(pre) - p).max_abs()));
-    let post = exponent_of(reach).saturating_neg();
-    let rel = |v: Vec3| (v.scaled_by_pow2(pre) - p).scaled_by_pow2(post);
-    let edge =
-        |a: Vec3, b: Vec3| (b.scaled_by_pow2(pre) - a.scaled_by_pow2(pre)).scaled_by_pow2(post);
+    // Receiver-relative coordinates, prescaled by powers of two.
+    let frame = ReceiverFrame::new(receiver, vertices);
+    let rel = |v: Vec3| frame.rel(v);
 
     // One-sided source: the receiver must be strictly in front of its plane.
-    let side: f32 = vertices.iter().map(|&v| source_normal.dot(rel(v))).sum();
-    if !(side < 0.0) {
+    if !frame.sees_front(source_normal, vertices) {
         return Ok(0.0);
     }
 
@@ -160,7 +151,7 @@ pub(crate) fn form_factor<M: Backend>(
         if !a_in && !b_in {
             continue;
         }
-        let e = edge(a, b);
+        let e = frame.edge(a, b);
         let c = ra.cross(e);
         let cl = length::<M>(c);
         // The cosine between the receiver normal and the edge's plane

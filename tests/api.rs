@@ -3,13 +3,15 @@
 
 use formfactor::{Error, Vec3};
 
+/// The clip's output type at capacity 8.
+type Clipped = Result<heapless::Vec<Vec3, 8>, Error>;
+
 #[test]
 fn signatures_are_as_documented() {
     let _: fn(Vec3, Vec3, Vec3, Vec3) -> Result<f32, Error> = formfactor::point_to_point;
     let _: fn(Vec3, Vec3, Vec3, Vec3, f32) -> Result<f32, Error> = formfactor::point_to_disk;
     let _: fn(Vec3, Vec3, &[Vec3]) -> Result<f32, Error> = formfactor::point_to_polygon;
-    let _: fn(&[Vec3], Vec3, Vec3) -> Result<heapless::Vec<Vec3, 8>, Error> =
-        formfactor::clip_polygon::<8>;
+    let _: fn(&[Vec3], Vec3, Vec3) -> Clipped = formfactor::clip_polygon::<8>;
     let _: fn(&[Vec3], &[Vec3]) -> Result<bool, Error> = formfactor::is_wholly_behind;
     let _: fn(&[Vec3], &[Vec3]) -> Result<bool, Error> = formfactor::pair_is_culled;
     let _: fn(f32, f32) -> Result<f32, Error> = formfactor::with_visibility;

@@ -3,6 +3,7 @@
 
 mod common;
 use common::{V3, frame, poly64, polygon_tolerance, v32, v64};
+use core::f64::consts::{PI, TAU};
 use formfactor::{Vec3, point_to_polygon};
 use proptest::prelude::*;
 
@@ -30,11 +31,11 @@ fn polygon(c: V3, m: V3, a: f64, b: f64, angles: &[f64]) -> Vec<Vec3> {
 /// A receiver at the origin, a polygon at distance 0.5–3 facing it.
 fn pose() -> impl Strategy<Value = (Vec3, Vec<Vec3>)> {
     (
-        (0.0..3.1416f64, 0.0..6.2832f64),
-        (0.0..3.1416f64, 0.0..6.2832f64, 0.5..3.0f64),
-        (0.0..0.8f64, 0.0..6.2832f64),
+        (0.0..PI, 0.0..TAU),
+        (0.0..PI, 0.0..TAU, 0.5..3.0f64),
+        (0.0..0.8f64, 0.0..TAU),
         (0.2..1.0f64, 0.2..1.0f64),
-        prop::collection::vec(0.0..6.2832f64, 4..8),
+        prop::collection::vec(0.0..TAU, 4..8),
     )
         .prop_filter_map(
             "degenerate",
@@ -93,7 +94,7 @@ proptest! {
     #[test]
     fn rigid_motion_invariance(
         (n, poly) in pose(),
-        (at, ap, angle) in (0.0..3.1416f64, 0.0..6.2832f64, -3.1416..3.1416f64),
+        (at, ap, angle) in (0.0..PI, 0.0..TAU, -PI..PI),
         (tx, ty, tz) in (-4.0..4.0f64, -4.0..4.0f64, -4.0..4.0f64),
     ) {
         let base = point_to_polygon(Vec3::ZERO, n, &poly).unwrap();

@@ -81,8 +81,8 @@ pub fn convex_polygon(rng: &mut Rng, centre: V3, m: V3, size: f64, k: usize) -> 
         .collect();
     angles.sort_by(|x, y| x.partial_cmp(y).unwrap());
     // Keep vertices apart so the polygon is not degenerate.
-    for i in 0..k {
-        angles[i] = 0.7 * angles[i] + 0.3 * (2.0 * core::f64::consts::PI * i as f64 / k as f64);
+    for (i, a) in angles.iter_mut().enumerate() {
+        *a = 0.7 * *a + 0.3 * (2.0 * core::f64::consts::PI * i as f64 / k as f64);
     }
     angles.sort_by(|x, y| x.partial_cmp(y).unwrap());
     angles

@@ -165,9 +165,7 @@ impl Quad {
 
     fn adaptive(
         &self,
-        a: V3,
-        b: V3,
-        c: V3,
+        [a, b, c]: [V3; 3],
         m: V3,
         f: &dyn Fn(V3) -> f64,
         whole: f64,
@@ -188,10 +186,10 @@ impl Quad {
             return sum;
         }
         let t = tol * 0.5;
-        self.adaptive(a, ab, ca, m, f, parts[0], t, depth - 1)
-            + self.adaptive(ab, b, bc, m, f, parts[1], t, depth - 1)
-            + self.adaptive(ca, bc, c, m, f, parts[2], t, depth - 1)
-            + self.adaptive(ab, bc, ca, m, f, parts[3], t, depth - 1)
+        self.adaptive([a, ab, ca], m, f, parts[0], t, depth - 1)
+            + self.adaptive([ab, b, bc], m, f, parts[1], t, depth - 1)
+            + self.adaptive([ca, bc, c], m, f, parts[2], t, depth - 1)
+            + self.adaptive([ab, bc, ca], m, f, parts[3], t, depth - 1)
     }
 }
 
@@ -218,7 +216,7 @@ pub fn polygon_quadrature_tol(p: V3, n: V3, poly: &[V3], tol: f64) -> f64 {
     for i in 1..clipped.len() - 1 {
         let (b, c) = (clipped[i], clipped[i + 1]);
         let whole = q.tri(o, b, c, m, &f);
-        total += q.adaptive(o, b, c, m, &f, whole, tol / fan as f64, 14);
+        total += q.adaptive([o, b, c], m, &f, whole, tol / fan as f64, 14);
     }
     total
 }
@@ -228,30 +226,33 @@ pub fn polygon_quadrature(p: V3, n: V3, poly: &[V3]) -> f64 {
     polygon_quadrature_tol(p, n, poly, 1e-12)
 }
 
-/// The form factor by the contour sum in `f64` over the exactly clipped
-/// polygon: F = (1/2π) Σ atan2(|c|, rₐ·r_b) · (−n·ĉ), c = rₐ × (b − a).
-pub fn polygon_contour(p: V3, n: V3, poly: &[V3]) -> f64 {
+/// The terms `θ (−n · ĉ)` of the contour sum over the exactly clipped
+/// polygon, `c = rₐ × (b − a)`; empty when the receiver is not in front.
+fn contour_terms(p: V3, n: V3, poly: &[V3]) -> Vec<f64> {
     let n = n.unit();
     if !receiver_in_front(p, poly) {
-        return 0.0;
+        return Vec::new();
     }
     let clipped = clip(poly, p, n);
     if clipped.len() < 3 {
-        return 0.0;
+        return Vec::new();
     }
     let len = clipped.len();
-    let mut s = 0.0;
-    for i in 0..len {
-        let ra = clipped[i].sub(p);
-        let rb = clipped[(i + 1) % len].sub(p);
-        let c = ra.cross(rb.sub(ra));
-        let cl = c.norm();
-        if cl == 0.0 {
-            continue;
-        }
-        s += cl.atan2(ra.dot(rb)) * (-n.dot(c) / cl);
-    }
-    (s / (2.0 * PI)).max(0.0)
+    (0..len)
+        .filter_map(|i| {
+            let ra = clipped[i].sub(p);
+            let rb = clipped[(i + 1) % len].sub(p);
+            let c = ra.cross(rb.sub(ra));
+            let cl = c.norm();
+            (cl != 0.0).then(|| cl.atan2(ra.dot(rb)) * (-n.dot(c) / cl))
+        })
+        .collect()
+}
+
+/// The form factor by the contour sum in `f64` over the exactly clipped
+/// polygon: F = (1/2π) Σ atan2(|c|, rₐ·r_b) · (−n·ĉ), c = rₐ × (b − a).
+pub fn polygon_contour(p: V3, n: V3, poly: &[V3]) -> f64 {
+    (contour_terms(p, n, poly).iter().sum::<f64>() / (2.0 * PI)).max(0.0)
 }
 
 /// The point kernel in `f64`: max(0, cos θr) max(0, cos θs) / (π r²).
@@ -317,27 +318,11 @@ pub fn howell_perpendicular_corner(a: f64, b: f64, c: f64) -> f64 {
 /// the terms cancel (slivers above the tangent plane, sources seen almost
 /// edge-on); for a source wholly in front it is about `F`.
 pub fn polygon_contour_mass(p: V3, n: V3, poly: &[V3]) -> f64 {
-    let n = n.unit();
-    if !receiver_in_front(p, poly) {
-        return 0.0;
-    }
-    let clipped = clip(poly, p, n);
-    if clipped.len() < 3 {
-        return 0.0;
-    }
-    let len = clipped.len();
-    let mut s = 0.0;
-    for i in 0..len {
-        let ra = clipped[i].sub(p);
-        let rb = clipped[(i + 1) % len].sub(p);
-        let c = ra.cross(rb.sub(ra));
-        let cl = c.norm();
-        if cl == 0.0 {
-            continue;
-        }
-        s += (cl.atan2(ra.dot(rb)) * (n.dot(c) / cl)).abs();
-    }
-    s / (2.0 * PI)
+    contour_terms(p, n, poly)
+        .iter()
+        .map(|t| t.abs())
+        .sum::<f64>()
+        / (2.0 * PI)
 }
 
 /// The sensitivity of `F` to relative perturbations of every input
