@@ -8,8 +8,9 @@ TRACE is QEMU's `-singlestep -d exec,nochain` log of the `icount` binary
 `ICOUNT <name>` lines, one per measurement, in order), NM the output of
 `nm -S` on ELF. Prints one line per measurement: the instructions executed
 between `icount_start` and `icount_stop` less the `calibration`
-measurement, and how many of them were spent in libm's sqrtf and atan2f
-(with the atanf it calls) and in the soft-float helpers.
+measurement; how many calls of libm's sqrtf and atan2f it made and the
+instructions spent in them, callees included (soft-float helpers, atanf);
+and the instructions spent in the soft-float helpers and in micromath.
 """
 import re
 import sys
@@ -29,6 +30,14 @@ for line in open(nm):
 ranges.sort()
 
 
+def soft_float(name):
+    """Whether a symbol is a soft-float helper of compiler-builtins."""
+    if "compiler_builtins" in name and "float" in name:
+        return True
+    return re.match(r"__aeabi_(f|d|[iu]l?2[fd])|__(add|sub|mul|div)[sd]f3|__(eq|ne|lt|le|gt|ge|unord)[sd]f2"
+                    r"|__fix|__float|__extend|__trunc", name) is not None
+
+
 def sym(name_part):
     return [(a, b) for a, b, n in ranges if name_part in n]
 
@@ -43,14 +52,7 @@ def one(name_part):
 start_fn = one("icount_start")
 stop_fn = one("icount_stop")
 groups = {
-    "sqrtf": sym("4sqrt5sqrtf"),
-    "atan2f": sym("6atan2f6atan2f") + sym("5atanf5atanf"),
-    "softfloat": [(a, b) for a, b, n in ranges if n.startswith("__aeabi_") or "compiler_builtins" in n
-                  and ("float" in n or "mul" in n or "div" in n or "add" in n or "cmp" in n or "conv" in n)
-                  or n.startswith(("__addsf3", "__subsf3", "__mulsf3", "__divsf3", "__adddf3", "__muldf3",
-                                   "__divdf3", "__subdf3", "__lesf2", "__gesf2", "__eqsf2", "__unordsf2",
-                                   "__fixsfsi", "__floatsisf", "__floatunsisf", "__extendsfdf2",
-                                   "__truncdfsf2", "__fixunssfsi"))],
+    "softfloat": [(a, b) for a, b, n in ranges if soft_float(n)],
     "micromath": sym("micromath"),
 }
 entries = {"sqrtf": sym("4sqrt5sqrtf")[:1], "atan2f": sym("6atan2f6atan2f")[:1]}
@@ -63,11 +65,17 @@ def inside(pc, rs):
 pc_re = re.compile(r"\[[0-9a-f]+/([0-9a-f]+)/")
 windows = []
 current = None
+# Inclusive attribution: from a tracked function's entry until control is
+# back at the instruction after the call (2 or 4 bytes after the caller's
+# last instruction: blx or bl).
+inclusive = None  # (group, return addresses)
+prev = 0
 for line in open(trace):
     m = pc_re.search(line)
     if not m:
         continue
     pc = int(m.group(1), 16)
+    last, prev = prev, pc
     if current is None:
         if pc == start_fn[0]:
             current = {"total": 0, "sqrtf": 0, "atan2f": 0, "softfloat": 0, "micromath": 0,
@@ -83,9 +91,15 @@ for line in open(trace):
     for g, rs in groups.items():
         if inside(pc, rs):
             current[g] += 1
-    for g, rs in entries.items():
-        if rs and pc == rs[0][0]:
-            current[g + "_calls"] += 1
+    if inclusive is not None and pc in inclusive[1]:
+        inclusive = None
+    if inclusive is None:
+        for g, rs in entries.items():
+            if rs and pc == rs[0][0]:
+                current[g + "_calls"] += 1
+                inclusive = (g, (last + 2, last + 4))
+    if inclusive is not None:
+        current[inclusive[0]] += 1
 
 if len(windows) != len(names):
     sys.exit("%d measurements in the trace, %d names printed" % (len(windows), len(names)))
