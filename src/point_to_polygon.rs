@@ -5,8 +5,28 @@
 //! Synthesis*, 1993, and Baum, Rushmeier & Winget, "Improving radiosity
 //! solutions through the use of analytically determined form factors",
 //! SIGGRAPH 1989), with the source first clipped to the receiver's tangent
-//! plane. Each edge angle is `atan2(|r_a × e|, r_a · r_b)` on the edge
-//! vector `e = v_b − v_a` taken from the input coordinates, never `acos`.
+//! plane (the clip streamed into the sum, no buffer).
+//!
+//! Evaluation: Lambert's sum is `2π F = Σ w θ` over the edges, `θ` the
+//! angle an edge subtends and `w` the cosine weight of its plane. Read as
+//! the area of the source's projection onto the receiver's unit disk (the
+//! Nusselt analogue), each term is an elliptic sector from the disk's
+//! centre, and sectors cancel heavily for sources near the horizon or small
+//! against their distance. The crate regroups the same sum into terms that
+//! are each no larger than the region they measure:
+//!
+//! ```text
+//! 2π F = Σ w (θ − sin θ)  −  Σ n · (uₐ × u_b),   u = r̂ − q̂
+//! ```
+//!
+//! the arc-minus-chord segment of each edge (`θ − sin θ` by its series for
+//! small angles) and the fan triangulation of the chord polygon from an
+//! anchor vertex `q` (the highest), with `r̂ − q̂` formed from the
+//! anchor-relative coordinates so that nearby directions keep their
+//! relative accuracy. The edge angle is `atan2(|rₐ × e|, rₐ · r_b)` on the
+//! edge vector `e = v_b − v_a` taken from the input coordinates, never
+//! `acos`; the horizon edges that the clip creates lie in the tangent plane
+//! and get their weight `w = ±1` exactly.
 
 use core::f32::consts::PI;
 
@@ -66,15 +86,15 @@ use crate::vec3::Vec3;
 /// - well-conditioned poses, where the contour terms' magnitudes sum to at
 ///   most `8 F` (sources in front of the receiver, and most straddling
 ///   ones): within `1e-5` relative (or `1e-9` absolute below `1e-3`);
-///   measured worst `9.2e-7` on 1970 random poses;
+///   measured worst `5.8e-7` on 1970 random poses;
 /// - ill-conditioned poses (slivers just above the tangent plane, sources
 ///   seen nearly edge-on, where the terms cancel): within
 ///   `max(64 ε (mass + sensitivity), 1e-8)` absolute, where `mass` is the
 ///   sum of the terms' magnitudes and `sensitivity` the effect of rounding
-///   the inputs; measured worst `3.9e-8` absolute on 1030 random poses.
-///
-/// The error grows for sources far smaller than their distance
-/// (cancellation in the sum, about `ε · distance / size` relative).
+///   the inputs; measured worst `3.8e-8` absolute on 1030 random poses.
+/// - sources far smaller than their distance keep their relative accuracy
+///   (no cancellation: the fan terms are formed from anchor-relative
+///   coordinates).
 ///
 /// # Example
 ///
@@ -139,11 +159,16 @@ pub(crate) fn form_factor<M: Backend>(
     let Some((head, tail)) = vertices.split_at_checked(start) else {
         return Ok(0.0);
     };
+    let Some(&anchor) = tail.first() else {
+        return Ok(0.0);
+    };
     let ordered = || tail.iter().chain(head.iter()).copied();
     let next = ordered().skip(1).chain(ordered().take(1));
 
-    let mut sum = 0.0_f32;
-    let mut exit: Option<Vec3> = None;
+    let q = Anchor::new::<M>(rel(anchor));
+    let mut sum = Sum::default();
+    let mut prev = q.point();
+    let mut exit: Option<Point> = None;
     for (a, b) in ordered().zip(next) {
         let (ra, rb) = (rel(a), rel(b));
         let (ha, hb) = (n.dot(ra), n.dot(rb));
@@ -158,27 +183,146 @@ pub(crate) fn form_factor<M: Backend>(
         // normal, oriented so that a front-facing source sums positive.
         let w = if cl > 0.0 { -n.dot(c) / cl } else { 0.0 };
         if a_in && b_in {
-            sum += M::atan2(cl, ra.dot(rb)) * w;
+            let pb = q.vertex::<M>(rb, frame.edge(anchor, b));
+            sum.edge::<M>(w, cl, ra.dot(rb), &prev, &pb, n);
+            prev = pb;
         } else if a_in {
             // Leaves the half-space at x = a + t·e; the sub-edge a→x keeps
             // the direction of c.
             let t = ha / (ha - hb);
-            let rx = ra + e * t;
-            sum += M::atan2(t * cl, ra.dot(rx)) * w;
-            exit = Some(rx);
+            let px = q.vertex::<M>(ra + e * t, frame.edge(anchor, a) + e * t);
+            sum.edge::<M>(w, t * cl, ra.dot(px.r), &prev, &px, n);
+            prev = px;
+            exit = Some(px);
         } else {
             // Enters at y = b − s·e.
             let s = hb / (hb - ha);
-            let ry = rb - e * s;
-            sum += M::atan2(s * cl, ry.dot(rb)) * w;
+            let py = q.vertex::<M>(rb - e * s, frame.edge(anchor, b) - e * s);
             // The horizon edge x→y lies in the tangent plane, so its plane
-            // normal is ±n exactly: its term is minus the signed angle.
-            if let Some(rx) = exit.take() {
-                sum -= M::atan2(n.dot(rx.cross(ry)), rx.dot(ry));
+            // normal is ±n exactly.
+            if let Some(px) = exit.take() {
+                sum.horizon::<M>(&px, &py, n);
             }
+            let pb = q.vertex::<M>(rb, frame.edge(anchor, b));
+            sum.edge::<M>(w, s * cl, py.r.dot(rb), &py, &pb, n);
+            prev = pb;
         }
     }
-    Ok(unit_interval(sum * (0.5 / PI)))
+    Ok(unit_interval(sum.total() * (0.5 / PI)))
+}
+
+/// The anchor of the fan: the first vertex of the clipped polygon (the
+/// source's highest vertex above the tangent plane).
+struct Anchor {
+    r: Vec3,
+    len: f32,
+    /// `r / |r|`.
+    dir: Vec3,
+}
+
+impl Anchor {
+    #[inline]
+    fn new<M: Backend>(r: Vec3) -> Anchor {
+        let len = length::<M>(r);
+        Anchor {
+            r,
+            len,
+            dir: r / len,
+        }
+    }
+
+    /// The anchor itself as a vertex of the clipped polygon.
+    #[inline]
+    fn point(&self) -> Point {
+        Point {
+            r: self.r,
+            len: self.len,
+            u: Vec3::ZERO,
+        }
+    }
+
+    /// The vertex at receiver-relative `r` and anchor-relative `d`.
+    #[inline]
+    fn vertex<M: Backend>(&self, r: Vec3, d: Vec3) -> Point {
+        let len = length::<M>(r);
+        // r̂ − q̂ = [d − q̂ (d · (r_q + r)) / (|r_q| + |r|)] / |r|: exact
+        // algebra that never subtracts two nearly equal unit vectors.
+        let u = (d - self.dir * (d.dot(self.r + r) / (self.len + len))) / len;
+        Point { r, len, u }
+    }
+}
+
+/// A vertex of the clipped polygon: its receiver-relative position `r`,
+/// `|r|`, and `u = r̂ − q̂`, its unit direction minus the anchor's, with full
+/// relative accuracy however close the two directions are.
+#[derive(Clone, Copy)]
+struct Point {
+    r: Vec3,
+    len: f32,
+    u: Vec3,
+}
+
+/// `θ − sin θ` for `0 ≤ θ ≤ π`: a series below 0.75 (relative error below
+/// 2⁻²⁴), else the difference with `sin θ = s / (|rₐ| |r_b|)`, which loses at
+/// most a factor 6 to cancellation there.
+#[inline]
+fn theta_minus_sin(theta: f32, s: f32, a: &Point, b: &Point) -> f32 {
+    if theta < 0.75 {
+        let t2 = theta * theta;
+        theta
+            * t2
+            * (1.0 / 6.0
+                - t2 * (1.0 / 120.0
+                    - t2 * (1.0 / 5040.0 - t2 * (1.0 / 362_880.0 - t2 * (1.0 / 39_916_800.0)))))
+    } else {
+        theta - s / (a.len * b.len)
+    }
+}
+
+/// Lambert's sum regrouped into small terms. For each edge of the clipped
+/// polygon: the area between its projected arc and its chord,
+/// `w (θ − sin θ)`, and the chord's fan triangle from the anchor,
+/// `n · (uₐ × u_b)`:
+///
+/// ```text
+/// 2π F = Σ w (θ − sin θ) − Σ n · (uₐ × u_b)
+/// ```
+///
+/// (since `w sin θ = −n · (r̂ₐ × r̂_b)` and the shoelace sum is the same
+/// from any anchor). No term is larger than the region it measures, so
+/// sources straddling the horizon or small against their distance keep
+/// their accuracy.
+#[derive(Default)]
+struct Sum {
+    segments: f32,
+    fan: f32,
+}
+
+impl Sum {
+    /// An edge (or sub-edge) from `a` to `b` whose plane has cosine weight
+    /// `w`, with `|rₐ × r_b| = s` and `rₐ · r_b = d`.
+    #[inline]
+    fn edge<M: Backend>(&mut self, w: f32, s: f32, d: f32, a: &Point, b: &Point, n: Vec3) {
+        let theta = M::atan2(s, d);
+        self.segments += w * theta_minus_sin(theta, s, a, b);
+        self.fan += n.dot(a.u.cross(b.u));
+    }
+
+    /// A horizon edge from `x` to `y`, in the tangent plane: its plane
+    /// normal is `±n`, so `w = ∓1` exactly, with the sign of the turn.
+    #[inline]
+    fn horizon<M: Backend>(&mut self, x: &Point, y: &Point, n: Vec3) {
+        let s = n.dot(x.r.cross(y.r));
+        let phi = M::atan2(s.abs(), x.r.dot(y.r));
+        let seg = theta_minus_sin(phi, s.abs(), x, y);
+        self.segments -= if s < 0.0 { -seg } else { seg };
+        self.fan += n.dot(x.u.cross(y.u));
+    }
+
+    #[inline]
+    fn total(&self) -> f32 {
+        self.segments - self.fan
+    }
 }
 
 /// Clamps a form factor that rounding pushed just outside `[0, 1]`.
