@@ -57,7 +57,7 @@
 //!
 //! # Features
 //!
-//! - `micromath`: adds the [`fast`] module, the same functions on
+//! - `micromath`: adds the `fast` module, the same functions on
 //!   micromath's approximations (a few percent error). The default
 //!   functions are unaffected.
 //! - `defmt`: derives `defmt::Format` on the public types.
