@@ -4,6 +4,7 @@ use crate::error::Error;
 use crate::math::{Backend, Libm};
 use crate::plane::{ReceiverFrame, check_vertices, polygon_normal};
 use crate::point_to_disk::disk_term;
+use crate::point_to_point::Separation;
 use crate::point_to_polygon::unit_interval;
 use crate::scale::{exponent_of, length, unit};
 use crate::vec3::Vec3;
@@ -111,7 +112,12 @@ pub(crate) fn sampled<M: Backend, V: Visibility + ?Sized>(
                 return Ok(0.0);
             }
             let e = exponent_of(m);
-            let g = disk_term::<M>(nr, ns, c.scaled_by_pow2(e.saturating_neg()), e, area);
+            let sep = Separation {
+                hi: c.scaled_by_pow2(e.saturating_neg()),
+                lo: Vec3::ZERO,
+                k: e,
+            };
+            let g = disk_term::<M>((nr, 1.0), (ns, 1.0), &sep, area);
             if g == 0.0 {
                 return Ok(0.0);
             }

@@ -83,6 +83,7 @@
 #![allow(clippy::neg_cmp_op_on_partial_ord)]
 
 mod clip;
+mod compensated;
 mod cull;
 mod disk_sampling;
 mod error;

@@ -4,9 +4,9 @@ use core::f32::consts::PI;
 
 use crate::error::Error;
 use crate::math::{Backend, Libm};
-use crate::point_to_point::scaled_separation;
+use crate::point_to_point::Separation;
 use crate::point_to_polygon::unit_interval;
-use crate::scale::{mul_pow2, unit};
+use crate::scale::{direction, mul_pow2};
 use crate::vec3::Vec3;
 use crate::visibility::{Visibility, checked_fraction};
 
@@ -43,10 +43,12 @@ use crate::visibility::{Visibility, checked_fraction};
 /// # Accuracy
 ///
 /// In `[0, 1]` for every valid input and free of overflow at any scale;
-/// against the same formula in `f64` on the same inputs, within
-/// `1e-6 + 8ε · (1/cos θr + 1/cos θs)` relative (ε = 2⁻²³; the second term
-/// is the conditioning of the two `f32` cosines at grazing angles), checked
-/// on 5000 random poses by `tests/point_to_disk.rs`.
+/// against the same formula evaluated exactly on the same inputs, within
+/// `16 ulp + 2⁻²⁴` (measured worst 7.8 ulp). The separation is formed
+/// exactly (two-sum) and the cosines by compensated dot products with the
+/// normals scaled exactly rather than rounded to unit length, so grazing
+/// angles (cosines down to 1e-6) keep the bound. Checked on 10 000 random
+/// and grazing poses by `tests/point_to_disk.rs`.
 #[inline]
 pub fn point_to_disk(
     receiver: Vec3,
@@ -108,21 +110,29 @@ pub(crate) fn disk<M: Backend>(
     if area < 0.0 {
         return Err(Error::NegativeArea);
     }
-    let nr = unit::<M>(receiver_normal).ok_or(Error::ZeroNormal)?;
-    let nd = unit::<M>(disk_normal).ok_or(Error::ZeroNormal)?;
-    let (d, k) = scaled_separation(receiver, center)?;
-    Ok(disk_term::<M>(nr, nd, d, k, area))
+    let nr = direction::<M>(receiver_normal).ok_or(Error::ZeroNormal)?;
+    let nd = direction::<M>(disk_normal).ok_or(Error::ZeroNormal)?;
+    let sep = Separation::new(receiver, center)?;
+    Ok(disk_term::<M>(nr, nd, &sep, area))
 }
 
-/// The disk approximation for unit normals and a separation `d · 2^k` with
-/// the largest component of `d` in `[1, 2)`, `area` measured in the same
-/// units as that separation.
+/// The disk approximation for normals given as (exactly scaled direction,
+/// its length) and a separation, `area` measured in the units in which the
+/// separation is `(hi + lo) · 2^k`.
 #[inline]
-pub(crate) fn disk_term<M: Backend>(nr: Vec3, nd: Vec3, d: Vec3, k: i32, area: f32) -> f32 {
+pub(crate) fn disk_term<M: Backend>(
+    (nr, lr): (Vec3, f32),
+    (nd, ld): (Vec3, f32),
+    sep: &Separation,
+    area: f32,
+) -> f32 {
+    let (d, k) = (sep.hi, sep.k);
     let d2 = d.length_squared();
     let len = M::sqrt(d2);
-    let cr = nr.dot(d) / len;
-    let cs = -nd.dot(d) / len;
+    // Normals scaled exactly (with their lengths) and compensated dot
+    // products: grazing angles keep their relative accuracy.
+    let cr = sep.dot(nr) / (lr * len);
+    let cs = -sep.dot(nd) / (ld * len);
     if !(cr > 0.0 && cs > 0.0 && area > 0.0) {
         return 0.0;
     }

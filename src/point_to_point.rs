@@ -2,10 +2,11 @@
 
 use core::f32::consts::PI;
 
+use crate::compensated::{difference, dot_split};
 use crate::error::Error;
 use crate::math::{Backend, Libm};
 use crate::plane::prescale_exponent;
-use crate::scale::{exponent_of, mul_pow2, unit};
+use crate::scale::{direction, exponent_of, mul_pow2};
 use crate::vec3::Vec3;
 
 /// The form-factor kernel between two differential areas, per unit source
@@ -39,10 +40,12 @@ use crate::vec3::Vec3;
 /// # Accuracy
 ///
 /// Computed on the power-of-two-scaled separation, so no intermediate
-/// overflows or underflows. Against the formula in `f64` on the same
-/// inputs, within `1e-6 + 8ε · (1/cos θr + 1/cos θs)` relative (ε = 2⁻²³;
-/// the second term is the conditioning of the two `f32` cosines at grazing
-/// angles), checked on 5000 random pairs by `tests/point_to_point.rs`.
+/// overflows or underflows. Against the formula evaluated exactly on the
+/// same inputs, within 16 ulp (measured worst 7.5 ulp): the separation is
+/// formed exactly (two-sum) and the cosines by compensated dot products
+/// with the normals scaled exactly rather than rounded to unit length, so
+/// grazing angles (cosines down to 1e-6) keep the bound. Checked on 10 000
+/// random and grazing pairs by `tests/point_to_point.rs`.
 #[inline]
 pub fn point_to_point(
     receiver: Vec3,
@@ -53,18 +56,37 @@ pub fn point_to_point(
     kernel::<Libm>(receiver, receiver_normal, source, source_normal)
 }
 
-/// The separation `source − receiver` as a direction with the largest
-/// component in `[1, 2)`, and the exponent `k` with `d = dir · 2^k`.
-#[inline]
-pub(crate) fn scaled_separation(receiver: Vec3, source: Vec3) -> Result<(Vec3, i32), Error> {
-    let pre = prescale_exponent(receiver.max_abs().max(source.max_abs()));
-    let d = source.scaled_by_pow2(pre) - receiver.scaled_by_pow2(pre);
-    let m = d.max_abs();
-    if !(m > 0.0) {
-        return Err(Error::CoincidentPoints);
+/// The separation `source − receiver`, exactly, as `(hi + lo) · 2^k` with
+/// the largest component of `hi` in `[1, 2)`.
+pub(crate) struct Separation {
+    pub(crate) hi: Vec3,
+    pub(crate) lo: Vec3,
+    pub(crate) k: i32,
+}
+
+impl Separation {
+    /// The separation of two finite points, or `CoincidentPoints`.
+    #[inline]
+    pub(crate) fn new(receiver: Vec3, source: Vec3) -> Result<Separation, Error> {
+        let pre = prescale_exponent(receiver.max_abs().max(source.max_abs()));
+        let (hi, lo) = difference(source.scaled_by_pow2(pre), receiver.scaled_by_pow2(pre));
+        let m = hi.max_abs();
+        if !(m > 0.0) {
+            return Err(Error::CoincidentPoints);
+        }
+        let e = exponent_of(m).saturating_neg();
+        Ok(Separation {
+            hi: hi.scaled_by_pow2(e),
+            lo: lo.scaled_by_pow2(e),
+            k: e.saturating_add(pre).saturating_neg(),
+        })
     }
-    let e = exponent_of(m);
-    Ok((d.scaled_by_pow2(e.saturating_neg()), e.saturating_sub(pre)))
+
+    /// `n · (hi + lo)`, compensated.
+    #[inline]
+    pub(crate) fn dot(&self, n: Vec3) -> f32 {
+        dot_split(n, self.hi, self.lo)
+    }
 }
 
 /// The kernel, generic over the math backend.
@@ -81,18 +103,21 @@ pub(crate) fn kernel<M: Backend>(
     {
         return Err(Error::NonFinite);
     }
-    let nr = unit::<M>(receiver_normal).ok_or(Error::ZeroNormal)?;
-    let ns = unit::<M>(source_normal).ok_or(Error::ZeroNormal)?;
-    let (d, k) = scaled_separation(receiver, source)?;
+    let (nr, lr) = direction::<M>(receiver_normal).ok_or(Error::ZeroNormal)?;
+    let (ns, ls) = direction::<M>(source_normal).ok_or(Error::ZeroNormal)?;
+    let sep = Separation::new(receiver, source)?;
+    let (d, k) = (sep.hi, sep.k);
     // With d scaled, |d|² ∈ [1, 12): cos θr · cos θs / (π r²)
-    // = (nr·d)(−ns·d) / (π |d|⁴) · 2^(−2k).
-    let cr = nr.dot(d);
-    let cs = -ns.dot(d);
+    // = (nr·d)(−ns·d) / (π |nr| |ns| |d|⁴) · 2^(−2k). The normals are
+    // scaled exactly (not rounded to unit length) and the two dot products
+    // are compensated, so grazing angles keep their relative accuracy.
+    let cr = sep.dot(nr);
+    let cs = -sep.dot(ns);
     if !(cr > 0.0 && cs > 0.0) {
         return Ok(0.0);
     }
     let d2 = d.length_squared();
-    let value = mul_pow2(cr * cs / (PI * d2 * d2), k.saturating_mul(-2));
+    let value = mul_pow2((cr / lr) * (cs / ls) / (PI * d2 * d2), k.saturating_mul(-2));
     if value.is_finite() {
         Ok(value)
     } else {

@@ -50,6 +50,23 @@ pub(crate) fn mul_pow2(x: f32, e: i32) -> f32 {
     x * pow2(e)
 }
 
+/// `v` scaled exactly by a power of two so that its largest component lies
+/// in `[1, 2)`, and the length of the scaled vector; `None` for a zero or
+/// non-finite `v`. Unlike [`unit`] the direction carries no rounding, so a
+/// dot product with it stays accurate at grazing angles.
+#[inline]
+pub(crate) fn direction<M: Backend>(v: Vec3) -> Option<(Vec3, f32)> {
+    if !v.is_finite() {
+        return None;
+    }
+    let m = v.max_abs();
+    if !(m > 0.0) {
+        return None;
+    }
+    let s = v.scaled_by_pow2(exponent_of(m).saturating_neg());
+    Some((s, M::sqrt(s.length_squared())))
+}
+
 /// The unit vector along `v`, or `None` for a zero or non-finite `v`.
 #[inline]
 pub(crate) fn unit<M: Backend>(v: Vec3) -> Option<Vec3> {

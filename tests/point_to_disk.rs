@@ -3,7 +3,7 @@
 
 mod common;
 use common::oracle::{coaxial_disk, disk_approx};
-use common::{Rng, assert_close, v32, v64};
+use common::{Rng, assert_close, at_cosine, ulp32, v32, v64};
 use formfactor::{Unoccluded, Vec3, point_to_disk, point_to_disk_visible};
 
 #[test]
@@ -23,14 +23,50 @@ fn random_disks_match_the_f64_formula() {
         if want == 0.0 {
             assert_eq!(got, 0.0);
         } else {
-            // The documented bound: 1e-6 relative, plus the conditioning of
-            // the two f32 cosines, 8 ε (1/cos θr + 1/cos θs).
-            let d = v64(c).sub(v64(p)).unit();
-            let (cr, cs) = (v64(np).unit().dot(d), -v64(nc).unit().dot(d));
-            let rel = 1e-6 + 8.0 * f32::EPSILON as f64 * (1.0 / cr + 1.0 / cs);
-            assert_close(got, want, rel, 0.0, &(p, np, c, nc, area));
+            // The documented bound: 16 ulp + 2⁻²⁴.
+            assert_close(
+                got,
+                want,
+                0.0,
+                16.0 * ulp32(want) + 2f64.powi(-24),
+                &(p, np, c, nc, area),
+            );
         }
     }
+}
+
+#[test]
+fn grazing_angles_keep_their_accuracy() {
+    let mut rng = Rng(0x0D15_0003);
+    let mut worst = 0.0_f64;
+    for _ in 0..5000 {
+        let p = v32(rng.direction().scale(rng.range(0.0, 2.0)));
+        let d = rng.direction();
+        let c = v32(v64(p).add(d.scale(rng.range(0.05, 3.0))));
+        let (cr, cs) = (
+            10f64.powf(rng.range(-6.0, -1.0)),
+            10f64.powf(rng.range(-6.0, 0.0)),
+        );
+        let np = v32(at_cosine(&mut rng, d, cr));
+        let nc = v32(at_cosine(&mut rng, d.scale(-1.0), cs).scale(rng.range(0.1, 10.0)));
+        // Areas from tiny to far larger than the distance squared.
+        let area = 10f64.powf(rng.range(-4.0, 3.0)) as f32;
+        let got = point_to_disk(p, np, c, nc, area).unwrap();
+        let want = disk_approx(v64(p), v64(np), v64(c), v64(nc), area as f64);
+        if want == 0.0 {
+            assert_eq!(got, 0.0);
+            continue;
+        }
+        worst = worst.max((got as f64 - want).abs() / ulp32(want));
+        assert_close(
+            got,
+            want,
+            0.0,
+            16.0 * ulp32(want) + 2f64.powi(-24),
+            &(p, np, c, nc, area),
+        );
+    }
+    println!("point_to_disk at grazing angles: worst {worst:.2} ulp");
 }
 
 #[test]

@@ -2,7 +2,7 @@
 
 mod common;
 use common::oracle::kernel;
-use common::{Rng, assert_close, v32, v64};
+use common::{Rng, assert_close, at_cosine, ulp32, v32, v64};
 use formfactor::{Vec3, point_to_point};
 
 #[test]
@@ -25,15 +25,40 @@ fn random_pairs_match_the_f64_formula() {
             zeros += 1;
             assert_eq!(got, 0.0, "facing away must be exactly 0");
         } else {
-            // 1e-6 relative plus the conditioning of the f32 cosines.
-            let d = v64(q).sub(v64(p)).unit();
-            let (cr, cs) = (v64(np).unit().dot(d), -v64(nq).unit().dot(d));
-            let rel = 1e-6 + 8.0 * f32::EPSILON as f64 * (1.0 / cr + 1.0 / cs);
-            assert_close(got, want, rel, 0.0, &(p, np, q, nq));
+            // The documented bound: 16 ulp of the exact value.
+            assert_close(got, want, 0.0, 16.0 * ulp32(want), &(p, np, q, nq));
         }
     }
     // Both surfaces face each other in about a quarter of random pairs.
     assert!(zeros > 3000 && zeros < 4500, "{zeros}");
+}
+
+#[test]
+fn grazing_angles_keep_their_accuracy() {
+    // cos θr and cos θs from 1e-1 down to 1e-6: the compensated dot
+    // products keep the 16-ulp bound where plain f32 ones lose 1/cos.
+    let mut rng = Rng(0x0B0B_0002);
+    let mut worst = 0.0_f64;
+    for _ in 0..5000 {
+        let p = v32(rng.direction().scale(rng.range(0.0, 2.0)));
+        let d = rng.direction();
+        let q = v32(v64(p).add(d.scale(rng.range(0.1, 3.0))));
+        let (cr, cs) = (
+            10f64.powf(rng.range(-6.0, -1.0)),
+            10f64.powf(rng.range(-6.0, 0.0)),
+        );
+        let np = v32(at_cosine(&mut rng, d, cr).scale(rng.range(0.1, 10.0)));
+        let nq = v32(at_cosine(&mut rng, d.scale(-1.0), cs));
+        let got = point_to_point(p, np, q, nq).unwrap();
+        let want = kernel(v64(p), v64(np), v64(q), v64(nq));
+        if want == 0.0 {
+            assert_eq!(got, 0.0);
+            continue;
+        }
+        worst = worst.max((got as f64 - want).abs() / ulp32(want));
+        assert_close(got, want, 0.0, 16.0 * ulp32(want), &(p, np, q, nq));
+    }
+    println!("point_to_point at grazing angles: worst {worst:.2} ulp");
 }
 
 #[test]

@@ -150,6 +150,25 @@ pub fn assert_close(got: f32, want: f64, rel: f64, abs: f64, ctx: &dyn core::fmt
     );
 }
 
+/// The unit in the last place of `x` rounded to `f32` (the spacing of the
+/// f32 values at `x`; the smallest subnormal for 0).
+pub fn ulp32(x: f64) -> f64 {
+    let f = (x.abs() as f32).max(f32::MIN_POSITIVE);
+    let e = ((f.to_bits() >> 23) & 0xff) as i32 - 127;
+    2f64.powi(e - 23)
+}
+
+/// A unit vector at angle `acos(c)` from `axis` (a random azimuth).
+pub fn at_cosine(rng: &mut Rng, axis: V3, c: f64) -> V3 {
+    let (u, v) = frame(axis.unit());
+    let phi = rng.range(0.0, 2.0 * core::f64::consts::PI);
+    let s = (1.0 - c * c).sqrt();
+    axis.unit()
+        .scale(c)
+        .add(u.scale(s * phi.cos()))
+        .add(v.scale(s * phi.sin()))
+}
+
 /// The crate's tolerance for the polygon form factor against the oracle on
 /// well-conditioned poses: 1e-5 relative, with an absolute floor of 1e-9
 /// for values below 1e-3 (the published-case contract).

@@ -1,0 +1,60 @@
+//! Error-free transformations in `f32` (Dekker's product, Knuth's sum),
+//! for dot products that stay accurate when their terms cancel, as the
+//! cosine of a grazing angle does. Only plain `f32` operations: no FMA, so
+//! the same results on every target.
+//!
+//! Source: T. J. Dekker, "A floating-point technique for extending the
+//! available precision", Numer. Math. 18, 1971; T. Ogita, S. M. Rump and
+//! S. Oishi, "Accurate sum and dot product", SIAM J. Sci. Comput. 26, 2005.
+
+use crate::vec3::Vec3;
+
+/// `a + b = s + e` exactly (Knuth's two-sum).
+#[inline]
+fn two_sum(a: f32, b: f32) -> (f32, f32) {
+    let s = a + b;
+    let bb = s - a;
+    (s, (a - (s - bb)) + (b - bb))
+}
+
+/// Splits `a` into two halves of 12 significant bits, `a = hi + lo`.
+#[inline]
+fn split(a: f32) -> (f32, f32) {
+    let c = 4097.0 * a;
+    let hi = c - (c - a);
+    (hi, a - hi)
+}
+
+/// `a · b = p + e` exactly (Dekker's two-product), for `|a|, |b|` well
+/// inside the range (the callers pass scaled vectors, components below 4).
+#[inline]
+fn two_product(a: f32, b: f32) -> (f32, f32) {
+    let p = a * b;
+    let (ah, al) = split(a);
+    let (bh, bl) = split(b);
+    (p, ((ah * bh - p) + ah * bl + al * bh) + al * bl)
+}
+
+/// `a − b` as an unevaluated sum `hi + lo`, exactly (componentwise
+/// two-sum), for finite `a`, `b` whose difference does not overflow.
+#[inline]
+pub(crate) fn difference(a: Vec3, b: Vec3) -> (Vec3, Vec3) {
+    let (x, ex) = two_sum(a.x, -b.x);
+    let (y, ey) = two_sum(a.y, -b.y);
+    let (z, ez) = two_sum(a.z, -b.z);
+    (Vec3::new(x, y, z), Vec3::new(ex, ey, ez))
+}
+
+/// `a · (hi + lo)` as accurate as if computed in twice the precision and
+/// then rounded (error about `ε |a · (hi + lo)| + ε² Σ |aᵢ hiᵢ|`, instead
+/// of `ε Σ |aᵢ hiᵢ|` for the plain sum), for the exact difference that
+/// [`difference`] returns.
+#[inline]
+pub(crate) fn dot_split(a: Vec3, hi: Vec3, lo: Vec3) -> f32 {
+    let (px, ex) = two_product(a.x, hi.x);
+    let (py, ey) = two_product(a.y, hi.y);
+    let (pz, ez) = two_product(a.z, hi.z);
+    let (s, t1) = two_sum(px, py);
+    let (s, t2) = two_sum(s, pz);
+    s + (t1 + t2 + (ex + ey + ez) + a.dot(lo))
+}
