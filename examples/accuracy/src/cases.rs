@@ -1,0 +1,440 @@
+//! The case families: poses generated in `f64`, then rounded to `f32` for
+//! the crate. The reference always uses the rounded `f32` values exactly.
+
+use core::f64::consts::{PI, TAU};
+use core::ops::{Add, Mul, Neg, Sub};
+
+use crate::rng::Rng;
+
+/// An `f64` vector for building poses.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct D3(pub f64, pub f64, pub f64);
+
+impl Add for D3 {
+    type Output = D3;
+    fn add(self, o: D3) -> D3 {
+        D3(self.0 + o.0, self.1 + o.1, self.2 + o.2)
+    }
+}
+impl Sub for D3 {
+    type Output = D3;
+    fn sub(self, o: D3) -> D3 {
+        D3(self.0 - o.0, self.1 - o.1, self.2 - o.2)
+    }
+}
+impl Mul<f64> for D3 {
+    type Output = D3;
+    fn mul(self, s: f64) -> D3 {
+        D3(self.0 * s, self.1 * s, self.2 * s)
+    }
+}
+impl Neg for D3 {
+    type Output = D3;
+    fn neg(self) -> D3 {
+        D3(-self.0, -self.1, -self.2)
+    }
+}
+
+impl D3 {
+    fn dot(self, o: D3) -> f64 {
+        self.0 * o.0 + self.1 * o.1 + self.2 * o.2
+    }
+    fn cross(self, o: D3) -> D3 {
+        D3(
+            self.1 * o.2 - self.2 * o.1,
+            self.2 * o.0 - self.0 * o.2,
+            self.0 * o.1 - self.1 * o.0,
+        )
+    }
+    fn unit(self) -> D3 {
+        self * (1.0 / self.dot(self).sqrt())
+    }
+    /// Rounded to `f32`.
+    pub fn f32(self) -> [f32; 3] {
+        [self.0 as f32, self.1 as f32, self.2 as f32]
+    }
+}
+
+fn sphere(rng: &mut Rng) -> D3 {
+    loop {
+        let v = D3(rng.normal(), rng.normal(), rng.normal());
+        let l = v.dot(v);
+        if l > 1e-6 {
+            return v * (1.0 / l.sqrt());
+        }
+    }
+}
+
+/// A unit vector with `v · toward > 0`.
+fn hemisphere(rng: &mut Rng, toward: D3) -> D3 {
+    let v = sphere(rng);
+    if v.dot(toward) < 0.0 { -v } else { v }
+}
+
+fn cube(rng: &mut Rng, half: f64) -> D3 {
+    D3(
+        rng.range(-half, half),
+        rng.range(-half, half),
+        rng.range(-half, half),
+    )
+}
+
+/// Two unit vectors `(u, w)` with `u × w = m`, at a random rotation about `m`.
+fn frame(rng: &mut Rng, m: D3) -> (D3, D3) {
+    let a = if m.0.abs() < 0.6 { D3(1.0, 0.0, 0.0) } else { D3(0.0, 1.0, 0.0) };
+    let u0 = a.cross(m).unit();
+    let w0 = m.cross(u0);
+    let phi = rng.range(0.0, TAU);
+    let u = u0 * phi.cos() + w0 * phi.sin();
+    (u, m.cross(u))
+}
+
+/// A convex polygon: `k` points on an ellipse of semi-axes `1` and `aspect`
+/// at stratified angles, counter-clockwise in the plane coordinates.
+fn convex_outline(rng: &mut Rng, k: usize) -> Vec<(f64, f64)> {
+    let aspect = rng.range(0.3, 1.0);
+    let phase = rng.range(0.0, TAU);
+    (0..k)
+        .map(|i| {
+            let a = phase + (i as f64 + rng.range(0.15, 0.85)) * TAU / k as f64;
+            (a.cos(), aspect * a.sin())
+        })
+        .collect()
+}
+
+/// A simple non-convex outline: a star-shaped polygon (5–12 vertices), an
+/// L (6) or a U (8), counter-clockwise, within the unit disk.
+fn nonconvex_outline(rng: &mut Rng) -> Vec<(f64, f64)> {
+    match rng.int(0, 3) {
+        0 | 1 => {
+            let k = rng.int(5, 12);
+            let phase = rng.range(0.0, TAU);
+            (0..k)
+                .map(|i| {
+                    let a = phase + (i as f64 + rng.range(0.2, 0.8)) * TAU / k as f64;
+                    let r = if i % 2 == 0 { rng.range(0.7, 1.0) } else { rng.range(0.2, 0.6) };
+                    (r * a.cos(), r * a.sin())
+                })
+                .collect()
+        }
+        2 => {
+            let (a, d) = (rng.range(0.6, 1.0), rng.range(0.6, 1.0));
+            let (b, c) = (rng.range(0.15, 0.8) * d, rng.range(0.15, 0.8) * a);
+            centred(vec![(0.0, 0.0), (a, 0.0), (a, b), (c, b), (c, d), (0.0, d)])
+        }
+        _ => {
+            let (a, d) = (rng.range(0.6, 1.0), rng.range(0.6, 1.0));
+            let w = rng.range(0.1, 0.4) * a;
+            let b = rng.range(0.1, 0.7) * d;
+            centred(vec![
+                (0.0, 0.0),
+                (a, 0.0),
+                (a, d),
+                (a - w, d),
+                (a - w, b),
+                (w, b),
+                (w, d),
+                (0.0, d),
+            ])
+        }
+    }
+}
+
+fn centred(pts: Vec<(f64, f64)>) -> Vec<(f64, f64)> {
+    let n = pts.len() as f64;
+    let (cx, cy) = pts.iter().fold((0.0, 0.0), |s, p| (s.0 + p.0 / n, s.1 + p.1 / n));
+    pts.iter().map(|p| ((p.0 - cx) * 1.4, (p.1 - cy) * 1.4)).collect()
+}
+
+/// An outline placed at `center` in the plane with front normal `m`,
+/// scaled by `radius`.
+fn place(rng: &mut Rng, outline: &[(f64, f64)], center: D3, m: D3, radius: f64) -> Vec<D3> {
+    let (u, w) = frame(rng, m);
+    outline
+        .iter()
+        .map(|&(a, b)| center + (u * a + w * b) * radius)
+        .collect()
+}
+
+/// One input of the crate, in `f32`.
+#[derive(Clone, Debug)]
+pub enum Case {
+    /// `point_to_polygon(p, n, vertices)`.
+    Polygon {
+        /// Receiving point.
+        p: [f32; 3],
+        /// Receiver normal.
+        n: [f32; 3],
+        /// Source vertices.
+        v: Vec<[f32; 3]>,
+    },
+    /// `point_to_disk(p, n, c, m, area)`.
+    Disk {
+        /// Receiving point.
+        p: [f32; 3],
+        /// Receiver normal.
+        n: [f32; 3],
+        /// Disk centre.
+        c: [f32; 3],
+        /// Disk normal.
+        m: [f32; 3],
+        /// Disk area.
+        area: f32,
+    },
+    /// `point_to_point(p, n, q, m)`.
+    Kernel {
+        /// Receiving point.
+        p: [f32; 3],
+        /// Receiver normal.
+        n: [f32; 3],
+        /// Source point.
+        q: [f32; 3],
+        /// Source normal.
+        m: [f32; 3],
+    },
+}
+
+fn polygon(p: D3, n: D3, v: &[D3]) -> Case {
+    Case::Polygon {
+        p: p.f32(),
+        n: n.f32(),
+        v: v.iter().map(|x| x.f32()).collect(),
+    }
+}
+
+/// The goal that applies to a family.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Goal {
+    /// Median ≤ 4 ulp, every case within 64 (ulp + 2⁻²⁴).
+    WellConditioned,
+    /// Median ≤ 2 ulp, p99.9 ≤ 32 ulp, max ≤ 256 ulp.
+    TinyFar,
+    /// Every case within 8 · floor + 64 (ulp + 2⁻²⁴).
+    IllConditioned,
+    /// Every case within 16 ulp + 2⁻²⁴.
+    Formula,
+}
+
+/// A family of cases.
+pub struct Family {
+    /// Short name, for `--family`.
+    pub name: &'static str,
+    /// What the family covers.
+    pub about: &'static str,
+    /// Its goal.
+    pub goal: Goal,
+    /// Cases in the full report.
+    pub full: usize,
+    /// Cases in `--short`.
+    pub short: usize,
+    /// The generator.
+    pub make: fn(&mut Rng) -> Case,
+}
+
+/// A generic pose in `f64`: receiver in `[-1, 1]³` with a random normal, a
+/// convex source of 3–8 vertices at distance 0.5–3 in the receiver's
+/// hemisphere, radius 0.2–1 times the distance, its front towards the
+/// receiver (some straddle the tangent plane).
+fn generic_pose(rng: &mut Rng) -> (D3, D3, Vec<D3>) {
+    let p = cube(rng, 1.0);
+    let n = sphere(rng);
+    let d = rng.range(0.5, 3.0);
+    let s = hemisphere(rng, n);
+    let c = p + s * d;
+    let m = hemisphere(rng, -s);
+    let k = rng.int(3, 8);
+    let outline = convex_outline(rng, k);
+    let radius = d * rng.range(0.2, 1.0);
+    let v = place(rng, &outline, c, m, radius);
+    (p, n, v)
+}
+
+fn generic(rng: &mut Rng) -> Case {
+    let (p, n, v) = generic_pose(rng);
+    polygon(p, n, &v)
+}
+
+fn offset(rng: &mut Rng) -> Case {
+    let (p, n, v) = generic_pose(rng);
+    let o = sphere(rng) * rng.log_range(1.0, 1e4);
+    let v: Vec<D3> = v.iter().map(|&x| x + o).collect();
+    polygon(p + o, n, &v)
+}
+
+fn tiny_far(rng: &mut Rng) -> Case {
+    // The source near the origin (its f32 coordinates resolve its shape),
+    // the receiver at distance 0.5–3.
+    let ratio = rng.log_range(1e-6, 1e-1);
+    let d = rng.range(0.5, 3.0);
+    let radius = ratio * d;
+    let c = cube(rng, radius);
+    let s = sphere(rng);
+    let p = c - s * d;
+    let n = hemisphere(rng, s);
+    let m = hemisphere(rng, -s);
+    let k = rng.int(3, 8);
+    let outline = convex_outline(rng, k);
+    let v = place(rng, &outline, c, m, radius);
+    polygon(p, n, &v)
+}
+
+/// A convex or non-convex source of radius 0.5–2 centred in `[-1, 1]³`.
+fn source(rng: &mut Rng) -> (D3, D3, f64, Vec<D3>) {
+    let c = cube(rng, 1.0);
+    let m = sphere(rng);
+    let radius = rng.range(0.5, 2.0);
+    let outline = if rng.int(0, 3) == 0 {
+        nonconvex_outline(rng)
+    } else {
+        let k = rng.int(3, 8);
+        convex_outline(rng, k)
+    };
+    let v = place(rng, &outline, c, m, radius);
+    (c, m, radius, v)
+}
+
+fn near_plane(rng: &mut Rng) -> Case {
+    let (c, m, radius, v) = source(rng);
+    let (u, w) = frame(rng, m);
+    let h = radius * rng.log_range(1e-7, 1e-1);
+    let p = c + u * (radius * rng.range(-1.5, 1.5)) + w * (radius * rng.range(-1.5, 1.5)) + m * h;
+    polygon(p, sphere(rng), &v)
+}
+
+fn near_edge(rng: &mut Rng) -> Case {
+    let (_, m, radius, v) = source(rng);
+    let i = rng.int(0, v.len() - 1);
+    let (a, b) = (v[i], v[(i + 1) % v.len()]);
+    let e = b - a;
+    let x = a + e * rng.range(-0.5, 1.5);
+    // A direction perpendicular to the edge, on the front side.
+    let eu = e.unit();
+    let mut dir = sphere(rng);
+    dir = (dir - eu * dir.dot(eu)).unit();
+    if dir.dot(m) < 0.0 {
+        dir = -dir;
+    }
+    let delta = radius * rng.log_range(1e-7, 1e-1);
+    polygon(x + dir * delta, sphere(rng), &v)
+}
+
+fn huge_close(rng: &mut Rng) -> Case {
+    // A source of radius 1 at distance 10⁻⁶…10⁻¹ from a receiver near the
+    // origin, the receiver normal tilted 0–85° from the source's.
+    let d = rng.log_range(1e-6, 1e-1);
+    let m = sphere(rng);
+    let p = cube(rng, d);
+    let (u, w) = frame(rng, m);
+    let c = p - m * d + u * rng.range(-0.5, 0.5) + w * rng.range(-0.5, 0.5);
+    let k = rng.int(3, 8);
+    let outline = convex_outline(rng, k);
+    let v = place(rng, &outline, c, m, 1.0);
+    let tilt = rng.range(0.0, 85.0_f64.to_radians());
+    let az = rng.range(0.0, TAU);
+    let n = m * tilt.cos() + (u * az.cos() + w * az.sin()) * tilt.sin();
+    polygon(p, n, &v)
+}
+
+fn straddling(rng: &mut Rng) -> Case {
+    loop {
+        let p = cube(rng, 1.0);
+        let n = sphere(rng);
+        let d = rng.range(0.5, 3.0);
+        let (u, _) = frame(rng, n);
+        let beta = rng.range(-0.5, 0.5);
+        let s = n * beta.sin() + u * beta.cos();
+        let c = p + s * d;
+        let m = hemisphere(rng, -s);
+        let k = rng.int(3, 8);
+        let outline = convex_outline(rng, k);
+        let radius = d * rng.range(0.3, 1.2);
+        let v = place(rng, &outline, c, m, radius);
+        let h: Vec<f64> = v.iter().map(|&x| n.dot(x - p)).collect();
+        if h.iter().any(|&x| x > 0.0) && h.iter().any(|&x| x < 0.0) {
+            return polygon(p, n, &v);
+        }
+    }
+}
+
+fn scaled(rng: &mut Rng) -> Case {
+    let (p, n, v) = generic_pose(rng);
+    let s = 10f64.powf(rng.range(-18.0, 18.0));
+    let sn = 10f64.powf(rng.range(-18.0, 18.0));
+    let v: Vec<D3> = v.iter().map(|&x| x * s).collect();
+    polygon(p * s, n * sn, &v)
+}
+
+fn nonconvex(rng: &mut Rng) -> Case {
+    let p = cube(rng, 1.0);
+    let n = sphere(rng);
+    let d = rng.range(0.5, 3.0);
+    let s = hemisphere(rng, n);
+    let m = hemisphere(rng, -s);
+    let outline = nonconvex_outline(rng);
+    let radius = d * rng.range(0.2, 1.0);
+    let v = place(rng, &outline, p + s * d, m, radius);
+    polygon(p, n, &v)
+}
+
+/// A direction from the receiver: generic (2/3) or grazing its tangent
+/// plane at 10⁻⁶…10⁻¹ rad (1/3).
+fn direction(rng: &mut Rng, n: D3) -> D3 {
+    if rng.int(0, 2) == 0 {
+        let (u, _) = frame(rng, n);
+        let g = rng.log_range(1e-6, 1e-1);
+        n * g.sin() + u * g.cos()
+    } else {
+        hemisphere(rng, n)
+    }
+}
+
+/// A source normal facing `-s`: generic (2/3) or grazing (1/3).
+fn facing(rng: &mut Rng, s: D3) -> D3 {
+    direction(rng, -s)
+}
+
+fn disk(rng: &mut Rng) -> Case {
+    let p = cube(rng, 1.0);
+    let n = sphere(rng);
+    let d = rng.range(0.5, 3.0);
+    let s = direction(rng, n);
+    let c = p + s * d;
+    let m = facing(rng, s);
+    let radius = d * rng.log_range(1e-3, 3.0);
+    Case::Disk {
+        p: p.f32(),
+        n: n.f32(),
+        c: c.f32(),
+        m: m.f32(),
+        area: (PI * radius * radius) as f32,
+    }
+}
+
+fn kernel(rng: &mut Rng) -> Case {
+    let p = cube(rng, 1.0);
+    let n = sphere(rng);
+    let d = rng.log_range(1e-2, 1e2);
+    let s = direction(rng, n);
+    let m = facing(rng, s);
+    Case::Kernel {
+        p: p.f32(),
+        n: n.f32(),
+        q: (p + s * d).f32(),
+        m: m.f32(),
+    }
+}
+
+/// Every family, in report order.
+pub const FAMILIES: &[Family] = &[
+    Family { name: "generic", about: "generic poses, convex 3-8 vertices", goal: Goal::WellConditioned, full: 50_000, short: 10_000, make: generic },
+    Family { name: "offset", about: "generic poses translated by |o| up to 1e4", goal: Goal::WellConditioned, full: 50_000, short: 10_000, make: offset },
+    Family { name: "straddling", about: "sources forced across the tangent plane", goal: Goal::WellConditioned, full: 50_000, short: 10_000, make: straddling },
+    Family { name: "scaled", about: "generic poses scaled by 10^(-18..18)", goal: Goal::WellConditioned, full: 50_000, short: 10_000, make: scaled },
+    Family { name: "nonconvex", about: "star, L and U sources, 5-12 vertices", goal: Goal::WellConditioned, full: 50_000, short: 10_000, make: nonconvex },
+    Family { name: "tiny-far", about: "size/distance 1e-6..1e-1", goal: Goal::TinyFar, full: 50_000, short: 10_000, make: tiny_far },
+    Family { name: "near-plane", about: "receiver 1e-7..1e-1 above the source plane", goal: Goal::IllConditioned, full: 50_000, short: 10_000, make: near_plane },
+    Family { name: "near-edge", about: "an edge 1e-7..1e-1 from the receiver", goal: Goal::IllConditioned, full: 50_000, short: 10_000, make: near_edge },
+    Family { name: "huge-close", about: "size/distance 1e1..1e6, tilted receivers", goal: Goal::IllConditioned, full: 50_000, short: 10_000, make: huge_close },
+    Family { name: "disk", about: "point_to_disk, generic and grazing", goal: Goal::Formula, full: 100_000, short: 20_000, make: disk },
+    Family { name: "kernel", about: "point_to_point, generic and grazing", goal: Goal::Formula, full: 100_000, short: 20_000, make: kernel },
+];
