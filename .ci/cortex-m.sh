@@ -155,7 +155,7 @@ ln -sfn "$LIBM" vsqrt/libm-upstream
 icount mps2-an386 cortex-m4 "vsqrt/target/$M4/release/icount" m4-vsqrt
 
 # --------------------------------------------------------------- report --
-stack() { sed -n "s/^STACK $2 *\([0-9]*\)/\1/p" "$1"; }
+stack() { sed -n "s/^STACK $2 \{1,\}\([0-9]\{1,\}\)$/\1/p" "$1"; }
 V4=$OUT/vectors-$M4.log
 V0=$OUT/vectors-$M0.log
 

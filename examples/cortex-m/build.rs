@@ -147,7 +147,12 @@ fn f64lit(x: f64) -> String {
 }
 
 fn vlit(v: Vec3) -> String {
-    format!("v({:#010x}, {:#010x}, {:#010x})", v.x.to_bits(), v.y.to_bits(), v.z.to_bits())
+    format!(
+        "v({:#010x}, {:#010x}, {:#010x})",
+        v.x.to_bits(),
+        v.y.to_bits(),
+        v.z.to_bits()
+    )
 }
 
 fn slit(s: &[Vec3]) -> String {
@@ -172,7 +177,14 @@ fn op_text(op: &Op) -> String {
             vlit(nc),
             f32lit(area)
         ),
-        Op::DiskVisible { p, n, c, nc, area, vis } => format!(
+        Op::DiskVisible {
+            p,
+            n,
+            c,
+            nc,
+            area,
+            vis,
+        } => format!(
             "Op::DiskVisible {{ p: {}, n: {}, c: {}, nc: {}, area: {}, vis: {} }}",
             vlit(p),
             vlit(n),
@@ -187,14 +199,25 @@ fn op_text(op: &Op) -> String {
             vlit(n),
             slit(verts)
         ),
-        Op::PolygonDisks { p, n, verts, sub, vis } => format!(
+        Op::PolygonDisks {
+            p,
+            n,
+            verts,
+            sub,
+            vis,
+        } => format!(
             "Op::PolygonDisks {{ p: {}, n: {}, verts: {}, sub: {sub}, vis: {} }}",
             vlit(p),
             vlit(n),
             slit(verts),
             f32lit(vis)
         ),
-        Op::Clip { verts, at, normal, small } => format!(
+        Op::Clip {
+            verts,
+            at,
+            normal,
+            small,
+        } => format!(
             "Op::Clip {{ verts: {}, at: {}, normal: {}, small: {small} }}",
             slit(verts),
             vlit(at),
@@ -203,7 +226,11 @@ fn op_text(op: &Op) -> String {
         Op::Behind { a, b } => format!("Op::Behind {{ a: {}, b: {} }}", slit(a), slit(b)),
         Op::Culled { a, b } => format!("Op::Culled {{ a: {}, b: {} }}", slit(a), slit(b)),
         Op::WithVisibility { f, vis } => {
-            format!("Op::WithVisibility {{ f: {}, vis: {} }}", f32lit(f), f32lit(vis))
+            format!(
+                "Op::WithVisibility {{ f: {}, vis: {} }}",
+                f32lit(f),
+                f32lit(vis)
+            )
         }
         Op::SolidAngle { f } => format!("Op::SolidAngle {{ f: {} }}", f32lit(f)),
     }
@@ -239,19 +266,35 @@ fn published(t: &mut Table) {
 
     t.push(
         "published: kernel facing, 1/pi",
-        Op::Kernel { p: o, n: z, q: v(0.0, 0.0, 1.0), nq: -z },
+        Op::Kernel {
+            p: o,
+            n: z,
+            q: v(0.0, 0.0, 1.0),
+            nq: -z,
+        },
         pub_tol(core::f64::consts::FRAC_1_PI),
     );
     t.push(
         "published: kernel back to back, 0",
-        Op::Kernel { p: o, n: z, q: v(0.0, 0.0, 1.0), nq: z },
+        Op::Kernel {
+            p: o,
+            n: z,
+            q: v(0.0, 0.0, 1.0),
+            nq: z,
+        },
         W::Value(0.0, 0.0, 0.0),
     );
     for (r, h) in [(1.0_f32, 1.0_f32), (0.1, 1.0), (3.0, 1.0)] {
         let area = core::f32::consts::PI * r * r;
         t.push(
             "published: coaxial disk",
-            Op::Disk { p: o, n: z, c: v(0.0, 0.0, h), nc: -z, area },
+            Op::Disk {
+                p: o,
+                n: z,
+                c: v(0.0, 0.0, h),
+                nc: -z,
+                area,
+            },
             pub_tol(oracle::coaxial_disk(f64::from(r), f64::from(h))),
         );
     }
@@ -263,11 +306,18 @@ fn published(t: &mut Table) {
         let want = oracle::disk_approx(to64(o), to64(z), to64(c), to64(nc), f64::from(area));
         t.push(
             "published: off-axis disk (approximation)",
-            Op::Disk { p: o, n: z, c, nc, area },
+            Op::Disk {
+                p: o,
+                n: z,
+                c,
+                nc,
+                area,
+            },
             W::Value(want, FORMULA_REL, 0.0),
         );
     }
-    let rect = |a: f32, b: f32, c: f32| leak(vec![v(0.0, 0.0, c), v(0.0, b, c), v(a, b, c), v(a, 0.0, c)]);
+    let rect =
+        |a: f32, b: f32, c: f32| leak(vec![v(0.0, 0.0, c), v(0.0, b, c), v(a, b, c), v(a, 0.0, c)]);
     let square = |h: f32, side: f32| {
         let s = side / 2.0;
         leak(vec![v(-s, -s, h), v(-s, s, h), v(s, s, h), v(s, -s, h)])
@@ -275,36 +325,86 @@ fn published(t: &mut Table) {
     let poly = |t: &mut Table, name: &str, verts: &'static [Vec3], want: W| {
         t.push(name, Op::Polygon { p: o, n: z, verts }, want);
     };
-    poly(t, "published: corner rectangle 1x1x1", rect(1.0, 1.0, 1.0), pub_tol(0.1385316060));
-    poly(t, "published: corner rectangle 2x1x1", rect(2.0, 1.0, 1.0), pub_tol(0.1673750099));
-    poly(t, "published: corner rectangle 0.5x0.5x1", rect(0.5, 0.5, 1.0), pub_tol(0.0598641176));
-    poly(t, "published: centred unit square", square(1.0, 1.0), pub_tol(0.2394564705));
+    poly(
+        t,
+        "published: corner rectangle 1x1x1",
+        rect(1.0, 1.0, 1.0),
+        pub_tol(0.1385316060),
+    );
+    poly(
+        t,
+        "published: corner rectangle 2x1x1",
+        rect(2.0, 1.0, 1.0),
+        pub_tol(0.1673750099),
+    );
+    poly(
+        t,
+        "published: corner rectangle 0.5x0.5x1",
+        rect(0.5, 0.5, 1.0),
+        pub_tol(0.0598641176),
+    );
+    poly(
+        t,
+        "published: centred unit square",
+        square(1.0, 1.0),
+        pub_tol(0.2394564705),
+    );
     poly(
         t,
         "published: perpendicular rectangle",
-        leak(vec![v(0.0, 1.0, 0.0), v(1.0, 1.0, 0.0), v(1.0, 1.0, 1.0), v(0.0, 1.0, 1.0)]),
+        leak(vec![
+            v(0.0, 1.0, 0.0),
+            v(1.0, 1.0, 0.0),
+            v(1.0, 1.0, 1.0),
+            v(0.0, 1.0, 1.0),
+        ]),
         pub_tol(0.0557341970),
     );
     poly(
         t,
         "published: square half below the tangent plane (clipped)",
-        leak(vec![v(-0.5, 1.0, -0.5), v(0.5, 1.0, -0.5), v(0.5, 1.0, 0.5), v(-0.5, 1.0, 0.5)]),
+        leak(vec![
+            v(-0.5, 1.0, -0.5),
+            v(0.5, 1.0, -0.5),
+            v(0.5, 1.0, 0.5),
+            v(-0.5, 1.0, 0.5),
+        ]),
         pub_tol(0.0278553824),
     );
     poly(
         t,
         "published: square wholly below the tangent plane",
-        leak(vec![v(-0.5, 1.0, -1.5), v(0.5, 1.0, -1.5), v(0.5, 1.0, -0.5), v(-0.5, 1.0, -0.5)]),
+        leak(vec![
+            v(-0.5, 1.0, -1.5),
+            v(0.5, 1.0, -1.5),
+            v(0.5, 1.0, -0.5),
+            v(-0.5, 1.0, -0.5),
+        ]),
         W::Value(0.0, 0.0, 0.0),
     );
     poly(
         t,
         "published: square behind, facing up",
-        leak(vec![v(-0.5, -0.5, -1.0), v(0.5, -0.5, -1.0), v(0.5, 0.5, -1.0), v(-0.5, 0.5, -1.0)]),
+        leak(vec![
+            v(-0.5, -0.5, -1.0),
+            v(0.5, -0.5, -1.0),
+            v(0.5, 0.5, -1.0),
+            v(-0.5, 0.5, -1.0),
+        ]),
         W::Value(0.0, 0.0, 0.0),
     );
-    poly(t, "published: tiny square", square(1.0, 1e-3), pub_tol(3.183097801e-7));
-    poly(t, "published: huge close square", square(1e-3, 1.0), pub_tol(0.9999967268));
+    poly(
+        t,
+        "published: tiny square",
+        square(1.0, 1e-3),
+        pub_tol(3.183097801e-7),
+    );
+    poly(
+        t,
+        "published: huge close square",
+        square(1e-3, 1.0),
+        pub_tol(0.9999967268),
+    );
     let mut rev = square(1.0, 1.0).to_vec();
     rev.reverse();
     poly(t, "published: reversed square", leak(rev), exact_zero);
@@ -313,17 +413,32 @@ fn published(t: &mut Table) {
     // on the unit square at height 1 (as the host tests check).
     t.push(
         "disk sampling: unit square, 8 subdivisions",
-        Op::PolygonDisks { p: o, n: z, verts: square(1.0, 1.0), sub: 8, vis: 1.0 },
+        Op::PolygonDisks {
+            p: o,
+            n: z,
+            verts: square(1.0, 1.0),
+            sub: 8,
+            vis: 1.0,
+        },
         W::Value(0.2394564705, 1e-2, 0.0),
     );
     t.push(
         "disk sampling: unit square, half visible",
-        Op::PolygonDisks { p: o, n: z, verts: square(1.0, 1.0), sub: 8, vis: 0.5 },
+        Op::PolygonDisks {
+            p: o,
+            n: z,
+            verts: square(1.0, 1.0),
+            sub: 8,
+            vis: 0.5,
+        },
         W::Value(0.5 * 0.2394564705, 1e-2, 0.0),
     );
     t.push(
         "with_visibility of the unit square",
-        Op::WithVisibility { f: 0.239_456_47, vis: 0.75 },
+        Op::WithVisibility {
+            f: 0.239_456_47,
+            vis: 0.75,
+        },
         W::Value(f64::from(0.239_456_47_f32) * 0.75, 1e-7, 0.0),
     );
     t.push(
@@ -332,18 +447,60 @@ fn published(t: &mut Table) {
         W::Value(core::f64::consts::PI, 1e-7, 0.0),
     );
     // Culling: the published wholly-behind square against a floor patch.
-    let floor = leak(vec![v(-1.0, -1.0, 0.0), v(1.0, -1.0, 0.0), v(1.0, 1.0, 0.0), v(-1.0, 1.0, 0.0)]);
-    let below = leak(vec![v(-0.5, 1.0, -1.5), v(0.5, 1.0, -1.5), v(0.5, 1.0, -0.5), v(-0.5, 1.0, -0.5)]);
-    t.push("square wholly below a floor patch is behind it", Op::Behind { a: below, b: floor }, W::Bool(true));
-    t.push("floor patch is not behind the square above it", Op::Behind { a: floor, b: square(1.0, 1.0) }, W::Bool(false));
-    t.push("floor patch and square below: culled", Op::Culled { a: floor, b: below }, W::Bool(true));
-    t.push("floor patch and panel above: not culled", Op::Culled { a: floor, b: square(1.0, 1.0) }, W::Bool(false));
+    let floor = leak(vec![
+        v(-1.0, -1.0, 0.0),
+        v(1.0, -1.0, 0.0),
+        v(1.0, 1.0, 0.0),
+        v(-1.0, 1.0, 0.0),
+    ]);
+    let below = leak(vec![
+        v(-0.5, 1.0, -1.5),
+        v(0.5, 1.0, -1.5),
+        v(0.5, 1.0, -0.5),
+        v(-0.5, 1.0, -0.5),
+    ]);
+    t.push(
+        "square wholly below a floor patch is behind it",
+        Op::Behind { a: below, b: floor },
+        W::Bool(true),
+    );
+    t.push(
+        "floor patch is not behind the square above it",
+        Op::Behind {
+            a: floor,
+            b: square(1.0, 1.0),
+        },
+        W::Bool(false),
+    );
+    t.push(
+        "floor patch and square below: culled",
+        Op::Culled { a: floor, b: below },
+        W::Bool(true),
+    );
+    t.push(
+        "floor patch and panel above: not culled",
+        Op::Culled {
+            a: floor,
+            b: square(1.0, 1.0),
+        },
+        W::Bool(false),
+    );
     // Clip of the straddling square.
-    let straddle = leak(vec![v(-0.5, 1.0, -0.5), v(0.5, 1.0, -0.5), v(0.5, 1.0, 0.5), v(-0.5, 1.0, 0.5)]);
+    let straddle = leak(vec![
+        v(-0.5, 1.0, -0.5),
+        v(0.5, 1.0, -0.5),
+        v(0.5, 1.0, 0.5),
+        v(-0.5, 1.0, 0.5),
+    ]);
     let kept = oracle::clip(&poly64(straddle), V3::default(), V3::new(0.0, 0.0, 1.0));
     t.push(
         "clip of the straddling square",
-        Op::Clip { verts: straddle, at: o, normal: z, small: false },
+        Op::Clip {
+            verts: straddle,
+            at: o,
+            normal: z,
+            small: false,
+        },
         W::Vertices(kept, 1e-6),
     );
 }
@@ -368,7 +525,11 @@ impl Rng {
     }
     fn direction(&mut self) -> V3 {
         loop {
-            let v = V3::new(self.range(-1.0, 1.0), self.range(-1.0, 1.0), self.range(-1.0, 1.0));
+            let v = V3::new(
+                self.range(-1.0, 1.0),
+                self.range(-1.0, 1.0),
+                self.range(-1.0, 1.0),
+            );
             let n = v.norm();
             if n > 0.1 && n <= 1.0 {
                 return v.scale(1.0 / n);
@@ -382,7 +543,11 @@ impl Rng {
 
 /// Two unit vectors completing `m` to a right-handed frame.
 fn frame(m: V3) -> (V3, V3) {
-    let a = if m.x.abs() < 0.9 { V3::new(1.0, 0.0, 0.0) } else { V3::new(0.0, 1.0, 0.0) };
+    let a = if m.x.abs() < 0.9 {
+        V3::new(1.0, 0.0, 0.0)
+    } else {
+        V3::new(0.0, 1.0, 0.0)
+    };
     let u = a.cross(m).unit();
     (u, m.cross(u))
 }
@@ -392,10 +557,10 @@ fn frame(m: V3) -> (V3, V3) {
 fn convex(rng: &mut Rng, centre: V3, m: V3, size: f64, k: usize) -> Vec<Vec3> {
     let (u, w) = frame(m);
     let (a, b) = (size * rng.range(0.5, 1.0), size * rng.range(0.5, 1.0));
-    let phase = rng.range(0.0, 6.283);
+    let phase = rng.range(0.0, core::f64::consts::TAU);
     (0..k)
         .map(|i| {
-            let t = phase + 6.283_185_307_179_586 * (i as f64 + rng.range(-0.3, 0.3)) / k as f64;
+            let t = phase + core::f64::consts::TAU * (i as f64 + rng.range(-0.3, 0.3)) / k as f64;
             to32(centre.add(u.scale(a * t.cos())).add(w.scale(b * t.sin())))
         })
         .collect()
@@ -428,7 +593,11 @@ fn random(t: &mut Table) {
     // Polygons: 120 quads, 150 others (3-7 vertices), 30 back-facing.
     let (mut straddling, mut kept) = (0, 0);
     while kept < 300 {
-        let k = if kept < 120 { 4 } else { 3 + (rng.next_u64() % 5) as usize };
+        let k = if kept < 120 {
+            4
+        } else {
+            3 + (rng.next_u64() % 5) as usize
+        };
         let back = if kept >= 270 { 1.0 } else { 0.0 };
         let (p, n, poly) = pose(&mut rng, back, k);
         let (p64, n64, q64) = (to64(p), to64(n), poly64(&poly));
@@ -460,7 +629,15 @@ fn random(t: &mut Table) {
         } else {
             W::Value(want, POLY_REL, if want < 1e-3 { POLY_ABS } else { 0.0 })
         };
-        t.push(name, Op::Polygon { p, n, verts: leak(poly) }, want);
+        t.push(
+            name,
+            Op::Polygon {
+                p,
+                n,
+                verts: leak(poly),
+            },
+            want,
+        );
         kept += 1;
     }
     assert!(straddling > 40, "too few straddling poses: {straddling}");
@@ -480,7 +657,11 @@ fn random(t: &mut Table) {
             continue;
         }
         let want = oracle::kernel(to64(p), to64(n), to64(q), to64(nq));
-        t.push("random kernel", Op::Kernel { p, n, q, nq }, W::Value(want, formula_rel(cr, cs), 0.0));
+        t.push(
+            "random kernel",
+            Op::Kernel { p, n, q, nq },
+            W::Value(want, formula_rel(cr, cs), 0.0),
+        );
         kernels += 1;
     }
     let mut disks = 0;
@@ -502,11 +683,22 @@ fn random(t: &mut Table) {
             let vis = 0.25_f32;
             t.push(
                 "random disk, visible quarter",
-                Op::DiskVisible { p, n, c, nc, area, vis },
+                Op::DiskVisible {
+                    p,
+                    n,
+                    c,
+                    nc,
+                    area,
+                    vis,
+                },
                 W::Value(want * f64::from(vis), formula_rel(cr, cs), 0.0),
             );
         } else {
-            t.push("random disk", Op::Disk { p, n, c, nc, area }, W::Value(want, formula_rel(cr, cs), 0.0));
+            t.push(
+                "random disk",
+                Op::Disk { p, n, c, nc, area },
+                W::Value(want, formula_rel(cr, cs), 0.0),
+            );
         }
         disks += 1;
     }
@@ -530,7 +722,12 @@ fn random(t: &mut Table) {
         }
         t.push(
             "random clip",
-            Op::Clip { verts: leak(poly), at, normal, small: false },
+            Op::Clip {
+                verts: leak(poly),
+                at,
+                normal,
+                small: false,
+            },
             W::Vertices(want, 1e-5),
         );
         clips += 1;
@@ -539,7 +736,12 @@ fn random(t: &mut Table) {
     // Culling: random pairs, away from the boundary.
     let mut culls = 0;
     while culls < 30 {
-        let (ca, ma, cb, mb) = (rng.point(2.0), rng.direction(), rng.point(2.0), rng.direction());
+        let (ca, ma, cb, mb) = (
+            rng.point(2.0),
+            rng.direction(),
+            rng.point(2.0),
+            rng.direction(),
+        );
         let a = convex(&mut rng, ca, ma, 1.0, 4);
         let b = convex(&mut rng, cb, mb, 1.0, 3);
         let (a64, b64) = (poly64(&a), poly64(&b));
@@ -556,7 +758,11 @@ fn random(t: &mut Table) {
         };
         let (a, b) = (leak(a), leak(b));
         if culls % 2 == 0 {
-            t.push("random wholly-behind test", Op::Behind { a, b }, W::Bool(ab));
+            t.push(
+                "random wholly-behind test",
+                Op::Behind { a, b },
+                W::Bool(ab),
+            );
         } else {
             t.push("random pair cull", Op::Culled { a, b }, W::Bool(ab || ba));
         }
@@ -570,37 +776,271 @@ fn errors(t: &mut Table) {
     let o = Vec3::ZERO;
     let z = Vec3::Z;
     let nan = f32::NAN;
-    let sq: &'static [Vec3] = leak(vec![v(-0.5, -0.5, 1.0), v(-0.5, 0.5, 1.0), v(0.5, 0.5, 1.0), v(0.5, -0.5, 1.0)]);
+    let sq: &'static [Vec3] = leak(vec![
+        v(-0.5, -0.5, 1.0),
+        v(-0.5, 0.5, 1.0),
+        v(0.5, 0.5, 1.0),
+        v(0.5, -0.5, 1.0),
+    ]);
     let e = |t: &mut Table, name: &str, op: Op, err: Error| t.push(name, op, W::Err(err));
-    e(t, "error: NaN receiver", Op::Polygon { p: v(nan, 0.0, 0.0), n: z, verts: sq }, Error::NonFinite);
-    e(t, "error: infinite vertex", Op::Polygon { p: o, n: z, verts: leak(vec![v(f32::INFINITY, 0.0, 1.0), v(0.0, 1.0, 1.0), v(1.0, 1.0, 1.0)]) }, Error::NonFinite);
-    e(t, "error: zero receiver normal", Op::Polygon { p: o, n: o, verts: sq }, Error::ZeroNormal);
-    e(t, "error: two vertices", Op::Polygon { p: o, n: z, verts: leak(vec![v(0.0, 0.0, 1.0), v(1.0, 0.0, 1.0)]) }, Error::TooFewVertices);
-    e(t, "error: collinear vertices", Op::Polygon { p: o, n: z, verts: leak(vec![v(0.0, 0.0, 1.0), v(1.0, 0.0, 1.0), v(2.0, 0.0, 1.0)]) }, Error::ZeroArea);
-    e(t, "error: non-planar quad", Op::Polygon { p: o, n: z, verts: leak(vec![v(-0.5, -0.5, 1.0), v(-0.5, 0.5, 1.2), v(0.5, 0.5, 1.0), v(0.5, -0.5, 1.2)]) }, Error::NonPlanar);
-    e(t, "error: kernel at coincident points", Op::Kernel { p: o, n: z, q: o, nq: -z }, Error::CoincidentPoints);
-    e(t, "error: kernel NaN normal", Op::Kernel { p: o, n: v(nan, 0.0, 1.0), q: z, nq: -z }, Error::NonFinite);
-    e(t, "error: kernel overflow", Op::Kernel { p: o, n: z, q: v(0.0, 0.0, 1e-25), nq: -z }, Error::Overflow);
-    e(t, "error: disk negative area", Op::Disk { p: o, n: z, c: z, nc: -z, area: -1.0 }, Error::NegativeArea);
-    e(t, "error: disk zero normal", Op::Disk { p: o, n: z, c: z, nc: o, area: 1.0 }, Error::ZeroNormal);
-    e(t, "error: disk infinite area", Op::Disk { p: o, n: z, c: z, nc: -z, area: f32::INFINITY }, Error::NonFinite);
-    e(t, "error: visibility 1.5", Op::DiskVisible { p: o, n: z, c: z, nc: -z, area: 1.0, vis: 1.5 }, Error::InvalidVisibility);
-    e(t, "error: visibility NaN", Op::PolygonDisks { p: o, n: z, verts: sq, sub: 2, vis: nan }, Error::InvalidVisibility);
-    e(t, "error: zero subdivisions", Op::PolygonDisks { p: o, n: z, verts: sq, sub: 0, vis: 1.0 }, Error::ZeroSubdivisions);
-    e(t, "error: form factor out of range", Op::WithVisibility { f: 1.5, vis: 0.5 }, Error::OutOfRange);
-    e(t, "error: NaN visible fraction", Op::WithVisibility { f: 0.5, vis: nan }, Error::InvalidVisibility);
-    let hexagon = leak((0..6u8).map(|i| {
-        let a = f64::from(i) * core::f64::consts::FRAC_PI_3;
-        v(a.cos() as f32, a.sin() as f32, 0.0)
-    }).collect());
-    e(t, "error: clip output over capacity", Op::Clip { verts: hexagon, at: o, normal: v(1.0, 0.1, 0.0), small: true }, Error::CapacityExceeded);
-    e(t, "error: clip zero plane normal", Op::Clip { verts: sq, at: o, normal: o, small: false }, Error::ZeroNormal);
-    e(t, "error: cull reference with zero area", Op::Behind { a: sq, b: leak(vec![o, o, o]) }, Error::ZeroArea);
-    e(t, "error: cull NaN polygon", Op::Culled { a: leak(vec![v(nan, 0.0, 0.0), o, z]), b: sq }, Error::NonFinite);
+    e(
+        t,
+        "error: NaN receiver",
+        Op::Polygon {
+            p: v(nan, 0.0, 0.0),
+            n: z,
+            verts: sq,
+        },
+        Error::NonFinite,
+    );
+    e(
+        t,
+        "error: infinite vertex",
+        Op::Polygon {
+            p: o,
+            n: z,
+            verts: leak(vec![
+                v(f32::INFINITY, 0.0, 1.0),
+                v(0.0, 1.0, 1.0),
+                v(1.0, 1.0, 1.0),
+            ]),
+        },
+        Error::NonFinite,
+    );
+    e(
+        t,
+        "error: zero receiver normal",
+        Op::Polygon {
+            p: o,
+            n: o,
+            verts: sq,
+        },
+        Error::ZeroNormal,
+    );
+    e(
+        t,
+        "error: two vertices",
+        Op::Polygon {
+            p: o,
+            n: z,
+            verts: leak(vec![v(0.0, 0.0, 1.0), v(1.0, 0.0, 1.0)]),
+        },
+        Error::TooFewVertices,
+    );
+    e(
+        t,
+        "error: collinear vertices",
+        Op::Polygon {
+            p: o,
+            n: z,
+            verts: leak(vec![v(0.0, 0.0, 1.0), v(1.0, 0.0, 1.0), v(2.0, 0.0, 1.0)]),
+        },
+        Error::ZeroArea,
+    );
+    e(
+        t,
+        "error: non-planar quad",
+        Op::Polygon {
+            p: o,
+            n: z,
+            verts: leak(vec![
+                v(-0.5, -0.5, 1.0),
+                v(-0.5, 0.5, 1.2),
+                v(0.5, 0.5, 1.0),
+                v(0.5, -0.5, 1.2),
+            ]),
+        },
+        Error::NonPlanar,
+    );
+    e(
+        t,
+        "error: kernel at coincident points",
+        Op::Kernel {
+            p: o,
+            n: z,
+            q: o,
+            nq: -z,
+        },
+        Error::CoincidentPoints,
+    );
+    e(
+        t,
+        "error: kernel NaN normal",
+        Op::Kernel {
+            p: o,
+            n: v(nan, 0.0, 1.0),
+            q: z,
+            nq: -z,
+        },
+        Error::NonFinite,
+    );
+    e(
+        t,
+        "error: kernel overflow",
+        Op::Kernel {
+            p: o,
+            n: z,
+            q: v(0.0, 0.0, 1e-25),
+            nq: -z,
+        },
+        Error::Overflow,
+    );
+    e(
+        t,
+        "error: disk negative area",
+        Op::Disk {
+            p: o,
+            n: z,
+            c: z,
+            nc: -z,
+            area: -1.0,
+        },
+        Error::NegativeArea,
+    );
+    e(
+        t,
+        "error: disk zero normal",
+        Op::Disk {
+            p: o,
+            n: z,
+            c: z,
+            nc: o,
+            area: 1.0,
+        },
+        Error::ZeroNormal,
+    );
+    e(
+        t,
+        "error: disk infinite area",
+        Op::Disk {
+            p: o,
+            n: z,
+            c: z,
+            nc: -z,
+            area: f32::INFINITY,
+        },
+        Error::NonFinite,
+    );
+    e(
+        t,
+        "error: visibility 1.5",
+        Op::DiskVisible {
+            p: o,
+            n: z,
+            c: z,
+            nc: -z,
+            area: 1.0,
+            vis: 1.5,
+        },
+        Error::InvalidVisibility,
+    );
+    e(
+        t,
+        "error: visibility NaN",
+        Op::PolygonDisks {
+            p: o,
+            n: z,
+            verts: sq,
+            sub: 2,
+            vis: nan,
+        },
+        Error::InvalidVisibility,
+    );
+    e(
+        t,
+        "error: zero subdivisions",
+        Op::PolygonDisks {
+            p: o,
+            n: z,
+            verts: sq,
+            sub: 0,
+            vis: 1.0,
+        },
+        Error::ZeroSubdivisions,
+    );
+    e(
+        t,
+        "error: form factor out of range",
+        Op::WithVisibility { f: 1.5, vis: 0.5 },
+        Error::OutOfRange,
+    );
+    e(
+        t,
+        "error: NaN visible fraction",
+        Op::WithVisibility { f: 0.5, vis: nan },
+        Error::InvalidVisibility,
+    );
+    let hexagon = leak(
+        (0..6u8)
+            .map(|i| {
+                let a = f64::from(i) * core::f64::consts::FRAC_PI_3;
+                v(a.cos() as f32, a.sin() as f32, 0.0)
+            })
+            .collect(),
+    );
+    e(
+        t,
+        "error: clip output over capacity",
+        Op::Clip {
+            verts: hexagon,
+            at: o,
+            normal: v(1.0, 0.1, 0.0),
+            small: true,
+        },
+        Error::CapacityExceeded,
+    );
+    e(
+        t,
+        "error: clip zero plane normal",
+        Op::Clip {
+            verts: sq,
+            at: o,
+            normal: o,
+            small: false,
+        },
+        Error::ZeroNormal,
+    );
+    e(
+        t,
+        "error: cull reference with zero area",
+        Op::Behind {
+            a: sq,
+            b: leak(vec![o, o, o]),
+        },
+        Error::ZeroArea,
+    );
+    e(
+        t,
+        "error: cull NaN polygon",
+        Op::Culled {
+            a: leak(vec![v(nan, 0.0, 0.0), o, z]),
+            b: sq,
+        },
+        Error::NonFinite,
+    );
     // Dark is not an error: zero area disk.
-    t.push("zero-area disk is 0", Op::Disk { p: o, n: z, c: z, nc: -z, area: 0.0 }, W::Value(0.0, 0.0, 0.0));
+    t.push(
+        "zero-area disk is 0",
+        Op::Disk {
+            p: o,
+            n: z,
+            c: z,
+            nc: -z,
+            area: 0.0,
+        },
+        W::Value(0.0, 0.0, 0.0),
+    );
     // The capacity-4 clip of a triangle fits.
     let tri = leak(vec![v(0.0, 0.0, -1.0), v(1.0, 0.0, 1.0), v(0.0, 1.0, 1.0)]);
     let kept = oracle::clip(&poly64(tri), V3::default(), V3::new(0.0, 0.0, 1.0));
-    t.push("clip of a triangle into capacity 4", Op::Clip { verts: tri, at: o, normal: z, small: true }, W::Vertices(kept, 1e-6));
+    t.push(
+        "clip of a triangle into capacity 4",
+        Op::Clip {
+            verts: tri,
+            at: o,
+            normal: z,
+            small: true,
+        },
+        W::Vertices(kept, 1e-6),
+    );
 }

@@ -16,21 +16,55 @@ pub enum Op {
     /// `point_to_point(p, n, q, nq)`.
     Kernel { p: Vec3, n: Vec3, q: Vec3, nq: Vec3 },
     /// `point_to_disk(p, n, c, nc, area)`.
-    Disk { p: Vec3, n: Vec3, c: Vec3, nc: Vec3, area: f32 },
+    Disk {
+        p: Vec3,
+        n: Vec3,
+        c: Vec3,
+        nc: Vec3,
+        area: f32,
+    },
     /// `point_to_disk_visible(p, n, c, nc, area, |_, _| vis)`.
-    DiskVisible { p: Vec3, n: Vec3, c: Vec3, nc: Vec3, area: f32, vis: f32 },
+    DiskVisible {
+        p: Vec3,
+        n: Vec3,
+        c: Vec3,
+        nc: Vec3,
+        area: f32,
+        vis: f32,
+    },
     /// `point_to_polygon(p, n, verts)`.
-    Polygon { p: Vec3, n: Vec3, verts: &'static [Vec3] },
+    Polygon {
+        p: Vec3,
+        n: Vec3,
+        verts: &'static [Vec3],
+    },
     /// `point_to_polygon_disks(p, n, verts, sub, |_, _| vis)`, or with
     /// `Unoccluded` when `vis` is 1.
-    PolygonDisks { p: Vec3, n: Vec3, verts: &'static [Vec3], sub: u16, vis: f32 },
+    PolygonDisks {
+        p: Vec3,
+        n: Vec3,
+        verts: &'static [Vec3],
+        sub: u16,
+        vis: f32,
+    },
     /// `clip_polygon::<CLIP_N>(verts, at, normal)`, or with capacity 4 when
     /// `small` (to reach the capacity error).
-    Clip { verts: &'static [Vec3], at: Vec3, normal: Vec3, small: bool },
+    Clip {
+        verts: &'static [Vec3],
+        at: Vec3,
+        normal: Vec3,
+        small: bool,
+    },
     /// `is_wholly_behind(a, b)`.
-    Behind { a: &'static [Vec3], b: &'static [Vec3] },
+    Behind {
+        a: &'static [Vec3],
+        b: &'static [Vec3],
+    },
     /// `pair_is_culled(a, b)`.
-    Culled { a: &'static [Vec3], b: &'static [Vec3] },
+    Culled {
+        a: &'static [Vec3],
+        b: &'static [Vec3],
+    },
     /// `with_visibility(f, vis)`.
     WithVisibility { f: f32, vis: f32 },
     /// `projected_solid_angle(f)`.
@@ -130,10 +164,28 @@ pub fn evaluate(op: &Op) -> Outcome {
     match *op {
         Op::Kernel { p, n, q, nq } => call::kernel(p, n, q, nq),
         Op::Disk { p, n, c, nc, area } => call::disk(p, n, c, nc, area),
-        Op::DiskVisible { p, n, c, nc, area, vis } => call::disk_visible(p, n, c, nc, area, vis),
+        Op::DiskVisible {
+            p,
+            n,
+            c,
+            nc,
+            area,
+            vis,
+        } => call::disk_visible(p, n, c, nc, area, vis),
         Op::Polygon { p, n, verts } => call::polygon(p, n, verts),
-        Op::PolygonDisks { p, n, verts, sub, vis } => call::polygon_disks(p, n, verts, sub, vis),
-        Op::Clip { verts, at, normal, small } => {
+        Op::PolygonDisks {
+            p,
+            n,
+            verts,
+            sub,
+            vis,
+        } => call::polygon_disks(p, n, verts, sub, vis),
+        Op::Clip {
+            verts,
+            at,
+            normal,
+            small,
+        } => {
             let mut v = [Vec3::ZERO; CLIP_N];
             match call::clip(verts, at, normal, small, &mut v) {
                 Ok(len) => Outcome::Clipped { len, v },
@@ -182,7 +234,14 @@ pub mod call {
 
     #[inline(never)]
     pub fn disk_visible(p: Vec3, n: Vec3, c: Vec3, nc: Vec3, area: f32, vis: f32) -> Outcome {
-        value(point_to_disk_visible(p, n, c, nc, area, &mut |_: Vec3, _: Vec3| vis))
+        value(point_to_disk_visible(
+            p,
+            n,
+            c,
+            nc,
+            area,
+            &mut |_: Vec3, _: Vec3| vis,
+        ))
     }
 
     #[inline(never)]
@@ -195,7 +254,13 @@ pub mod call {
         if vis == 1.0 {
             value(point_to_polygon_disks(p, n, verts, sub, &mut Unoccluded))
         } else {
-            value(point_to_polygon_disks(p, n, verts, sub, &mut |_: Vec3, _: Vec3| vis))
+            value(point_to_polygon_disks(
+                p,
+                n,
+                verts,
+                sub,
+                &mut |_: Vec3, _: Vec3| vis,
+            ))
         }
     }
 
@@ -328,41 +393,41 @@ pub struct Case {
     pub mass: f64,
 }
 
-/// How a result compares with its expectation: `Ok(error)` where `error`
+/// How a result compares with its expectation: `Some(error)` where `error`
 /// is the relative error (or the absolute one, when the expectation is
-/// below the absolute floor), `Err(())` on a mismatch.
-pub fn check(got: &Outcome, want: &Want) -> Result<f64, ()> {
+/// below the absolute floor), `None` on a mismatch.
+pub fn check(got: &Outcome, want: &Want) -> Option<f64> {
     match (got, want) {
         (Outcome::Value(g), Want::Value { x, rel, abs }) => {
             // No NaN or infinity ever leaves the crate.
             if !g.is_finite() {
-                return Err(());
+                return None;
             }
             let diff = (f64::from(*g) - x).abs();
             if diff <= *abs || diff <= rel * x.abs() {
-                Ok(if x.abs() > 0.0 { diff / x.abs() } else { diff })
+                Some(if x.abs() > 0.0 { diff / x.abs() } else { diff })
             } else {
-                Err(())
+                None
             }
         }
-        (Outcome::Bool(g), Want::Bool(w)) if g == w => Ok(0.0),
+        (Outcome::Bool(g), Want::Bool(w)) if g == w => Some(0.0),
         (Outcome::Clipped { len, v }, Want::Vertices { v: w, tol }) => {
             if *len != w.len() {
-                return Err(());
+                return None;
             }
             let mut worst = 0.0_f64;
             for (g, w) in v.iter().zip(w.iter()) {
                 for (a, b) in [(g.x, w[0]), (g.y, w[1]), (g.z, w[2])] {
                     let d = (f64::from(a) - b).abs();
-                    if !(d <= *tol) {
-                        return Err(());
+                    if d.is_nan() || d > *tol {
+                        return None;
                     }
                     worst = worst.max(d);
                 }
             }
-            Ok(worst)
+            Some(worst)
         }
-        (Outcome::Err(g), Want::Err(w)) if g == w => Ok(0.0),
-        _ => Err(()),
+        (Outcome::Err(g), Want::Err(w)) if g == w => Some(0.0),
+        _ => None,
     }
 }

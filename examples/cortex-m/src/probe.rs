@@ -39,7 +39,11 @@ pub const FUNCTIONS: [&str; 16] = [
 /// at compile time: an unknown name stops the build.
 pub const fn mask(only: Option<&str>) -> u32 {
     let Some(only) = only else {
-        return if cfg!(feature = "fast") { (1 << 15) - 1 } else { (1 << 11) - 1 };
+        return if cfg!(feature = "fast") {
+            (1 << 15) - 1
+        } else {
+            (1 << 11) - 1
+        };
     };
     let mut i = 0;
     while i < FUNCTIONS.len() {

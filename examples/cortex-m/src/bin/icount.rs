@@ -12,7 +12,9 @@ use core::hint::black_box;
 
 use cortex_m_rt::entry;
 use cortex_m_semihosting::{debug, hprintln};
-use formfactor::{Unoccluded, Vec3, point_to_disk, point_to_point, point_to_polygon, point_to_polygon_disks};
+use formfactor::{
+    Unoccluded, Vec3, point_to_disk, point_to_point, point_to_polygon, point_to_polygon_disks,
+};
 use formfactor_cortex_m::volatile::input;
 use formfactor_cortex_m::{icount_start, icount_stop};
 
@@ -54,23 +56,41 @@ fn main() -> ! {
     let (quad, clipped) = (input(&QUAD), input(&CLIPPED));
 
     measure("calibration", (o, z, above, down), |_| 0.0_f32);
-    measure("kernel", (o, z, above, down), |(o, z, a, d)| point_to_point(o, z, a, d));
-    measure("disk", (o, z, above, down), |(o, z, a, d)| point_to_disk(o, z, a, d, area));
-    measure("quad", (o, z, quad), |(o, z, q)| point_to_polygon(o, z, &q));
-    measure("clipped quad", (o, z, clipped), |(o, z, q)| point_to_polygon(o, z, &q));
-    measure("quad as disks, 2 subdivisions (8 disks)", (o, z, quad), |(o, z, q)| {
-        point_to_polygon_disks(o, z, &q, 2, &mut Unoccluded)
+    measure("kernel", (o, z, above, down), |(o, z, a, d)| {
+        point_to_point(o, z, a, d)
     });
+    measure("disk", (o, z, above, down), |(o, z, a, d)| {
+        point_to_disk(o, z, a, d, area)
+    });
+    measure("quad", (o, z, quad), |(o, z, q)| point_to_polygon(o, z, &q));
+    measure("clipped quad", (o, z, clipped), |(o, z, q)| {
+        point_to_polygon(o, z, &q)
+    });
+    measure(
+        "quad as disks, 2 subdivisions (8 disks)",
+        (o, z, quad),
+        |(o, z, q)| point_to_polygon_disks(o, z, &q, 2, &mut Unoccluded),
+    );
     #[cfg(feature = "fast")]
     {
         use formfactor::fast;
-        measure("fast kernel", (o, z, above, down), |(o, z, a, d)| fast::point_to_point(o, z, a, d));
-        measure("fast disk", (o, z, above, down), |(o, z, a, d)| fast::point_to_disk(o, z, a, d, area));
-        measure("fast quad", (o, z, quad), |(o, z, q)| fast::point_to_polygon(o, z, &q));
-        measure("fast clipped quad", (o, z, clipped), |(o, z, q)| fast::point_to_polygon(o, z, &q));
-        measure("fast quad as disks, 2 subdivisions (8 disks)", (o, z, quad), |(o, z, q)| {
-            fast::point_to_polygon_disks(o, z, &q, 2, &mut Unoccluded)
+        measure("fast kernel", (o, z, above, down), |(o, z, a, d)| {
+            fast::point_to_point(o, z, a, d)
         });
+        measure("fast disk", (o, z, above, down), |(o, z, a, d)| {
+            fast::point_to_disk(o, z, a, d, area)
+        });
+        measure("fast quad", (o, z, quad), |(o, z, q)| {
+            fast::point_to_polygon(o, z, &q)
+        });
+        measure("fast clipped quad", (o, z, clipped), |(o, z, q)| {
+            fast::point_to_polygon(o, z, &q)
+        });
+        measure(
+            "fast quad as disks, 2 subdivisions (8 disks)",
+            (o, z, quad),
+            |(o, z, q)| fast::point_to_polygon_disks(o, z, &q, 2, &mut Unoccluded),
+        );
     }
     hprintln!("ICOUNT end");
     debug::exit(debug::EXIT_SUCCESS);

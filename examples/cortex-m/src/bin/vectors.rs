@@ -60,7 +60,15 @@ impl Errors {
 }
 
 /// The report groups of the numeric cases.
-const GROUPS: [&str; 7] = ["published", "random quad", "random clipped", "random polygon", "random ill-cond.", "random kernel", "random disk"];
+const GROUPS: [&str; 7] = [
+    "published",
+    "random quad",
+    "random clipped",
+    "random polygon",
+    "random ill-cond.",
+    "random kernel",
+    "random disk",
+];
 
 fn group(name: &str) -> Option<usize> {
     let g = if name.starts_with("published") {
@@ -129,7 +137,7 @@ fn main() -> ! {
         let f = case.op.function().index();
         stack_max[f] = stack_max[f].max(used);
 
-        if check(&got, &case.want).is_err() {
+        if check(&got, &case.want).is_none() {
             failed += 1;
             hprintln!("FAIL case {}: {}", i, case.name);
             show(&got);
@@ -138,7 +146,9 @@ fn main() -> ! {
         if fingerprint(&got) == case.host {
             identical += 1;
         }
-        if let (Outcome::Value(g), Want::Value { x, .. }, Some(k)) = (got, case.want, group(case.name)) {
+        if let (Outcome::Value(g), Want::Value { x, .. }, Some(k)) =
+            (got, case.want, group(case.name))
+        {
             errors[k].add(i, g, x);
         }
         fast.run(i, case, &mut failed);
@@ -157,7 +167,11 @@ fn main() -> ! {
         failed,
         identical
     );
-    debug::exit(if failed == 0 { debug::EXIT_SUCCESS } else { debug::EXIT_FAILURE });
+    debug::exit(if failed == 0 {
+        debug::EXIT_SUCCESS
+    } else {
+        debug::EXIT_FAILURE
+    });
     loop {
         core::hint::spin_loop();
     }
@@ -230,7 +244,13 @@ impl FastReport {
             };
             if !within {
                 self.outside_doc_bound += 1;
-                hprintln!("FAST outside the documented bound, case {}: {}: got {:e}, want {:e}", i, case.name, g, x);
+                hprintln!(
+                    "FAST outside the documented bound, case {}: {}: got {:e}, want {:e}",
+                    i,
+                    case.name,
+                    g,
+                    x
+                );
             }
         }
     }
