@@ -1,0 +1,139 @@
+//! `point_to_point` on raw bit patterns.
+//!
+//! Properties:
+//! - an error exactly when the docs call the input invalid: `NonFinite` for
+//!   any non-finite component, else `ZeroNormal` for a zero normal, else
+//!   `CoincidentPoints` for equal points, else `Overflow` only where the
+//!   `f64` kernel (plus its tolerance) exceeds `f32::MAX`;
+//! - an `Ok` value is finite and `≥ 0` (a density, not bounded by 1) and
+//!   matches the `f64` formula (the oracle's `kernel`) within the documented
+//!   `1e-6 + 8ε (1/cos θr + 1/cos θs)` relative, taken on the unclamped
+//!   cosines so that a sign decided by rounding at grazing angles is
+//!   covered, plus `2⁻¹⁴⁷` absolute for results in the subnormal range;
+//! - reciprocity: swapping receiver and source gives the same outcome;
+//! - the same holds after scaling both points by `2^k` (exact).
+#![no_main]
+
+use formfactor::{Error, Vec3, point_to_point};
+use formfactor_fuzz::{
+    EPS, TINY, is_zero, oracle, prescale_rounds, tolerate_known_findings, v64, vec,
+};
+use libfuzzer_sys::{arbitrary, fuzz_target};
+
+#[derive(arbitrary::Arbitrary, Debug)]
+struct Input {
+    receiver: [u32; 3],
+    receiver_normal: [u32; 3],
+    source: [u32; 3],
+    source_normal: [u32; 3],
+    /// Both points are scaled by `2^(scale % 64)` for the second check.
+    scale: i8,
+    /// Bit `i` (0–2): the source takes the receiver's component `i`, so
+    /// near-coincident points, at any magnitude, are common.
+    share: u8,
+}
+
+/// The `f64` kernel and the error bound of an `f32` evaluation of it.
+fn expected(r: Vec3, nr: Vec3, s: Vec3, ns: Vec3) -> (f64, f64) {
+    let d = v64(s).sub(v64(r));
+    let len = d.norm();
+    let cr = v64(nr).unit().dot(d) / len;
+    let cs = -v64(ns).unit().dot(d) / len;
+    let want = oracle::kernel(v64(r), v64(nr), v64(s), v64(ns));
+    let (cr, cs) = (cr.abs(), cs.abs());
+    // (1e-6 + 8ε (1/cr + 1/cs)) · cr cs / (π r²), written without dividing
+    // by a cosine that may be 0.
+    let tol =
+        (1e-6 * cr * cs + 8.0 * EPS * (cs + cr)) / (core::f64::consts::PI * len * len) + 4.0 * TINY;
+    (want, tol)
+}
+
+fn check(r: Vec3, nr: Vec3, s: Vec3, ns: Vec3) -> Result<f32, Error> {
+    let got = point_to_point(r, nr, s, ns);
+    let ctx = format!("point_to_point({r:?}, {nr:?}, {s:?}, {ns:?}) = {got:?}");
+    if !(r.is_finite() && nr.is_finite() && s.is_finite() && ns.is_finite()) {
+        assert_eq!(got, Err(Error::NonFinite), "{ctx}");
+        return got;
+    }
+    if is_zero(nr) || is_zero(ns) {
+        assert_eq!(got, Err(Error::ZeroNormal), "{ctx}");
+        return got;
+    }
+    if r == s {
+        assert_eq!(got, Err(Error::CoincidentPoints), "{ctx}");
+        return got;
+    }
+    let (want, tol) = expected(r, nr, s, ns);
+    let max = f64::from(f32::MAX);
+    // Finding 1: skip the value checks where the prescale rounds.
+    if tolerate_known_findings() && prescale_rounds(r, s) {
+        match got {
+            Ok(k) => assert!(k.is_finite() && k >= 0.0, "not a density: {ctx}"),
+            Err(e) => assert!(
+                matches!(e, Error::CoincidentPoints | Error::Overflow),
+                "{ctx}"
+            ),
+        }
+        return got;
+    }
+    match got {
+        Ok(k) => {
+            assert!(k.is_finite() && k >= 0.0, "not a density: {ctx}");
+            let diff = (f64::from(k) - want).abs();
+            assert!(
+                diff <= tol,
+                "want {want:e}, |diff| {diff:e} > tol {tol:e}: {ctx}"
+            );
+        }
+        Err(Error::Overflow) => {
+            assert!(want + tol > max, "overflow but want {want:e}: {ctx}");
+        }
+        Err(e) => panic!("{e:?} for valid input, want {want:e}: {ctx}"),
+    }
+    got
+}
+
+fuzz_target!(|input: Input| {
+    let r = vec(input.receiver);
+    let nr = vec(input.receiver_normal);
+    let mut s = vec(input.source);
+    if input.share & 1 != 0 {
+        s.x = r.x;
+    }
+    if input.share & 2 != 0 {
+        s.y = r.y;
+    }
+    if input.share & 4 != 0 {
+        s.z = r.z;
+    }
+    let ns = vec(input.source_normal);
+
+    let forward = check(r, nr, s, ns);
+    let backward = check(s, ns, r, nr);
+    match (forward, backward) {
+        // Both already match the symmetric f64 kernel within tolerance.
+        (Ok(_), Ok(_)) => {}
+        // Rounding may put one direction just over f32::MAX.
+        (Ok(k), Err(Error::Overflow)) | (Err(Error::Overflow), Ok(k))
+            if f64::from(k) > 0.5 * f64::from(f32::MAX) => {}
+        (Err(a), Err(b)) => assert_eq!(a, b, "reciprocity of the error for {input:?}"),
+        (a, b) => panic!("reciprocity: {a:?} one way, {b:?} the other, for {input:?}"),
+    }
+
+    // Power-of-two scaling of both points, where it stays exact.
+    let k = i32::from(input.scale) % 64;
+    let sc = |v: Vec3| formfactor_fuzz::pow2_scale(v, k);
+    let exact = |v: Vec3, w: Vec3| {
+        [v.x, v.y, v.z]
+            .iter()
+            .zip([w.x, w.y, w.z].iter())
+            .all(|(&a, &b)| {
+                b.is_finite()
+                    && (a == 0.0 || b.abs() >= f32::MIN_POSITIVE)
+                    && f64::from(b) == f64::from(a) * 2.0_f64.powi(k)
+            })
+    };
+    if forward.is_ok() && exact(r, sc(r)) && exact(s, sc(s)) {
+        let _ = check(sc(r), nr, sc(s), ns);
+    }
+});
