@@ -86,15 +86,16 @@ use crate::vec3::Vec3;
 /// - well-conditioned poses, where the contour terms' magnitudes sum to at
 ///   most `8 F` (sources in front of the receiver, and most straddling
 ///   ones): within `1e-5` relative (or `1e-9` absolute below `1e-3`);
-///   measured worst `5.8e-7` on 1970 random poses;
+///   measured worst `7.6e-7` on 1970 random poses;
 /// - ill-conditioned poses (slivers just above the tangent plane, sources
 ///   seen nearly edge-on, where the terms cancel): within
 ///   `max(64 ε (mass + sensitivity), 1e-8)` absolute, where `mass` is the
 ///   sum of the terms' magnitudes and `sensitivity` the effect of rounding
-///   the inputs; measured worst `3.8e-8` absolute on 1030 random poses.
+///   the inputs; measured worst `3.6e-8` absolute on 1030 random poses.
 /// - sources far smaller than their distance keep their relative accuracy
 ///   (no cancellation: the fan terms are formed from anchor-relative
-///   coordinates).
+///   coordinates), and so do edges passing close to the receiving point
+///   (the clip points are formed from the edge's moment `rₐ × e`).
 ///
 /// # Example
 ///
@@ -187,28 +188,49 @@ pub(crate) fn form_factor<M: Backend>(
             sum.edge::<M>(w, cl, ra.dot(rb), &prev, &pb, n);
             prev = pb;
         } else if a_in {
-            // Leaves the half-space at x = a + t·e; the sub-edge a→x keeps
-            // the direction of c.
-            let t = ha / (ha - hb);
-            let px = q.vertex::<M>(ra + e * t, frame.edge(anchor, a) + e * t);
-            sum.edge::<M>(w, t * cl, ra.dot(px.r), &prev, &px, n);
+            // Leaves the half-space at x, a fraction t along the edge.
+            let (t, rx) = crossing(n, ra, e, c, ha, hb);
+            let px = q.vertex::<M>(rx, frame.edge(anchor, a) + e * t);
+            sum.edge::<M>(w, length::<M>(ra.cross(rx)), ra.dot(rx), &prev, &px, n);
             prev = px;
             exit = Some(px);
         } else {
-            // Enters at y = b − s·e.
-            let s = hb / (hb - ha);
-            let py = q.vertex::<M>(rb - e * s, frame.edge(anchor, b) - e * s);
+            // Enters at y, a fraction s back from b.
+            let (t, ry) = crossing(n, ra, e, c, ha, hb);
+            let py = q.vertex::<M>(ry, frame.edge(anchor, a) + e * t);
             // The horizon edge x→y lies in the tangent plane, so its plane
             // normal is ±n exactly.
             if let Some(px) = exit.take() {
                 sum.horizon::<M>(&px, &py, n);
             }
             let pb = q.vertex::<M>(rb, frame.edge(anchor, b));
-            sum.edge::<M>(w, s * cl, py.r.dot(rb), &py, &pb, n);
+            sum.edge::<M>(w, length::<M>(ry.cross(rb)), ry.dot(rb), &py, &pb, n);
             prev = pb;
         }
     }
     Ok(unit_interval(sum.total() * (0.5 / PI)))
+}
+
+/// Where the edge from `a` (at `ra`, height `ha`) along `e` crosses the
+/// tangent plane: the fraction `t` along the edge and the point itself.
+///
+/// The point is `n × c / (n · e)` with the edge's moment `c = rₐ × e`: on
+/// the plane (`n · x = 0`) and on the edge's line (`x × e = c`) by
+/// construction, and accurate relative to its own distance from the
+/// receiver, however close to the receiver the edge passes (where
+/// `rₐ + t e` would lose everything to cancellation). Falls back to
+/// `rₐ + t e` if rounding leaves `n · e` without the sign of the crossing.
+#[inline]
+fn crossing(n: Vec3, ra: Vec3, e: Vec3, c: Vec3, ha: f32, hb: f32) -> (f32, Vec3) {
+    let ne = n.dot(e);
+    let exits = ha >= 0.0;
+    if (exits && ne < 0.0) || (!exits && ne > 0.0) {
+        let t = (ha / -ne).clamp(0.0, 1.0);
+        (t, n.cross(c) / ne)
+    } else {
+        let t = ha / (ha - hb);
+        (t, ra + e * t)
+    }
 }
 
 /// The anchor of the fan: the first vertex of the clipped polygon (the
@@ -246,8 +268,16 @@ impl Anchor {
     fn vertex<M: Backend>(&self, r: Vec3, d: Vec3) -> Point {
         let len = length::<M>(r);
         // r̂ − q̂ = [d − q̂ (d · (r_q + r)) / (|r_q| + |r|)] / |r|: exact
-        // algebra that never subtracts two nearly equal unit vectors.
-        let u = (d - self.dir * (d.dot(self.r + r) / (self.len + len))) / len;
+        // algebra that never subtracts two nearly equal unit vectors, and
+        // accurate to ε |d| / |r|. When the vertex is nearer the receiver
+        // than the anchor is to it (|r| < |d|, a clip point beside the
+        // receiver), the plain difference of unit vectors is the accurate
+        // one instead.
+        let u = if d.length_squared() < r.length_squared() {
+            (d - self.dir * (d.dot(self.r + r) / (self.len + len))) / len
+        } else {
+            r / len - self.dir
+        };
         Point { r, len, u }
     }
 }
