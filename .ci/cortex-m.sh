@@ -3,7 +3,8 @@
 # thumbv7em-none-eabihf (Cortex-M4F) and thumbv6m-none-eabi (Cortex-M0),
 # proves at link time that no panic path is left, runs the test vectors
 # under QEMU (mps2-an386 and microbit), and prints a size / stack /
-# instruction-count report.
+# instruction-count report. With a nightly toolchain it also bounds the
+# stack statically from the call graph (-Z emit-stack-sizes).
 #
 # Run from anywhere, as root, on a fresh machine: it installs what it needs
 # (rustup targets, llvm-tools, QEMU unpacked from Debian's package into
@@ -154,29 +155,56 @@ ln -sfn "$LIBM" vsqrt/libm-upstream
   { cat "$OUT/vsqrt-build.log"; fail "vsqrt build"; }
 icount mps2-an386 cortex-m4 "vsqrt/target/$M4/release/icount" m4-vsqrt
 
+# --------------------------------------------------- static stack bound --
+step "static stack bound: call graph of the vectors binary (nightly -Z emit-stack-sizes)"
+STATIC_OK=
+if cargo +nightly --version >/dev/null 2>&1 && rustup +nightly target add "$M4" "$M0" >/dev/null 2>&1; then
+  STATIC_OK=1
+  for t in "$M4" "$M0"; do
+    cargo +nightly build -q --release --target "$t" --bin vectors --target-dir target/stack-sizes \
+      --config "target.$t.rustflags=[\"-Zemit-stack-sizes\"]" || fail "$t: nightly stack-sizes build"
+    elf=target/stack-sizes/$t/release/vectors
+    "$LLVM/llvm-readobj" --stack-sizes "$elf" >"$OUT/stack-sizes-$t.txt"
+    "$LLVM/llvm-objdump" -d --no-show-raw-insn "$elf" >"$OUT/disassembly-$t.txt"
+    python3 scripts/stack.py "$OUT/stack-sizes-$t.txt" "$OUT/disassembly-$t.txt" "$LLVM" "$elf" >"$OUT/static-$t.txt"
+    echo "$t:"
+    cat "$OUT/static-$t.txt"
+  done
+else
+  echo "no nightly toolchain: static stack bound skipped (the painted figures stand)"
+fi
+
 # --------------------------------------------------------------- report --
 stack() { sed -n "s/^STACK $2 \{1,\}\([0-9]\{1,\}\)$/\1/p" "$1"; }
+bound() { [ -n "$STATIC_OK" ] && sed -n "s/^STATIC $2 \{1,\}\([0-9]\{1,\}[~?]\{0,1\}\) .*/\1/p" "$OUT/static-$1.txt"; }
 V4=$OUT/vectors-$M4.log
 V0=$OUT/vectors-$M0.log
 
 step "REPORT"
 echo "Flash bytes of the crate as the probe uses it (probe - empty probe), opt-level \"s\", fat LTO."
 echo "Per function: that function alone; shared code (libm, validation) counts in each, so the rows do not add up."
-echo "Stack: high-water mark of one call, by painting, worst over the test vectors (the caller's call included)."
-printf '\n%-30s %10s %10s %10s %10s\n' "function" "M4F flash" "M0 flash" "M4F stack" "M0 stack"
+echo "Stack bytes of one call: 'painted' is the high-water mark over the test vectors (stable build);"
+echo "'bound' the worst path of the call graph (nightly build; ~ where a callee's size is read from its prologue)."
+printf '\n%-30s %9s %9s %9s %9s %9s %9s\n' "" "M4F" "M0" "M4F stack" "M4F stack" "M0 stack" "M0 stack"
+printf '%-30s %9s %9s %9s %9s %9s %9s\n' "function" "flash" "flash" "painted" "bound" "painted" "bound"
 for f in $FUNCTIONS; do
-  s4=$(stack "$V4" "$f"); s0=$(stack "$V0" "$f")
-  printf '%-30s %10s %10s %10s %10s\n' "$f" "${BYTES[$M4,$f]}" "${BYTES[$M0,$f]}" "${s4:--}" "${s0:--}"
+  s4=$(stack "$V4" "$f"); s0=$(stack "$V0" "$f"); b4=$(bound "$M4" "$f" || true); b0=$(bound "$M0" "$f" || true)
+  printf '%-30s %9s %9s %9s %9s %9s %9s\n' "$f" "${BYTES[$M4,$f]}" "${BYTES[$M0,$f]}" "${s4:--}" "${b4:--}" "${s0:--}" "${b0:--}"
 done
-printf '%-30s %10s %10s\n' "all of the above" "${BYTES[$M4,all]}" "${BYTES[$M0,all]}"
+printf '%-30s %9s %9s\n' "all of the above" "${BYTES[$M4,all]}" "${BYTES[$M0,all]}"
 for f in $FAST_FUNCTIONS; do
-  printf '%-30s %10s %10s\n' "$f" "${BYTES[$M4,$f]}" "${BYTES[$M0,$f]}"
+  printf '%-30s %9s %9s\n' "$f" "${BYTES[$M4,$f]}" "${BYTES[$M0,$f]}"
 done
-printf '%-30s %10s %10s\n' "all, with fast::*" "${BYTES[$M4,fast]}" "${BYTES[$M0,fast]}"
+printf '%-30s %9s %9s\n' "all, with fast::*" "${BYTES[$M4,fast]}" "${BYTES[$M0,fast]}"
 w4=$(sed -n 's/^STACK [a-z_0-9]* *\([0-9]*\)/\1/p' "$V4" | sort -n | tail -1)
 w0=$(sed -n 's/^STACK [a-z_0-9]* *\([0-9]*\)/\1/p' "$V0" | sort -n | tail -1)
-printf '\nbudgets: flash <= 6144 (M4F) / 10240 (M0) bytes: %s / %s; worst stack <= 512 bytes: %s / %s\n' \
+printf '\nbudgets: flash <= 6144 (M4F) / 10240 (M0) bytes: %s / %s; worst stack <= 512 bytes: %s / %s painted' \
   "${BYTES[$M4,all]}" "${BYTES[$M0,all]}" "$w4" "$w0"
+if [ -n "$STATIC_OK" ]; then
+  printf ', %s / %s bound' "$(sed -n 's/^STATIC [a-z_0-9]* *\([0-9]*\).*/\1/p' "$OUT/static-$M4.txt" | sort -n | tail -1)" \
+    "$(sed -n 's/^STATIC [a-z_0-9]* *\([0-9]*\).*/\1/p' "$OUT/static-$M0.txt" | sort -n | tail -1)"
+fi
+echo
 
 printf '\nInstructions per evaluation (calibration subtracted):\n'
 printf '%-44s %10s %10s %10s %10s\n' "evaluation" "M4F libm" "M4F vsqrt" "M0 libm" "M0 fast"
