@@ -81,7 +81,11 @@ fn cube(rng: &mut Rng, half: f64) -> D3 {
 
 /// Two unit vectors `(u, w)` with `u × w = m`, at a random rotation about `m`.
 fn frame(rng: &mut Rng, m: D3) -> (D3, D3) {
-    let a = if m.0.abs() < 0.6 { D3(1.0, 0.0, 0.0) } else { D3(0.0, 1.0, 0.0) };
+    let a = if m.0.abs() < 0.6 {
+        D3(1.0, 0.0, 0.0)
+    } else {
+        D3(0.0, 1.0, 0.0)
+    };
     let u0 = a.cross(m).unit();
     let w0 = m.cross(u0);
     let phi = rng.range(0.0, TAU);
@@ -112,7 +116,11 @@ fn nonconvex_outline(rng: &mut Rng) -> Vec<(f64, f64)> {
             (0..k)
                 .map(|i| {
                     let a = phase + (i as f64 + rng.range(0.2, 0.8)) * TAU / k as f64;
-                    let r = if i % 2 == 0 { rng.range(0.7, 1.0) } else { rng.range(0.2, 0.6) };
+                    let r = if i % 2 == 0 {
+                        rng.range(0.7, 1.0)
+                    } else {
+                        rng.range(0.2, 0.6)
+                    };
                     (r * a.cos(), r * a.sin())
                 })
                 .collect()
@@ -142,8 +150,12 @@ fn nonconvex_outline(rng: &mut Rng) -> Vec<(f64, f64)> {
 
 fn centred(pts: Vec<(f64, f64)>) -> Vec<(f64, f64)> {
     let n = pts.len() as f64;
-    let (cx, cy) = pts.iter().fold((0.0, 0.0), |s, p| (s.0 + p.0 / n, s.1 + p.1 / n));
-    pts.iter().map(|p| ((p.0 - cx) * 1.4, (p.1 - cy) * 1.4)).collect()
+    let (cx, cy) = pts
+        .iter()
+        .fold((0.0, 0.0), |s, p| (s.0 + p.0 / n, s.1 + p.1 / n));
+    pts.iter()
+        .map(|p| ((p.0 - cx) * 1.4, (p.1 - cy) * 1.4))
+        .collect()
 }
 
 /// An outline placed at `center` in the plane with front normal `m`,
@@ -426,15 +438,92 @@ fn kernel(rng: &mut Rng) -> Case {
 
 /// Every family, in report order.
 pub const FAMILIES: &[Family] = &[
-    Family { name: "generic", about: "generic poses, convex 3-8 vertices", goal: Goal::WellConditioned, full: 50_000, short: 10_000, make: generic },
-    Family { name: "offset", about: "generic poses translated by |o| up to 1e4", goal: Goal::WellConditioned, full: 50_000, short: 10_000, make: offset },
-    Family { name: "straddling", about: "sources forced across the tangent plane", goal: Goal::WellConditioned, full: 50_000, short: 10_000, make: straddling },
-    Family { name: "scaled", about: "generic poses scaled by 10^(-18..18)", goal: Goal::WellConditioned, full: 50_000, short: 10_000, make: scaled },
-    Family { name: "nonconvex", about: "star, L and U sources, 5-12 vertices", goal: Goal::WellConditioned, full: 50_000, short: 10_000, make: nonconvex },
-    Family { name: "tiny-far", about: "size/distance 1e-6..1e-1", goal: Goal::TinyFar, full: 50_000, short: 10_000, make: tiny_far },
-    Family { name: "near-plane", about: "receiver 1e-7..1e-1 above the source plane", goal: Goal::IllConditioned, full: 50_000, short: 10_000, make: near_plane },
-    Family { name: "near-edge", about: "an edge 1e-7..1e-1 from the receiver", goal: Goal::IllConditioned, full: 50_000, short: 10_000, make: near_edge },
-    Family { name: "huge-close", about: "size/distance 1e1..1e6, tilted receivers", goal: Goal::IllConditioned, full: 50_000, short: 10_000, make: huge_close },
-    Family { name: "disk", about: "point_to_disk, generic and grazing", goal: Goal::Formula, full: 100_000, short: 20_000, make: disk },
-    Family { name: "kernel", about: "point_to_point, generic and grazing", goal: Goal::Formula, full: 100_000, short: 20_000, make: kernel },
+    Family {
+        name: "generic",
+        about: "generic poses, convex 3-8 vertices",
+        goal: Goal::WellConditioned,
+        full: 50_000,
+        short: 10_000,
+        make: generic,
+    },
+    Family {
+        name: "offset",
+        about: "generic poses translated by |o| up to 1e4",
+        goal: Goal::WellConditioned,
+        full: 50_000,
+        short: 10_000,
+        make: offset,
+    },
+    Family {
+        name: "straddling",
+        about: "sources forced across the tangent plane",
+        goal: Goal::WellConditioned,
+        full: 50_000,
+        short: 10_000,
+        make: straddling,
+    },
+    Family {
+        name: "scaled",
+        about: "generic poses scaled by 10^(-18..18)",
+        goal: Goal::WellConditioned,
+        full: 50_000,
+        short: 10_000,
+        make: scaled,
+    },
+    Family {
+        name: "nonconvex",
+        about: "star, L and U sources, 5-12 vertices",
+        goal: Goal::WellConditioned,
+        full: 50_000,
+        short: 10_000,
+        make: nonconvex,
+    },
+    Family {
+        name: "tiny-far",
+        about: "size/distance 1e-6..1e-1",
+        goal: Goal::TinyFar,
+        full: 50_000,
+        short: 10_000,
+        make: tiny_far,
+    },
+    Family {
+        name: "near-plane",
+        about: "receiver 1e-7..1e-1 above the source plane",
+        goal: Goal::IllConditioned,
+        full: 50_000,
+        short: 10_000,
+        make: near_plane,
+    },
+    Family {
+        name: "near-edge",
+        about: "an edge 1e-7..1e-1 from the receiver",
+        goal: Goal::IllConditioned,
+        full: 50_000,
+        short: 10_000,
+        make: near_edge,
+    },
+    Family {
+        name: "huge-close",
+        about: "size/distance 1e1..1e6, tilted receivers",
+        goal: Goal::IllConditioned,
+        full: 50_000,
+        short: 10_000,
+        make: huge_close,
+    },
+    Family {
+        name: "disk",
+        about: "point_to_disk, generic and grazing",
+        goal: Goal::Formula,
+        full: 100_000,
+        short: 20_000,
+        make: disk,
+    },
+    Family {
+        name: "kernel",
+        about: "point_to_point, generic and grazing",
+        goal: Goal::Formula,
+        full: 100_000,
+        short: 20_000,
+        make: kernel,
+    },
 ];

@@ -153,10 +153,7 @@ fn two_pi() -> Float {
 /// The point-to-polygon form factor on the exact inputs.
 pub fn polygon(p: [f32; 3], n: [f32; 3], vertices: &[[f32; 3]]) -> Reference {
     let ph = Hp::from_f32(p);
-    let r: Vec<Hp> = vertices
-        .iter()
-        .map(|&v| Hp::from_f32(v).sub(&ph))
-        .collect();
+    let r: Vec<Hp> = vertices.iter().map(|&v| Hp::from_f32(v).sub(&ph)).collect();
     contour(&Hp::from_f32(n).unit(), &r)
 }
 
@@ -192,7 +189,10 @@ fn contour(n: &Hp, r: &[Hp]) -> Reference {
     // Sutherland–Hodgman against n · x ≥ 0.
     let h: Vec<Float> = r.iter().map(|x| n.dot(x)).collect();
     if h.iter().all(|x| x.cmp0() != Some(Ordering::Greater)) {
-        let top = h.iter().map(Float::to_f64).fold(f64::NEG_INFINITY, f64::max);
+        let top = h
+            .iter()
+            .map(Float::to_f64)
+            .fold(f64::NEG_INFINITY, f64::max);
         return Reference::WhollyBehind(-top / reach);
     }
     let mut clipped: Vec<Hp> = Vec::with_capacity(2 * k);
@@ -259,11 +259,13 @@ pub fn kernel_floor(p: [f32; 3], n: [f32; 3], q: [f32; 3], m: [f32; 3]) -> Refer
 
 fn disk_of(d: &Hp, n: [f32; 3], m: [f32; 3], area: f32) -> Reference {
     let (cr, cs, d2) = cosines(d, n, m);
-    if cr.cmp0() != Some(Ordering::Greater)
-        || cs.cmp0() != Some(Ordering::Greater)
-        || !(area > 0.0)
+    if cr.cmp0() != Some(Ordering::Greater) || cs.cmp0() != Some(Ordering::Greater) || !(area > 0.0)
     {
-        let margin = if area > 0.0 { -cr.to_f64().min(cs.to_f64()) } else { f64::INFINITY };
+        let margin = if area > 0.0 {
+            -cr.to_f64().min(cs.to_f64())
+        } else {
+            f64::INFINITY
+        };
         return Reference::Behind(margin);
     }
     let a = hp(area);

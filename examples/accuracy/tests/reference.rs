@@ -3,7 +3,6 @@
 //! the crate, included by path) on sampled cases of every polygon family.
 
 #[path = "../../../tests/common/oracle.rs"]
-#[allow(dead_code)]
 mod oracle;
 
 use formfactor_accuracy::cases::{Case, FAMILIES};
@@ -15,7 +14,10 @@ fn value(r: Reference) -> f64 {
 }
 
 fn close(got: f64, want: f64, tol: f64, what: &str) {
-    assert!((got - want).abs() <= tol, "{what}: got {got:e}, want {want:e}, tol {tol:e}");
+    assert!(
+        (got - want).abs() <= tol,
+        "{what}: got {got:e}, want {want:e}, tol {tol:e}"
+    );
 }
 
 #[test]
@@ -23,37 +25,124 @@ fn published_polygon_values() {
     let z = [0.0_f32, 0.0, 1.0];
     let o = [0.0_f32; 3];
     let rect = |a: f32, b: f32, c: f32| vec![[0.0, 0.0, c], [0.0, b, c], [a, b, c], [a, 0.0, c]];
-    close(value(reference::polygon(o, z, &rect(1.0, 1.0, 1.0))), 0.138_531_606_0, 1e-10, "B-3 1,1,1");
-    close(value(reference::polygon(o, z, &rect(2.0, 1.0, 1.0))), 0.167_375_009_9, 1e-10, "B-3 2,1,1");
-    close(value(reference::polygon(o, z, &rect(0.5, 0.5, 1.0))), 0.059_864_117_6, 1e-10, "B-3 .5,.5,1");
+    close(
+        value(reference::polygon(o, z, &rect(1.0, 1.0, 1.0))),
+        0.138_531_606_0,
+        1e-10,
+        "B-3 1,1,1",
+    );
+    close(
+        value(reference::polygon(o, z, &rect(2.0, 1.0, 1.0))),
+        0.167_375_009_9,
+        1e-10,
+        "B-3 2,1,1",
+    );
+    close(
+        value(reference::polygon(o, z, &rect(0.5, 0.5, 1.0))),
+        0.059_864_117_6,
+        1e-10,
+        "B-3 .5,.5,1",
+    );
     let sq = |h: f32, s: f32| vec![[-s, -s, h], [-s, s, h], [s, s, h], [s, -s, h]];
-    close(value(reference::polygon(o, z, &sq(1.0, 0.5))), 0.239_456_470_5, 1e-10, "unit square");
-    close(value(reference::polygon(o, z, &sq(1.0, 0.0005))), 3.183_097_801e-7, 1e-13, "tiny square (0.0005 rounds up in f32)");
-    close(value(reference::polygon(o, z, &sq(1e-3, 0.5))), 0.999_996_726_8, 1e-10, "close square");
+    close(
+        value(reference::polygon(o, z, &sq(1.0, 0.5))),
+        0.239_456_470_5,
+        1e-10,
+        "unit square",
+    );
+    close(
+        value(reference::polygon(o, z, &sq(1.0, 0.0005))),
+        3.183_097_801e-7,
+        1e-13,
+        "tiny square (0.0005 rounds up in f32)",
+    );
+    close(
+        value(reference::polygon(o, z, &sq(1e-3, 0.5))),
+        0.999_996_726_8,
+        1e-10,
+        "close square",
+    );
     let mut rev = sq(1.0, 0.5);
     rev.reverse();
-    assert!(reference::polygon(o, z, &rev).is_structural_zero(), "reversed");
-    let perp = vec![[0.0, 1.0, 0.0], [1.0, 1.0, 0.0], [1.0, 1.0, 1.0], [0.0, 1.0, 1.0]];
-    close(value(reference::polygon(o, z, &perp)), 0.055_734_197_0, 1e-10, "perpendicular");
-    let half = vec![[-0.5, 1.0, -0.5], [0.5, 1.0, -0.5], [0.5, 1.0, 0.5], [-0.5, 1.0, 0.5]];
-    close(value(reference::polygon(o, z, &half)), 0.027_855_382_4, 1e-10, "half clipped");
-    let behind = vec![[-0.5, 1.0, -1.5], [0.5, 1.0, -1.5], [0.5, 1.0, -0.5], [-0.5, 1.0, -0.5]];
-    assert!(reference::polygon(o, z, &behind).is_structural_zero(), "wholly behind");
-    let back = vec![[-0.5, -0.5, -1.0], [0.5, -0.5, -1.0], [0.5, 0.5, -1.0], [-0.5, 0.5, -1.0]];
-    assert!(reference::polygon(o, z, &back).is_structural_zero(), "behind the receiver");
+    assert!(
+        reference::polygon(o, z, &rev).is_structural_zero(),
+        "reversed"
+    );
+    let perp = vec![
+        [0.0, 1.0, 0.0],
+        [1.0, 1.0, 0.0],
+        [1.0, 1.0, 1.0],
+        [0.0, 1.0, 1.0],
+    ];
+    close(
+        value(reference::polygon(o, z, &perp)),
+        0.055_734_197_0,
+        1e-10,
+        "perpendicular",
+    );
+    let half = vec![
+        [-0.5, 1.0, -0.5],
+        [0.5, 1.0, -0.5],
+        [0.5, 1.0, 0.5],
+        [-0.5, 1.0, 0.5],
+    ];
+    close(
+        value(reference::polygon(o, z, &half)),
+        0.027_855_382_4,
+        1e-10,
+        "half clipped",
+    );
+    let behind = vec![
+        [-0.5, 1.0, -1.5],
+        [0.5, 1.0, -1.5],
+        [0.5, 1.0, -0.5],
+        [-0.5, 1.0, -0.5],
+    ];
+    assert!(
+        reference::polygon(o, z, &behind).is_structural_zero(),
+        "wholly behind"
+    );
+    let back = vec![
+        [-0.5, -0.5, -1.0],
+        [0.5, -0.5, -1.0],
+        [0.5, 0.5, -1.0],
+        [-0.5, 0.5, -1.0],
+    ];
+    assert!(
+        reference::polygon(o, z, &back).is_structural_zero(),
+        "behind the receiver"
+    );
 }
 
 #[test]
 fn published_kernel_and_disk_values() {
     let (o, z, mz) = ([0.0_f32; 3], [0.0_f32, 0.0, 1.0], [0.0_f32, 0.0, -1.0]);
-    close(value(reference::kernel(o, z, [0.0, 0.0, 1.0], mz)), 1.0 / core::f64::consts::PI, 1e-15, "kernel");
-    assert!(reference::kernel(o, z, [0.0, 0.0, 1.0], z).is_structural_zero(), "back to back");
+    close(
+        value(reference::kernel(o, z, [0.0, 0.0, 1.0], mz)),
+        1.0 / core::f64::consts::PI,
+        1e-15,
+        "kernel",
+    );
+    assert!(
+        reference::kernel(o, z, [0.0, 0.0, 1.0], z).is_structural_zero(),
+        "back to back"
+    );
     let pi = core::f64::consts::PI as f32;
     for (r, want) in [(1.0_f32, 0.5), (0.1, 0.009_900_99), (3.0, 0.9)] {
         let a = pi * r * r;
-        close(value(reference::disk(o, z, [0.0, 0.0, 1.0], mz, a)), want, 1e-7, "coaxial disk");
+        close(
+            value(reference::disk(o, z, [0.0, 0.0, 1.0], mz, a)),
+            want,
+            1e-7,
+            "coaxial disk",
+        );
     }
-    close(value(reference::disk(o, z, [1.0, 0.0, 1.0], mz, pi)), 0.166_666_7, 1e-7, "offset disk");
+    close(
+        value(reference::disk(o, z, [1.0, 0.0, 1.0], mz, pi)),
+        0.166_666_7,
+        1e-7,
+        "offset disk",
+    );
 }
 
 /// The reference against adaptive quadrature of the kernel (a different
@@ -77,13 +166,19 @@ fn agrees_with_quadrature() {
                 &poly,
                 1e-10,
             );
-            let c = oracle::polygon_contour(oracle::V3::from_f32(p), oracle::V3::from_f32(n), &poly);
+            let c =
+                oracle::polygon_contour(oracle::V3::from_f32(p), oracle::V3::from_f32(n), &poly);
             // Offset sources are non-planar by the rounding of their world
             // coordinates (the contour sum and a planar quadrature differ
             // there); near-plane and near-edge receivers sit next to the
             // kernel's singularity, beyond the quadrature's reach.
             if !matches!(fam.name, "offset" | "near-plane" | "near-edge") {
-                close(r, q, 1e-7 + 1e-6 * q.abs(), &format!("{} case {i} vs quadrature", fam.name));
+                close(
+                    r,
+                    q,
+                    1e-7 + 1e-6 * q.abs(),
+                    &format!("{} case {i} vs quadrature", fam.name),
+                );
             }
             close(r, c, 1e-9, &format!("{} case {i} vs f64 contour", fam.name));
             checked += 1;

@@ -5,6 +5,10 @@
 //!        [--count N] [--family NAME] [--case I]
 //! ```
 
+// `!(x > 0.0)` is written on purpose: it is true for NaN, so a NaN takes the
+// failing branch.
+#![allow(clippy::neg_cmp_op_on_partial_ord)]
+
 use std::process::ExitCode;
 use std::sync::atomic::{AtomicUsize, Ordering};
 use std::time::Instant;
@@ -29,7 +33,11 @@ fn usage() -> ! {
     eprintln!(
         "usage: report [--seed N] [--short] [--check-goals] [--threads N] [--count N] \
          [--family NAME] [--case I]\nfamilies: {}",
-        FAMILIES.iter().map(|f| f.name).collect::<Vec<_>>().join(", ")
+        FAMILIES
+            .iter()
+            .map(|f| f.name)
+            .collect::<Vec<_>>()
+            .join(", ")
     );
     std::process::exit(2)
 }
@@ -91,7 +99,9 @@ fn run(seed: u64, jobs: &[(usize, usize)], threads: usize) -> Vec<Vec<Outcome>> 
                     let mut out = Vec::new();
                     loop {
                         let t = next.fetch_add(1, Ordering::Relaxed);
-                        let Some(&(f, lo, hi)) = tasks.get(t) else { break };
+                        let Some(&(f, lo, hi)) = tasks.get(t) else {
+                            break;
+                        };
                         for i in lo..hi {
                             out.push(eval::evaluate(f, i, &make(seed, f, i)));
                         }
@@ -100,7 +110,10 @@ fn run(seed: u64, jobs: &[(usize, usize)], threads: usize) -> Vec<Vec<Outcome>> 
                 })
             })
             .collect();
-        handles.into_iter().flat_map(|h| h.join().expect("worker")).collect()
+        handles
+            .into_iter()
+            .flat_map(|h| h.join().expect("worker"))
+            .collect()
     });
     all.sort_by_key(|o| (o.family, o.index));
     let mut by = vec![Vec::new(); FAMILIES.len()];
@@ -145,7 +158,11 @@ fn summarise(family: &Family, out: &[Outcome]) -> Summary {
     let measured: Vec<&Outcome> = out.iter().filter(|o| o.err.is_finite()).collect();
     // Ulp statistics leave out the references that are zero by
     // construction: those have their own columns.
-    let valued: Vec<&Outcome> = measured.iter().copied().filter(|o| !o.structural_zero).collect();
+    let valued: Vec<&Outcome> = measured
+        .iter()
+        .copied()
+        .filter(|o| !o.structural_zero)
+        .collect();
     let mut ulps: Vec<f64> = valued.iter().map(|o| o.ulps()).collect();
     ulps.sort_by(f64::total_cmp);
     let arg_max = |set: &[&Outcome], key: &dyn Fn(&Outcome) -> f64| {
@@ -224,8 +241,23 @@ fn goal_missed(family: &Family, s: &Summary) -> Option<String> {
     (!why.is_empty()).then(|| why.join("; "))
 }
 
+/// A statistic: two decimals, or three significant digits in exponent form
+/// from 10⁵ up.
+fn num(x: f64) -> String {
+    if x.abs() >= 1e5 {
+        format!("{x:.2e}")
+    } else {
+        format!("{x:.2}")
+    }
+}
+
 fn hex3(a: [f32; 3]) -> String {
-    format!("[{:#010x}, {:#010x}, {:#010x}]", a[0].to_bits(), a[1].to_bits(), a[2].to_bits())
+    format!(
+        "[{:#010x}, {:#010x}, {:#010x}]",
+        a[0].to_bits(),
+        a[1].to_bits(),
+        a[2].to_bits()
+    )
 }
 
 fn dec3(a: [f32; 3]) -> String {
@@ -267,7 +299,11 @@ fn print_outcome(o: &Outcome) {
         "      crate {got}, reference {:.17e}{}, |err| {:.3e} = {:.2} ulp, floor {:.3e}, \
          allowance ratio {:.3}",
         o.reference,
-        if o.structural_zero { " (zero by construction)" } else { "" },
+        if o.structural_zero {
+            " (zero by construction)"
+        } else {
+            ""
+        },
         o.err,
         o.ulps(),
         o.floor,
@@ -292,7 +328,10 @@ fn main() -> ExitCode {
     println!("crate source: {}", env!("FORMFACTOR_SOURCE"));
 
     if let (Some(name), Some(i)) = (&o.family, o.case) {
-        let f = FAMILIES.iter().position(|x| x.name == name).expect("checked");
+        let f = FAMILIES
+            .iter()
+            .position(|x| x.name == name)
+            .expect("checked");
         let case = make(o.seed, f, i);
         let out = eval::evaluate(f, i, &case);
         print_case(o.seed, f, &out, "single case");
@@ -332,27 +371,38 @@ fn main() -> ExitCode {
     );
     println!();
     println!(
-        "{:<11} {:>6} {:>4} {:>7} {:>6} {:>11} {:>7} {:>8} {:>8} {:>10} {:>9} {:>9} {:>8}",
-        "family", "cases", "Err", "NaN/Inf", "out01", "zero/≠0/tie", "median", "p99", "p99.9",
-        "max ulp", "max abs", "ratio", "<=64"
+        "{:<11} {:>6} {:>4} {:>7} {:>6} {:>11} {:>7} {:>9} {:>9} {:>9} {:>9} {:>9} {:>9}",
+        "family",
+        "cases",
+        "Err",
+        "NaN/Inf",
+        "out01",
+        "zero/≠0/tie",
+        "median",
+        "p99",
+        "p99.9",
+        "max ulp",
+        "max abs",
+        "ratio",
+        "<=64"
     );
     let mut summaries = Vec::new();
     for &(f, _) in &jobs {
         let s = summarise(&FAMILIES[f], &by[f]);
         println!(
-            "{:<11} {:>6} {:>4} {:>7} {:>6} {:>11} {:>7.2} {:>8.1} {:>8.1} {:>10.4} {:>9.2e} {:>9.3} {:>7.4}%",
+            "{:<11} {:>6} {:>4} {:>7} {:>6} {:>11} {:>7} {:>9} {:>9} {:>9} {:>9.2e} {:>9} {:>8.4}%",
             FAMILIES[f].name,
             s.count,
             s.errs,
             s.non_finite,
             s.out_of_range,
             format!("{}/{}/{}", s.ref_zeros, s.zero_violations, s.zero_ties),
-            s.median,
-            s.p99,
-            s.p999,
-            s.max_ulps,
+            num(s.median),
+            num(s.p99),
+            num(s.p999),
+            num(s.max_ulps),
             s.max_abs,
-            s.max_ratio,
+            num(s.max_ratio),
             100.0 * s.within_64
         );
         summaries.push((f, s));
@@ -398,10 +448,17 @@ fn main() -> ExitCode {
         .flatten()
         .filter(|x| {
             let bounded = FAMILIES[x.family].name != "kernel";
-            x.result.is_err() || x.non_finite() || x.out_of_range(bounded) || x.hard_zero_violation()
+            x.result.is_err()
+                || x.non_finite()
+                || x.out_of_range(bounded)
+                || x.hard_zero_violation()
         })
         .collect();
-    let ties: Vec<&Outcome> = by.iter().flatten().filter(|x| x.zero_violation() && x.tie).collect();
+    let ties: Vec<&Outcome> = by
+        .iter()
+        .flatten()
+        .filter(|x| x.zero_violation() && x.tie)
+        .collect();
     println!();
     println!(
         "robustness: {} case(s) with an Err, NaN/Inf, out-of-range value or nonzero result \
@@ -434,7 +491,13 @@ fn main() -> ExitCode {
         println!("FAILED: {missed} family goal(s) missed");
         return ExitCode::FAILURE;
     }
-    println!("{}", if o.check_goals { "all goals met" } else { "done" });
+    println!(
+        "{}",
+        if o.check_goals {
+            "all goals met"
+        } else {
+            "done"
+        }
+    );
     ExitCode::SUCCESS
 }
-
