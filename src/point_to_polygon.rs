@@ -188,16 +188,16 @@ pub(crate) fn form_factor<M: Backend>(
             sum.edge::<M>(w, cl, ra.dot(rb), &prev, &pb, n);
             prev = pb;
         } else if a_in {
-            // Leaves the half-space at x, a fraction t along the edge.
-            let (t, rx) = crossing(n, ra, e, c, ha, hb);
-            let px = q.vertex::<M>(rx, frame.edge(anchor, a) + e * t);
+            // Leaves the half-space at x.
+            let (rx, dx) = crossing(&q, n, frame.edge(anchor, a), e, c, (ha, hb));
+            let px = q.vertex::<M>(rx, dx);
             sum.edge::<M>(w, length::<M>(ra.cross(rx)), ra.dot(rx), &prev, &px, n);
             prev = px;
             exit = Some(px);
         } else {
-            // Enters at y, a fraction s back from b.
-            let (t, ry) = crossing(n, ra, e, c, ha, hb);
-            let py = q.vertex::<M>(ry, frame.edge(anchor, a) + e * t);
+            // Enters at y.
+            let (ry, dy) = crossing(&q, n, frame.edge(anchor, a), e, c, (ha, hb));
+            let py = q.vertex::<M>(ry, dy);
             // The horizon edge x→y lies in the tangent plane, so its plane
             // normal is ±n exactly.
             if let Some(px) = exit.take() {
@@ -211,26 +211,38 @@ pub(crate) fn form_factor<M: Backend>(
     Ok(unit_interval(sum.total() * (0.5 / PI)))
 }
 
-/// Where the edge from `a` (at `ra`, height `ha`) along `e` crosses the
-/// tangent plane: the fraction `t` along the edge and the point itself.
+/// Where the edge from `a` along `e` crosses the tangent plane, as the
+/// crossing's receiver-relative and anchor-relative positions `(r, d)`,
+/// given `a`'s anchor-relative `dₐ`, the edge's moment `c = rₐ × e` and the heights
+/// of both ends.
 ///
-/// The point is `n × c / (n · e)` with the edge's moment `c = rₐ × e`: on
-/// the plane (`n · x = 0`) and on the edge's line (`x × e = c`) by
-/// construction, and accurate relative to its own distance from the
-/// receiver, however close to the receiver the edge passes (where
-/// `rₐ + t e` would lose everything to cancellation). Falls back to
-/// `rₐ + t e` if rounding leaves `n · e` without the sign of the crossing.
+/// The two positions describe one point to within rounding of the smaller
+/// of them (the form factor is stationary under moving a crossing along
+/// the horizon, so consistency matters more than position). Near the
+/// receiver the point is `n × c / (n · e)`: on the plane (`n · x = 0`) and
+/// on the edge's line (`x × e = c`) by construction, and accurate relative
+/// to its own small distance from the receiver, where `rₐ + t e` would lose
+/// everything to cancellation; `d` follows from it. Elsewhere `d = dₐ + t e`,
+/// accurate relative to the distance from the anchor, and `r` follows.
 #[inline]
-fn crossing(n: Vec3, ra: Vec3, e: Vec3, c: Vec3, ha: f32, hb: f32) -> (f32, Vec3) {
+fn crossing(q: &Anchor, n: Vec3, da: Vec3, e: Vec3, c: Vec3, (ha, hb): (f32, f32)) -> (Vec3, Vec3) {
     let ne = n.dot(e);
-    let exits = ha >= 0.0;
-    if (exits && ne < 0.0) || (!exits && ne > 0.0) {
-        let t = (ha / -ne).clamp(0.0, 1.0);
-        (t, n.cross(c) / ne)
+    // Rounding can leave n · e without the sign of the crossing when the
+    // edge barely leaves the plane; the heights then give t.
+    let proper = if ha >= 0.0 { ne < 0.0 } else { ne > 0.0 };
+    let t = if proper {
+        (ha / -ne).clamp(0.0, 1.0)
     } else {
-        let t = ha / (ha - hb);
-        (t, ra + e * t)
+        ha / (ha - hb)
+    };
+    let d = da + e * t;
+    if proper {
+        let r = n.cross(c) / ne;
+        if r.length_squared() < d.length_squared() {
+            return (r, r - q.r);
+        }
     }
+    (q.r + d, d)
 }
 
 /// The anchor of the fan: the first vertex of the clipped polygon (the
