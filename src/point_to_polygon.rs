@@ -178,20 +178,17 @@ pub(crate) fn form_factor<M: Backend>(
             continue;
         }
         let e = frame.edge(a, b);
+        // The edge's moment: its great circle's axis, |c| = |rₐ × r_b|.
         let c = ra.cross(e);
-        let cl = length::<M>(c);
-        // The cosine between the receiver normal and the edge's plane
-        // normal, oriented so that a front-facing source sums positive.
-        let w = if cl > 0.0 { -n.dot(c) / cl } else { 0.0 };
         if a_in && b_in {
             let pb = q.vertex::<M>(rb, frame.edge(anchor, b));
-            sum.edge::<M>(w, cl, ra.dot(rb), &prev, &pb, n);
+            sum.edge::<M>(&q, c, length::<M>(c), ra.dot(rb), &prev, &pb, n);
             prev = pb;
         } else if a_in {
             // Leaves the half-space at x.
             let (rx, dx) = crossing(&q, n, frame.edge(anchor, a), e, c, (ha, hb));
             let px = q.vertex::<M>(rx, dx);
-            sum.edge::<M>(w, length::<M>(ra.cross(rx)), ra.dot(rx), &prev, &px, n);
+            sum.edge::<M>(&q, c, length::<M>(ra.cross(rx)), ra.dot(rx), &prev, &px, n);
             prev = px;
             exit = Some(px);
         } else {
@@ -201,10 +198,10 @@ pub(crate) fn form_factor<M: Backend>(
             // The horizon edge x→y lies in the tangent plane, so its plane
             // normal is ±n exactly.
             if let Some(px) = exit.take() {
-                sum.horizon::<M>(&px, &py, n);
+                sum.horizon::<M>(&q, &px, &py, n);
             }
             let pb = q.vertex::<M>(rb, frame.edge(anchor, b));
-            sum.edge::<M>(w, length::<M>(ry.cross(rb)), ry.dot(rb), &py, &pb, n);
+            sum.edge::<M>(&q, c, length::<M>(ry.cross(rb)), ry.dot(rb), &py, &pb, n);
             prev = pb;
         }
     }
@@ -304,22 +301,24 @@ struct Point {
     u: Vec3,
 }
 
-/// `θ − sin θ` for `0 ≤ θ ≤ π`: a series below 0.75 (relative error below
-/// 2⁻²⁴), else the difference with `sin θ = s / (|rₐ| |r_b|)`, which loses at
-/// most a factor 6 to cancellation there.
+/// `θ − sin θ` for `0 ≤ θ ≤ SERIES_LIMIT` by its series, with relative
+/// error below 2⁻²⁴ (the first omitted term, `θ¹³/13!`, is below that
+/// fraction of `θ³/6` there).
 #[inline]
-fn theta_minus_sin(theta: f32, s: f32, a: &Point, b: &Point) -> f32 {
-    if theta < 0.75 {
-        let t2 = theta * theta;
-        theta
-            * t2
-            * (1.0 / 6.0
-                - t2 * (1.0 / 120.0
-                    - t2 * (1.0 / 5040.0 - t2 * (1.0 / 362_880.0 - t2 * (1.0 / 39_916_800.0)))))
-    } else {
-        theta - s / (a.len * b.len)
-    }
+fn theta_minus_sin(theta: f32) -> f32 {
+    let t2 = theta * theta;
+    theta
+        * t2
+        * (1.0 / 6.0
+            - t2 * (1.0 / 120.0
+                - t2 * (1.0 / 5040.0 - t2 * (1.0 / 362_880.0 - t2 * (1.0 / 39_916_800.0)))))
 }
+
+/// Arcs longer than this are halved (at most three times, as `π / 8` is
+/// below it) before their segment is taken from the series: the area of a
+/// long arc's segment then goes into fan triangles, formed from
+/// coordinates, instead of into `θ − sin θ` with its cancellation.
+const SERIES_LIMIT: f32 = 0.75;
 
 /// Lambert's sum regrouped into small terms. For each edge of the clipped
 /// polygon: the area between its projected arc and its chord,
@@ -341,24 +340,70 @@ struct Sum {
 }
 
 impl Sum {
-    /// An edge (or sub-edge) from `a` to `b` whose plane has cosine weight
-    /// `w`, with `|rₐ × r_b| = s` and `rₐ · r_b = d`.
+    /// An edge (or sub-edge) from `a` to `b` on the great circle with
+    /// moment `c` (`c ∥ rₐ × r_b`), with `|rₐ × r_b| = s` and `rₐ · r_b = d`.
     #[inline]
-    fn edge<M: Backend>(&mut self, w: f32, s: f32, d: f32, a: &Point, b: &Point, n: Vec3) {
-        let theta = M::atan2(s, d);
-        self.segments += w * theta_minus_sin(theta, s, a, b);
-        self.fan += n.dot(a.u.cross(b.u));
+    fn edge<M: Backend>(
+        &mut self,
+        q: &Anchor,
+        c: Vec3,
+        s: f32,
+        d: f32,
+        a: &Point,
+        b: &Point,
+        n: Vec3,
+    ) {
+        let cl = length::<M>(c);
+        if !(cl > 0.0) {
+            // A degenerate edge through the receiver: no area.
+            self.fan += n.dot(a.u.cross(b.u));
+            return;
+        }
+        let axis = c / cl;
+        self.arc::<M>(q, -n.dot(axis), axis, M::atan2(s, d), a, b, n, 0);
     }
 
-    /// A horizon edge from `x` to `y`, in the tangent plane: its plane
-    /// normal is `±n`, so `w = ∓1` exactly, with the sign of the turn.
+    /// A horizon edge from `x` to `y`, in the tangent plane: its great
+    /// circle's axis is `±n`, so `w = ∓1` exactly, with the sign of the turn.
     #[inline]
-    fn horizon<M: Backend>(&mut self, x: &Point, y: &Point, n: Vec3) {
+    fn horizon<M: Backend>(&mut self, q: &Anchor, x: &Point, y: &Point, n: Vec3) {
         let s = n.dot(x.r.cross(y.r));
-        let phi = M::atan2(s.abs(), x.r.dot(y.r));
-        let seg = theta_minus_sin(phi, s.abs(), x, y);
-        self.segments -= if s < 0.0 { -seg } else { seg };
-        self.fan += n.dot(x.u.cross(y.u));
+        let (w, axis) = if s < 0.0 { (1.0, -n) } else { (-1.0, n) };
+        self.arc::<M>(q, w, axis, M::atan2(s.abs(), x.r.dot(y.r)), x, y, n, 0);
+    }
+
+    /// The arc of angle `theta` from `a` to `b` about `axis`, with weight
+    /// `w`: its segment and its chord's fan triangle, halved while longer
+    /// than [`SERIES_LIMIT`].
+    #[allow(clippy::too_many_arguments)] // The arc's full state, recursed.
+    fn arc<M: Backend>(
+        &mut self,
+        q: &Anchor,
+        w: f32,
+        axis: Vec3,
+        theta: f32,
+        a: &Point,
+        b: &Point,
+        n: Vec3,
+        depth: u32,
+    ) {
+        if theta <= SERIES_LIMIT || depth >= 3 {
+            self.segments += w * theta_minus_sin(theta);
+            self.fan += n.dot(a.u.cross(b.u));
+            return;
+        }
+        // The arc's midpoint: the bisector axis × (â − b̂), well conditioned
+        // for long arcs (|â − b̂| > 0.7), also near θ = π.
+        let m = axis.cross(a.r / a.len - b.r / b.len);
+        let ml = length::<M>(m);
+        let mid = Point {
+            r: m / ml,
+            len: 1.0,
+            u: m / ml - q.dir,
+        };
+        let half = 0.5 * theta;
+        self.arc::<M>(q, w, axis, half, a, &mid, n, depth.saturating_add(1));
+        self.arc::<M>(q, w, axis, half, &mid, b, n, depth.saturating_add(1));
     }
 
     #[inline]
