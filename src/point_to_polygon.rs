@@ -167,7 +167,7 @@ pub(crate) fn form_factor<M: Backend>(
     let next = ordered().skip(1).chain(ordered().take(1));
 
     let q = Anchor::new::<M>(rel(anchor));
-    let mut sum = Sum::default();
+    let mut sum = Sum::new(n, &q);
     let mut prev = q.point();
     let mut exit: Option<Point> = None;
     for (a, b) in ordered().zip(next) {
@@ -182,13 +182,13 @@ pub(crate) fn form_factor<M: Backend>(
         let c = ra.cross(e);
         if a_in && b_in {
             let pb = q.vertex::<M>(rb, frame.edge(anchor, b));
-            sum.edge::<M>(&q, c, length::<M>(c), ra.dot(rb), &prev, &pb, n);
+            sum.edge::<M>(c, length::<M>(c), ra.dot(rb), &prev, &pb);
             prev = pb;
         } else if a_in {
             // Leaves the half-space at x.
             let (rx, dx) = crossing(&q, n, frame.edge(anchor, a), e, c, (ha, hb));
             let px = q.vertex::<M>(rx, dx);
-            sum.edge::<M>(&q, c, length::<M>(ra.cross(rx)), ra.dot(rx), &prev, &px, n);
+            sum.edge::<M>(c, length::<M>(ra.cross(rx)), ra.dot(rx), &prev, &px);
             prev = px;
             exit = Some(px);
         } else {
@@ -198,10 +198,10 @@ pub(crate) fn form_factor<M: Backend>(
             // The horizon edge x→y lies in the tangent plane, so its plane
             // normal is ±n exactly.
             if let Some(px) = exit.take() {
-                sum.horizon::<M>(&q, &px, &py, n);
+                sum.horizon::<M>(&px, &py);
             }
             let pb = q.vertex::<M>(rb, frame.edge(anchor, b));
-            sum.edge::<M>(&q, c, length::<M>(ry.cross(rb)), ry.dot(rb), &py, &pb, n);
+            sum.edge::<M>(c, length::<M>(ry.cross(rb)), ry.dot(rb), &py, &pb);
             prev = pb;
         }
     }
@@ -333,63 +333,65 @@ const SERIES_LIMIT: f32 = 0.75;
 /// from any anchor). No term is larger than the region it measures, so
 /// sources straddling the horizon or small against their distance keep
 /// their accuracy.
-#[derive(Default)]
 struct Sum {
     segments: f32,
     fan: f32,
+    /// The receiver's unit normal.
+    n: Vec3,
+    /// The anchor's unit direction `q̂`.
+    q: Vec3,
 }
 
 impl Sum {
+    #[inline]
+    fn new(n: Vec3, q: &Anchor) -> Sum {
+        Sum {
+            segments: 0.0,
+            fan: 0.0,
+            n,
+            q: q.dir,
+        }
+    }
+
     /// An edge (or sub-edge) from `a` to `b` on the great circle with
     /// moment `c` (`c ∥ rₐ × r_b`), with `|rₐ × r_b| = s` and `rₐ · r_b = d`.
     #[inline]
-    fn edge<M: Backend>(
-        &mut self,
-        q: &Anchor,
-        c: Vec3,
-        s: f32,
-        d: f32,
-        a: &Point,
-        b: &Point,
-        n: Vec3,
-    ) {
+    fn edge<M: Backend>(&mut self, c: Vec3, s: f32, d: f32, a: &Point, b: &Point) {
         let cl = length::<M>(c);
         if !(cl > 0.0) {
             // A degenerate edge through the receiver: no area.
-            self.fan += n.dot(a.u.cross(b.u));
+            self.fan += self.n.dot(a.u.cross(b.u));
             return;
         }
         let axis = c / cl;
-        self.arc::<M>(q, -n.dot(axis), axis, M::atan2(s, d), a, b, n, 0);
+        self.arc::<M>(-self.n.dot(axis), axis, M::atan2(s, d), a, b, 0);
     }
 
     /// A horizon edge from `x` to `y`, in the tangent plane: its great
     /// circle's axis is `±n`, so `w = ∓1` exactly, with the sign of the turn.
     #[inline]
-    fn horizon<M: Backend>(&mut self, q: &Anchor, x: &Point, y: &Point, n: Vec3) {
+    fn horizon<M: Backend>(&mut self, x: &Point, y: &Point) {
+        let n = self.n;
         let s = n.dot(x.r.cross(y.r));
         let (w, axis) = if s < 0.0 { (1.0, -n) } else { (-1.0, n) };
-        self.arc::<M>(q, w, axis, M::atan2(s.abs(), x.r.dot(y.r)), x, y, n, 0);
+        self.arc::<M>(w, axis, M::atan2(s.abs(), x.r.dot(y.r)), x, y, 0);
     }
 
     /// The arc of angle `theta` from `a` to `b` about `axis`, with weight
     /// `w`: its segment and its chord's fan triangle, halved while longer
     /// than [`SERIES_LIMIT`].
-    #[allow(clippy::too_many_arguments)] // The arc's full state, recursed.
     fn arc<M: Backend>(
         &mut self,
-        q: &Anchor,
         w: f32,
         axis: Vec3,
         theta: f32,
         a: &Point,
         b: &Point,
-        n: Vec3,
         depth: u32,
     ) {
         if theta <= SERIES_LIMIT || depth >= 3 {
             self.segments += w * theta_minus_sin(theta);
-            self.fan += n.dot(a.u.cross(b.u));
+            self.fan += self.n.dot(a.u.cross(b.u));
             return;
         }
         // The arc's midpoint: the bisector axis × (â − b̂), well conditioned
