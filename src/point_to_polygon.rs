@@ -401,11 +401,11 @@ impl Sum {
         let mid = Point {
             r: m / ml,
             len: 1.0,
-            u: m / ml - q.dir,
+            u: m / ml - self.q,
         };
         let half = 0.5 * theta;
-        self.arc::<M>(q, w, axis, half, a, &mid, n, depth.saturating_add(1));
-        self.arc::<M>(q, w, axis, half, &mid, b, n, depth.saturating_add(1));
+        self.arc::<M>(w, axis, half, a, &mid, depth.saturating_add(1));
+        self.arc::<M>(w, axis, half, &mid, b, depth.saturating_add(1));
     }
 
     #[inline]
