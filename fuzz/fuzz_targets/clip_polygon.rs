@@ -34,21 +34,12 @@
 
 use formfactor::{Error, Vec3, clip_polygon};
 use formfactor_fuzz::{
-    EPS, PoseParams, RawPolygon, TINY, V3, bits, build_pose, is_zero, oracle, pose_exponent, range,
-    snap32, v64, vec, vertex_list_error,
+    EPS, TINY, V3, bits, build_pose, is_zero, oracle, pose_exponent, range, snap32, v64, vec,
+    vertex_list_error,
 };
-use libfuzzer_sys::{arbitrary, fuzz_target};
+use libfuzzer_sys::fuzz_target;
 
-#[derive(arbitrary::Arbitrary, Debug)]
-struct Input {
-    raw: RawPolygon,
-    plane_point: [u32; 3],
-    plane_normal: [u32; 3],
-    pose: PoseParams,
-    /// The constructed plane's point, relative to the polygon's centre.
-    cut_point: [u32; 3],
-    shift: u8,
-}
+use formfactor_fuzz::inputs::ClipInput as Input;
 
 fn same(a: Vec3, b: Vec3) -> bool {
     bits(a) == bits(b)

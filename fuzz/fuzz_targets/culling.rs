@@ -21,18 +21,12 @@
 
 use formfactor::{Error, Vec3, is_wholly_behind, pair_is_culled, point_to_polygon};
 use formfactor_fuzz::{
-    GRID, PoseParams, RawPolygon, behind_by, build_pose, is_plane_error, newell_normal,
-    pose_exponent, reach, some_in_front_by, vertex_list_error,
+    GRID, behind_by, build_pose, is_plane_error, newell_normal, pose_exponent, reach,
+    some_in_front_by, vertex_list_error,
 };
-use libfuzzer_sys::{arbitrary, fuzz_target};
+use libfuzzer_sys::fuzz_target;
 
-#[derive(arbitrary::Arbitrary, Debug)]
-struct Input {
-    a: RawPolygon,
-    b: RawPolygon,
-    pose_a: PoseParams,
-    pose_b: PoseParams,
-}
+use formfactor_fuzz::inputs::CullingInput as Input;
 
 /// Checks `is_wholly_behind(polygon, reference)` against the docs.
 fn check_one(polygon: &[Vec3], reference: &[Vec3]) -> Result<bool, Error> {

@@ -15,7 +15,7 @@
 //! - the same source reversed: exactly `0.0`;
 //! - `point_to_point` and `point_to_disk` between the receiver and the
 //!   source's centre against their `f64` formulas within the documented
-//!   `1e-6 + 8ε (1/cos θr + 1/cos θs)` relative.
+//!   16 ulp (`+ 2⁻²⁴` for the disk), see `kernel_tolerance`.
 //!
 //! Published cases (`verification-cases.md`), moved by an exact motion (one
 //! of the 24 axis rotations, a power-of-two scale, a translation where it is
@@ -26,28 +26,12 @@
 
 use formfactor::{Vec3, point_to_disk, point_to_point, point_to_polygon};
 use formfactor_fuzz::{
-    DISK_CASES, EPS, POLYGON_CASES, Shape, V3, axis_rotation, contract_tolerance, direction,
+    DISK_CASES, POLYGON_CASES, V3, axis_rotation, contract_tolerance, direction, kernel_tolerance,
     oracle, poly64, pow2_scale, range, v64,
 };
-use libfuzzer_sys::{arbitrary, fuzz_target};
+use libfuzzer_sys::fuzz_target;
 
-#[derive(arbitrary::Arbitrary, Debug)]
-struct Input {
-    receiver: [u32; 3],
-    normal: [u32; 3],
-    direction: [u32; 3],
-    distance: u32,
-    tilt: [u32; 3],
-    extent: u32,
-    shape: Shape,
-    /// Bit 0: also run the quadrature oracle (one input in eight on average).
-    quadrature: u8,
-    /// Which published case, and its motion.
-    case: u8,
-    rotation: u8,
-    scale: i8,
-    translate: [u32; 3],
-}
+use formfactor_fuzz::inputs::DifferentialInput as Input;
 
 fn v32(v: V3) -> Vec3 {
     Vec3::new(v.x as f32, v.y as f32, v.z as f32)
@@ -109,11 +93,9 @@ fn generic(input: &Input) {
     let len = d.norm();
     let cr = v64(n).unit().dot(d) / len;
     let cs = -v64(mv).unit().dot(d) / len;
-    let (cr0, cs0) = (cr.abs(), cs.abs());
-    let slack = |scale: f64| (1e-6 * cr0 * cs0 + 8.0 * EPS * (cr0 + cs0)) * scale;
     let k = point_to_point(p, n, c, mv).unwrap_or_else(|e| panic!("{e:?}: kernel {ctx}"));
     let want = oracle::kernel(v64(p), v64(n), v64(c), v64(mv));
-    let tol = slack(1.0 / (core::f64::consts::PI * len * len));
+    let tol = kernel_tolerance(want, cr, cs, 1.0 / (core::f64::consts::PI * len * len), 0.0);
     assert!(
         (f64::from(k) - want).abs() <= tol,
         "kernel {k:e} vs {want:e}: {ctx}"
@@ -122,7 +104,8 @@ fn generic(input: &Input) {
     let fd = point_to_disk(p, n, c, mv, area).unwrap_or_else(|e| panic!("{e:?}: disk {ctx}"));
     let a = f64::from(area);
     let want = oracle::disk_approx(v64(p), v64(n), v64(c), v64(mv), a);
-    let tol = slack(a / (core::f64::consts::PI * len * len + a));
+    let g = a / (core::f64::consts::PI * len * len + a);
+    let tol = kernel_tolerance(want, cr, cs, g, 2.0_f64.powi(-24));
     assert!(
         (f64::from(fd) - want).abs() <= tol,
         "disk {fd:e} vs {want:e}: {ctx}"

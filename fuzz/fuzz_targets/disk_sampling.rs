@@ -25,25 +25,12 @@
 
 use formfactor::{Error, Unoccluded, Vec3, point_to_polygon, point_to_polygon_disks};
 use formfactor_fuzz::{
-    EPS, PoseParams, RawPolygon, bits, build_pose, f, grid_translation, heights, is_form_factor,
-    polygon_input_error, pose_exponent, v64, vec,
+    EPS, bits, build_pose, f, grid_translation, heights, is_form_factor, polygon_input_error,
+    pose_exponent, v64, vec,
 };
-use libfuzzer_sys::{arbitrary, fuzz_target};
+use libfuzzer_sys::fuzz_target;
 
-#[derive(arbitrary::Arbitrary, Debug)]
-struct Input {
-    receiver: [u32; 3],
-    normal: [u32; 3],
-    raw: RawPolygon,
-    /// `% 9`: 0 (an error) to 8 subdivisions.
-    subdivisions: u8,
-    /// The hook's answers, in turn.
-    visible: [u32; 4],
-    pose: PoseParams,
-    /// A constant visibility in `[0, 1]` for the constructed pose.
-    constant: u32,
-    translate: [u32; 3],
-}
+use formfactor_fuzz::inputs::DiskSamplingInput as Input;
 
 /// Runs the disk sampling with a hook that answers from `answers` in turn,
 /// and records what it was asked.

@@ -9,8 +9,9 @@
 //!   otherwise;
 //! - an `Ok` value is a form factor (finite, in `[0, 1]`), exactly `0.0`
 //!   for `area == 0`, and matches the `f64` formula (the oracle's
-//!   `disk_approx`) within the documented `1e-6 + 8ε (1/cos θr + 1/cos θs)`
-//!   relative (on the unclamped cosines), plus `2⁻¹⁴⁷` absolute;
+//!   `disk_approx`, in `f64`) within the documented `16 ulp + 2⁻²⁴`,
+//!   widened by the oracle's own error at grazing angles
+//!   (`kernel_tolerance`);
 //! - `point_to_disk_visible` asks the hook at most once, with the receiver
 //!   and the centre, and not at all when the geometry gives `0.0` or an
 //!   error; it returns `InvalidVisibility` for a fraction outside `[0, 1]`
@@ -21,25 +22,12 @@
 
 use formfactor::{Error, Vec3, point_to_disk, point_to_disk_visible, with_visibility};
 use formfactor_fuzz::{
-    EPS, TINY, disk_ratio_underflows, f, is_form_factor, is_zero, oracle, prescale_rounds,
-    tolerate_known_findings, v64, vec,
+    EPS, TINY, disk_ratio_underflows, f, is_form_factor, is_zero, kernel_tolerance, oracle,
+    prescale_rounds, tolerate_known_findings, v64, vec,
 };
-use libfuzzer_sys::{arbitrary, fuzz_target};
+use libfuzzer_sys::fuzz_target;
 
-#[derive(arbitrary::Arbitrary, Debug)]
-struct Input {
-    receiver: [u32; 3],
-    receiver_normal: [u32; 3],
-    center: [u32; 3],
-    disk_normal: [u32; 3],
-    area: u32,
-    /// What the visibility hook returns.
-    visible: u32,
-    /// A form factor for `with_visibility`.
-    form_factor: u32,
-    /// Bit `i` (0–2): the centre takes the receiver's component `i`.
-    share: u8,
-}
+use formfactor_fuzz::inputs::DiskInput as Input;
 
 /// The errors the docs allow for this input (empty: it is valid).
 fn allowed_errors(r: Vec3, nr: Vec3, c: Vec3, nd: Vec3, area: f32) -> Vec<Error> {
@@ -97,8 +85,7 @@ fn check_disk(r: Vec3, nr: Vec3, c: Vec3, nd: Vec3, area: f32) -> Result<f32, Er
             let a = f64::from(area);
             let g = a / (core::f64::consts::PI * len * len + a);
             let want = oracle::disk_approx(v64(r), v64(nr), v64(c), v64(nd), a);
-            let (cr, cs) = (cr.abs(), cs.abs());
-            let tol = (1e-6 * cr * cs + 8.0 * EPS * (cs + cr)) * g + 4.0 * TINY;
+            let tol = kernel_tolerance(want, cr, cs, g, 2.0_f64.powi(-24));
             let diff = (f64::from(v) - want).abs();
             assert!(
                 diff <= tol,

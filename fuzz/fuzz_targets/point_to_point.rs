@@ -6,32 +6,20 @@
 //!   `CoincidentPoints` for equal points, else `Overflow` only where the
 //!   `f64` kernel (plus its tolerance) exceeds `f32::MAX`;
 //! - an `Ok` value is finite and `≥ 0` (a density, not bounded by 1) and
-//!   matches the `f64` formula (the oracle's `kernel`) within the documented
-//!   `1e-6 + 8ε (1/cos θr + 1/cos θs)` relative, taken on the unclamped
-//!   cosines so that a sign decided by rounding at grazing angles is
-//!   covered, plus `2⁻¹⁴⁷` absolute for results in the subnormal range;
+//!   matches the formula (the oracle's `kernel`, in `f64`) within the
+//!   documented 16 ulp, widened by the oracle's own error at grazing
+//!   angles (`kernel_tolerance`);
 //! - reciprocity: swapping receiver and source gives the same outcome;
 //! - the same holds after scaling both points by `2^k` (exact).
 #![no_main]
 
 use formfactor::{Error, Vec3, point_to_point};
 use formfactor_fuzz::{
-    EPS, TINY, is_zero, oracle, prescale_rounds, tolerate_known_findings, v64, vec,
+    is_zero, kernel_tolerance, oracle, prescale_rounds, tolerate_known_findings, v64, vec,
 };
-use libfuzzer_sys::{arbitrary, fuzz_target};
+use libfuzzer_sys::fuzz_target;
 
-#[derive(arbitrary::Arbitrary, Debug)]
-struct Input {
-    receiver: [u32; 3],
-    receiver_normal: [u32; 3],
-    source: [u32; 3],
-    source_normal: [u32; 3],
-    /// Both points are scaled by `2^(scale % 64)` for the second check.
-    scale: i8,
-    /// Bit `i` (0–2): the source takes the receiver's component `i`, so
-    /// near-coincident points, at any magnitude, are common.
-    share: u8,
-}
+use formfactor_fuzz::inputs::PointInput as Input;
 
 /// The `f64` kernel and the error bound of an `f32` evaluation of it.
 fn expected(r: Vec3, nr: Vec3, s: Vec3, ns: Vec3) -> (f64, f64) {
@@ -40,11 +28,7 @@ fn expected(r: Vec3, nr: Vec3, s: Vec3, ns: Vec3) -> (f64, f64) {
     let cr = v64(nr).unit().dot(d) / len;
     let cs = -v64(ns).unit().dot(d) / len;
     let want = oracle::kernel(v64(r), v64(nr), v64(s), v64(ns));
-    let (cr, cs) = (cr.abs(), cs.abs());
-    // (1e-6 + 8ε (1/cr + 1/cs)) · cr cs / (π r²), written without dividing
-    // by a cosine that may be 0.
-    let tol =
-        (1e-6 * cr * cs + 8.0 * EPS * (cs + cr)) / (core::f64::consts::PI * len * len) + 4.0 * TINY;
+    let tol = kernel_tolerance(want, cr, cs, 1.0 / (core::f64::consts::PI * len * len), 0.0);
     (want, tol)
 }
 

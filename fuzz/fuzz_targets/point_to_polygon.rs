@@ -29,27 +29,13 @@
 
 use formfactor::{Unoccluded, Vec3, is_wholly_behind, point_to_polygon, point_to_polygon_disks};
 use formfactor_fuzz::{
-    PoseParams, RawPolygon, build_pose, clearly_behind, contour_budget, contract_tolerance,
-    edge_on_allowance, grid_translation, is_form_factor, is_plane_error, polygon_input_error,
-    polygon_tolerance, pose_exponent, pow2_scale, tolerate_known_findings, vec,
+    build_pose, clearly_behind, contour_budget, contract_tolerance, edge_on_allowance,
+    grid_translation, is_form_factor, is_plane_error, polygon_input_error, polygon_tolerance,
+    pose_exponent, pow2_scale, tolerate_known_findings, vec,
 };
-use libfuzzer_sys::{arbitrary, fuzz_target};
+use libfuzzer_sys::fuzz_target;
 
-#[derive(arbitrary::Arbitrary, Debug)]
-struct Input {
-    receiver: [u32; 3],
-    normal: [u32; 3],
-    raw: RawPolygon,
-    pose: PoseParams,
-    /// Cyclic shift of the constructed polygon.
-    shift: u8,
-    /// Grid translation of the constructed pose.
-    translate: [u32; 3],
-    /// Where the split's second cut lies.
-    split: u8,
-    /// Power-of-two scaling of the raw scene and of the constructed one.
-    scale: i8,
-}
+use formfactor_fuzz::inputs::PolygonInput as Input;
 
 /// Whether `2^k · x` is exact and stays away from the subnormal range.
 fn scales_cleanly(x: f32, k: i32) -> bool {

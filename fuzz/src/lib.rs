@@ -13,6 +13,8 @@
 use arbitrary::Arbitrary;
 use formfactor::{Error, Vec3};
 
+pub mod inputs;
+
 /// The crate's independent `f64` oracle, shared with its tests (not copied).
 #[path = "../../tests/common/oracle.rs"]
 pub mod oracle;
@@ -416,6 +418,26 @@ pub fn polygon_tolerance(p: Vec3, n: Vec3, poly: &[Vec3]) -> (f64, f64) {
     } else {
         (want, tol)
     }
+}
+
+/// One `f32` ulp at `x ≥ 0` (`2⁻¹⁴⁹` in the subnormal range).
+pub fn ulp32(x: f64) -> f64 {
+    if x < 2.0_f64.powi(-126) {
+        TINY
+    } else {
+        2.0_f64.powi(x.log2().floor() as i32 - 23)
+    }
+}
+
+/// The documented bound of the point kernel and the disk approximation
+/// against the formula evaluated exactly: `16 ulp` of the exact value (plus
+/// `abs`), widened by the error of the `f64` oracle itself, whose cosines
+/// carry about `4 · 2⁻⁵³` absolute each (so `8 · 2⁻⁵³ (|cs| + |cr|)` times
+/// the remaining factor `scale`), which also covers a sign that the oracle
+/// decides at grazing angles. `cr`, `cs` are the unclamped cosines.
+pub fn kernel_tolerance(want: f64, cr: f64, cs: f64, scale: f64, abs: f64) -> f64 {
+    let oracle_error = 8.0 * f64::EPSILON / 2.0 * (cr.abs() + cs.abs()) * scale;
+    16.0 * ulp32(want) + abs + oracle_error
 }
 
 /// `got` within `rel · |want| + abs` of `want`, not NaN.

@@ -1,0 +1,159 @@
+//! Inputs found by the fuzz targets in `fuzz/`, one named test each, with
+//! the cause. Findings in the crate that are not fixed yet are `#[ignore]`d
+//! with the reason; the fuzz targets tolerate them (narrowly, see
+//! `fuzz/src/lib.rs`, "Findings") until `FUZZ_STRICT=1` is set. Run the
+//! ignored ones with `cargo test --test fuzz_regressions -- --ignored`.
+//!
+//! The literals are the shortest decimal forms of the fuzzed bit patterns,
+//! so they reproduce the inputs exactly.
+
+mod common;
+use common::oracle;
+use common::{poly64, v64};
+use formfactor::{Error, Vec3, point_to_disk, point_to_point, point_to_polygon};
+
+// Finding 1. Above 1e38 the point functions multiply both points by 2^-2
+// before subtracting them (so the difference cannot overflow), which rounds
+// every coordinate below 2^-124 (subnormal after the scaling). A separation
+// made of such components then vanishes or changes direction.
+
+/// Target `point_to_point`. The points differ only in z, by 1e-45, next to
+/// a y of -1.7e38; scaled by 2^-2 both z become 0, so the crate reports
+/// `CoincidentPoints` for distinct points. The receiver's normal is
+/// perpendicular to the separation (edge-on): the kernel is exactly 0.
+#[test]
+#[ignore = "fuzz finding, awaiting fix: prescaling by 2^-2 above 1e38 rounds a subnormal separation to zero (CoincidentPoints for distinct points)"]
+fn prescale_makes_distinct_points_coincident_in_point_to_point() {
+    let r = Vec3::new(-9.393_898_6e-26, -1.701_411_8e38, 0.0);
+    let s = Vec3::new(-9.393_898_6e-26, -1.701_411_8e38, 1e-45);
+    assert_ne!(r, s);
+    let nr = Vec3::new(3.946e-42, 0.0, 0.0);
+    let ns = Vec3::new(9.1826e-41, 1.136_903_1e-13, 1.067_421_86e-14);
+    assert_eq!(point_to_point(r, nr, s, ns), Ok(0.0));
+}
+
+/// Target `point_to_disk` (the same cause, constructed from the finding):
+/// a unit-area disk 1e-45 above the receiver, both facing each other, next
+/// to coordinates of 2e38. The form factor is 1 to f32 precision; the crate
+/// reports `CoincidentPoints`.
+#[test]
+#[ignore = "fuzz finding, awaiting fix: prescaling by 2^-2 above 1e38 rounds a subnormal separation to zero (CoincidentPoints for distinct points)"]
+fn prescale_makes_distinct_points_coincident_in_point_to_disk() {
+    let r = Vec3::new(0.0, 2e38, 0.0);
+    let c = Vec3::new(0.0, 2e38, 1e-45);
+    assert_eq!(point_to_disk(r, Vec3::Z, c, -Vec3::Z, 1.0), Ok(1.0));
+}
+
+/// Target `point_to_point`. The separation is (0, -1e-45, 3.67e-40) next to
+/// an x of -1.7e38; scaled by 2^-2 its y component rounds to 0, which turns
+/// the source's cosine (about 2.7e-6 in truth) negative, so the crate
+/// returns 0 where the kernel is 4.89e68.
+#[test]
+#[ignore = "fuzz finding, awaiting fix: prescaling by 2^-2 above 1e38 rounds subnormal components of the separation (a cosine changes sign)"]
+fn prescale_rounds_a_subnormal_separation_in_point_to_point() {
+    let r = Vec3::new(-1.713_613_5e38, 1e-45, 0.0);
+    let nr = Vec3::new(0.0, 1.504_633e-36, 8.7531e-41);
+    let s = Vec3::new(-1.713_613_5e38, 0.0, 3.673_42e-40);
+    let ns = Vec3::new(1.368_348_9e-38, 2_706_048.0, 2.294_509e-39);
+    let want = oracle::kernel(v64(r), v64(nr), v64(s), v64(ns));
+    assert!(want > 4.8e68 && want < 5.0e68, "{want:e}");
+    let got = f64::from(point_to_point(r, nr, s, ns).unwrap());
+    assert!(
+        (got - want).abs() <= 1e-5 * want,
+        "got {got:e}, want {want:e}"
+    );
+}
+
+// Finding 2.
+
+/// Target `point_to_disk`. The disk approximation forms `area / d²` on the
+/// separation scaled to [1, 2) and scales the ratio back afterwards; with
+/// an area of 1e-45 (the smallest subnormal) that quotient rounds to 0,
+/// although the true ratio `A / d²` is about 3e15 and the form factor 0.598.
+#[test]
+#[ignore = "fuzz finding, awaiting fix: area / d² is formed before the power-of-two scale is applied and underflows for subnormal areas"]
+fn disk_ratio_underflows_for_a_subnormal_area() {
+    let r = Vec3::new(-8.723_873e-31, -8.723_873e-31, -8.721_947e-31);
+    let nr = Vec3::new(-8.725_317e-31, 4.802_157e30, 1.007_968_6e31);
+    let c = Vec3::new(-3.975_118_5e-31, -8.723_873e-31, -3.961_31e-31);
+    let nd = Vec3::new(-8.723_873e-31, 1.299_958_4e-38, -3.944_304_5e-31);
+    let area = 1e-45;
+    let want = oracle::disk_approx(v64(r), v64(nr), v64(c), v64(nd), f64::from(area));
+    assert!((want - 0.597_729_749_376_695).abs() < 1e-12, "{want}");
+    let got = f64::from(point_to_disk(r, nr, c, nd, area).unwrap());
+    assert!(
+        (got - want).abs() <= 1e-5 * want,
+        "got {got:e}, want {want:e}"
+    );
+}
+
+/// The same cause on a coaxial disk: area 2^-149 at height 1.5 · 2^-80, so
+/// `A / d² ≈ 910` and `F = ρ / (ρ + π) ≈ 0.99656`.
+#[test]
+#[ignore = "fuzz finding, awaiting fix: area / d² is formed before the power-of-two scale is applied and underflows for subnormal areas"]
+fn disk_ratio_underflows_on_a_tiny_coaxial_disk() {
+    let h = 1.5 * 2.0_f32.powi(-80);
+    let area = f32::from_bits(1);
+    let c = Vec3::new(0.0, 0.0, h);
+    let want = oracle::disk_approx(
+        v64(Vec3::ZERO),
+        v64(Vec3::Z),
+        v64(c),
+        v64(-Vec3::Z),
+        f64::from(area),
+    );
+    assert!(want > 0.99 && want < 1.0, "{want}");
+    let got = f64::from(point_to_disk(Vec3::ZERO, Vec3::Z, c, -Vec3::Z, area).unwrap());
+    assert!(
+        (got - want).abs() <= 1e-5 * want,
+        "got {got:e}, want {want:e}"
+    );
+}
+
+// Finding 3.
+
+/// Target `point_to_polygon`. A triangle seen 1.8° from edge-on (the
+/// receiver 0.0125 in front of its plane, 0.4 away): the terms of the sum
+/// do not cancel (mass 7.3 F ≤ 8 F), so the docs call the pose
+/// well-conditioned and promise 1e-5 relative, but the input sensitivity is
+/// 290 F, and rounding `v − p` to f32 alone moves F by about
+/// `ε/2 · sensitivity` = 1.6e-5 F. Either the docs' criterion should look
+/// at the sensitivity, or the differences need more precision.
+#[test]
+#[ignore = "fuzz finding, awaiting fix: docs' well-conditioned criterion (mass <= 8F) ignores input sensitivity; 1.58e-5 relative on a source seen nearly edge-on"]
+fn well_conditioned_by_mass_but_nearly_edge_on() {
+    let p = Vec3::new(0.885_299_7, 0.283_016_2, 0.723_918_9);
+    let n = Vec3::new(-0.821_833_1, 0.402_858_23, 0.402_859_3);
+    let poly = [
+        Vec3::new(0.623_527_5, 0.570_495_6, 0.676_563_26),
+        Vec3::new(0.676_563_26, 0.623_527_5, 0.570_495_6),
+        Vec3::new(0.564_067_84, 0.640_579_2, 0.665_943_15),
+    ];
+    let (p64, n64, q) = (v64(p), v64(n), poly64(&poly));
+    let want = oracle::polygon_contour(p64, n64, &q);
+    let mass = oracle::polygon_contour_mass(p64, n64, &q);
+    assert!(
+        mass <= 8.0 * want,
+        "not well-conditioned by the docs' criterion"
+    );
+    let got = f64::from(point_to_polygon(p, n, &poly).unwrap());
+    let tol = (1e-5 * want).max(1e-9);
+    assert!(
+        (got - want).abs() <= tol,
+        "got {got:e}, want {want:e}, rel {:e}",
+        (got - want).abs() / want
+    );
+}
+
+/// Not a finding, kept as a guard: the error the crate does give for the
+/// input of finding 1 is one of its documented variants, never a panic.
+#[test]
+fn prescale_findings_still_return_documented_results() {
+    let r = Vec3::new(-9.393_898_6e-26, -1.701_411_8e38, 0.0);
+    let s = Vec3::new(-9.393_898_6e-26, -1.701_411_8e38, 1e-45);
+    let got = point_to_point(r, Vec3::X, s, Vec3::X);
+    assert!(matches!(
+        got,
+        Ok(_) | Err(Error::CoincidentPoints) | Err(Error::Overflow)
+    ));
+}
