@@ -21,7 +21,7 @@ export CARGO_TERM_COLOR=never
 # Vectors run in well under a second each; this only stops a hung machine.
 QEMU_TIMEOUT=300
 
-step() { printf '\n--- %s\n' "$*"; }
+step() { printf '\n--- [%3ds] %s\n' "$SECONDS" "$*"; }
 fail() { echo "cortex-m: FAILED: $*" >&2; exit 1; }
 
 mkdir -p "$OUT"
@@ -132,9 +132,12 @@ icount() { # machine, cpu, elf, name
     -semihosting-config enable=on,target=native -kernel "$3" \
     -singlestep -d exec,nochain -D "$log" >"$OUT/icount-$4.out" || fail "icount run $4"
   "$NM" -S "$3" >"$OUT/icount-$4.nm"
-  python3 scripts/icount.py "$3" "$log" "$OUT/icount-$4.out" "$OUT/icount-$4.nm" >"$OUT/icount-$4.txt"
+  python3 scripts/icount.py "$3" "$log" "$OUT/icount-$4.out" "$OUT/icount-$4.nm" \
+    "$OUT/profile-$4.txt" "$NM" >"$OUT/icount-$4.txt"
   rm -f "$log"
   cat "$OUT/icount-$4.txt"
+  echo "where the instructions go (callees excluded; all in $OUT/profile-$4.txt):"
+  grep -E "^PROFILE (kernel|disk|quad|clipped quad):" "$OUT/profile-$4.txt" | cut -c1-240
 }
 step "instruction counts, one evaluation each (QEMU, one instruction per block)"
 build --target "$M4" --features fast --bin icount
@@ -169,6 +172,18 @@ if cargo +nightly --version >/dev/null 2>&1 && rustup +nightly target add "$M4" 
     python3 scripts/stack.py "$OUT/stack-sizes-$t.txt" "$OUT/disassembly-$t.txt" "$LLVM" "$elf" >"$OUT/static-$t.txt"
     echo "$t:"
     cat "$OUT/static-$t.txt"
+    # The same binary painted: the bound must hold for it.
+    case $t in "$M4") machine="-cpu cortex-m4 -machine mps2-an386" ;; *) machine="-cpu cortex-m0 -machine microbit" ;; esac
+    # shellcheck disable=SC2086
+    timeout "$QEMU_TIMEOUT" qemu-system-arm $machine -nographic -semihosting-config enable=on,target=native \
+      -kernel "$elf" >"$OUT/vectors-nightly-$t.log" || fail "$t: nightly vectors"
+    python3 - "$OUT/vectors-nightly-$t.log" "$OUT/static-$t.txt" <<'PY'
+import re, sys
+painted = dict(re.findall(r"^STACK (\S+) +(\d+)$", open(sys.argv[1]).read(), re.M))
+bound = dict(re.findall(r"^STATIC (\S+) +(\d+)", open(sys.argv[2]).read(), re.M))
+bad = [f for f in bound if f in painted and int(painted[f]) > int(bound[f])]
+print("painted on this binary, at most the bound: " + ("yes" if not bad else "NO for " + ", ".join(bad)))
+PY
   done
 else
   echo "no nightly toolchain: static stack bound skipped (the painted figures stand)"

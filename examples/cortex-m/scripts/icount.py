@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """Instruction counts from a QEMU execution trace.
 
-Usage: icount.py ELF TRACE STDOUT NM
+Usage: icount.py ELF TRACE STDOUT NM [PROFILE LLVM_NM]
 
 TRACE is QEMU's `-singlestep -d exec,nochain` log of the `icount` binary
 (one line per executed instruction), STDOUT what the binary printed (the
@@ -12,10 +12,15 @@ measurement; how many calls of libm's sqrtf and atan2f it made and the
 instructions spent in them, callees included (soft-float helpers, atanf);
 and the instructions spent in the soft-float helpers and in micromath.
 """
+import bisect
 import re
+import subprocess
 import sys
 
 elf, trace, stdout, nm = sys.argv[1:5]
+# Optional: a file for the per-function profile of each measurement
+# (instructions executed in each function, callees excluded).
+profile_out = sys.argv[5] if len(sys.argv) > 5 else None
 
 names = [l.split(" ", 1)[1].strip() for l in open(stdout) if l.startswith("ICOUNT ")]
 names = [n for n in names if n != "end"]
@@ -28,6 +33,7 @@ for line in open(nm):
         start, size = int(parts[0], 16) & ~1, int(parts[1], 16)
         ranges.append((start, start + size, parts[3]))
 ranges.sort()
+starts = [a for a, _, _ in ranges]
 
 
 def soft_float(name):
@@ -78,7 +84,7 @@ for line in open(trace):
     last, prev = prev, pc
     if current is None:
         if pc == start_fn[0]:
-            current = {"total": 0, "sqrtf": 0, "atan2f": 0, "softfloat": 0, "micromath": 0,
+            current = {"total": 0, "sqrtf": 0, "atan2f": 0, "softfloat": 0, "micromath": 0, "by": {},
                        "sqrtf_calls": 0, "atan2f_calls": 0}
         continue
     if pc == stop_fn[0]:
@@ -88,6 +94,9 @@ for line in open(trace):
     if start_fn[0] <= pc < start_fn[1]:
         continue
     current["total"] += 1
+    i = bisect.bisect_right(starts, pc) - 1
+    fn = ranges[i][2] if i >= 0 and pc < ranges[i][1] else "?"
+    current["by"][fn] = current["by"].get(fn, 0) + 1
     for g, rs in groups.items():
         if inside(pc, rs):
             current[g] += 1
@@ -118,3 +127,31 @@ for name, w in zip(names, windows):
     if w["micromath"]:
         extra.append("micromath %d" % w["micromath"])
     print("ICOUNT %-44s %7d  (%s)" % (name, w["total"] - base, ", ".join(extra) or "-"))
+
+if profile_out:
+    # Demangled names from the same nm (next to it: -C).
+    names_dem = {}
+    try:
+        raw = subprocess.run([sys.argv[6], "-n", elf], capture_output=True, text=True).stdout.splitlines()
+        dem = subprocess.run([sys.argv[6], "-n", "-C", elf], capture_output=True, text=True).stdout.splitlines()
+        for a, b in zip(raw, dem):
+            a, b = a.split(" ", 2), b.split(" ", 2)
+            if len(a) == 3 and len(b) == 3:
+                names_dem[a[2]] = b[2]
+    except (OSError, IndexError):
+        pass
+
+    def short(n):
+        n = re.sub(r"::h[0-9a-f]{16}$", "", names_dem.get(n, n))
+        while True:
+            m = re.sub(r"<[^<>]*>", "", n)
+            if m == n:
+                break
+            n = m
+        n = n.replace("$u7b$", "{").replace("$u7d$", "}").replace("::_{", "::{")
+        return re.sub(r"(::)+", "::", n).replace("formfactor::", "").rstrip(":")
+
+    with open(profile_out, "w") as out:
+        for name, w in zip(names, windows):
+            top = sorted(w["by"].items(), key=lambda kv: -kv[1])[:8]
+            out.write("PROFILE %s: %s\n" % (name, "; ".join("%s %d" % (short(k), v) for k, v in top)))
