@@ -110,17 +110,16 @@ fn disk_ratio_underflows_on_a_tiny_coaxial_disk() {
     );
 }
 
-// Finding 3.
+// Finding 3 (fixed).
 
-/// Target `point_to_polygon`. A triangle seen 1.8° from edge-on (the
-/// receiver 0.0125 in front of its plane, 0.4 away): the terms of the sum
-/// do not cancel (mass 7.3 F ≤ 8 F), so the docs call the pose
-/// well-conditioned and promise 1e-5 relative, but the input sensitivity is
-/// 290 F, and rounding `v − p` to f32 alone moves F by about
-/// `ε/2 · sensitivity` = 1.6e-5 F. Either the docs' criterion should look
-/// at the sensitivity, or the differences need more precision.
+/// Target `point_to_polygon`, against the contour sum of 2361104. A
+/// triangle seen 1.8° from edge-on (the receiver 0.0125 in front of its
+/// plane, 0.4 away): the terms of the sum do not cancel (mass 7.3 F ≤ 8 F),
+/// so the docs call the pose well-conditioned and promise 1e-5 relative,
+/// but the input sensitivity is 290 F and rounding `v − p` to f32 moved F
+/// by 1.58e-5 F. The regrouped sum of b9e9ea4 / bc948ab (anchor-relative
+/// differences) brings it to 9e-7.
 #[test]
-#[ignore = "fuzz finding, awaiting fix: docs' well-conditioned criterion (mass <= 8F) ignores input sensitivity; 1.58e-5 relative on a source seen nearly edge-on"]
 fn well_conditioned_by_mass_but_nearly_edge_on() {
     let p = Vec3::new(0.885_299_7, 0.283_016_2, 0.723_918_9);
     let n = Vec3::new(-0.821_833_1, 0.402_858_23, 0.402_859_3);

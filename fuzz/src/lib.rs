@@ -397,29 +397,6 @@ pub fn contract_tolerance(p: Vec3, n: Vec3, poly: &[Vec3]) -> (f64, f64, bool) {
     }
 }
 
-/// Finding 3 (`tests/fuzz_regressions.rs`,
-/// `well_conditioned_by_mass_but_nearly_edge_on`): the docs' test for a
-/// well-conditioned pose (`mass ≤ 8 F`) does not look at the input
-/// sensitivity, which is large for a source seen nearly edge-on; there the
-/// rounding of `v − p` alone (ε/2 per coordinate) moves `F` by about
-/// `ε/2 · sensitivity`, beyond `1e-5 F`. The allowance added while the
-/// finding stands: `4 ε · sensitivity`.
-pub fn edge_on_allowance(p: Vec3, n: Vec3, poly: &[Vec3]) -> f64 {
-    4.0 * EPS * oracle::polygon_sensitivity(v64(p), v64(n), &poly64(poly))
-}
-
-/// The tolerance a target asserts for `point_to_polygon` on a valid pose:
-/// the documented one, plus the allowance of finding 3 for well-conditioned
-/// poses while known findings are tolerated.
-pub fn polygon_tolerance(p: Vec3, n: Vec3, poly: &[Vec3]) -> (f64, f64) {
-    let (want, tol, well) = contract_tolerance(p, n, poly);
-    if well && tolerate_known_findings() {
-        (want, tol + edge_on_allowance(p, n, poly))
-    } else {
-        (want, tol)
-    }
-}
-
 /// One `f32` ulp at `x ≥ 0` (`2⁻¹⁴⁹` in the subnormal range).
 pub fn ulp32(x: f64) -> f64 {
     if x < 2.0_f64.powi(-126) {
