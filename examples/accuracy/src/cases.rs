@@ -290,7 +290,46 @@ fn tiny_far(rng: &mut Rng) -> Case {
     polygon(p, n, &v)
 }
 
-/// A convex or non-convex source of radius 0.5–2 centred in `[-1, 1]³`.
+fn snap(x: f64, q: f64) -> f64 {
+    (x / q).round() * q
+}
+
+fn snap3(v: D3, q: f64) -> D3 {
+    D3(snap(v.0, q), snap(v.1, q), snap(v.2, q))
+}
+
+/// An outline placed exactly planar in `f32`: the vertices are
+/// `c + a_i U + b_i W` with `c` on a 2⁻¹⁶ grid, `U` and `W` (the in-plane
+/// axes, `radius` long, `|radius| ≤ 2`) on a 2⁻¹⁰ grid and `a_i, b_i` on a
+/// 2⁻⁶ grid, so every vertex is a multiple of 2⁻¹⁶ below 8 in magnitude,
+/// represented exactly, and all lie exactly in the plane through `c`
+/// spanned by `U` and `W`. Returns the vertices and that plane's unit normal.
+///
+/// Receivers closer to a source than its non-planarity would make the form
+/// factor depend on which surface spans the contour; exactly planar sources
+/// keep the ill-conditioned families well defined.
+fn place_planar(
+    rng: &mut Rng,
+    outline: &[(f64, f64)],
+    center: D3,
+    m: D3,
+    radius: f64,
+) -> (Vec<D3>, D3) {
+    let (u, w) = frame(rng, m);
+    let (cu, cw) = (
+        snap3(u * radius, 1.0 / 1024.0),
+        snap3(w * radius, 1.0 / 1024.0),
+    );
+    let c = snap3(center, 1.0 / 65536.0);
+    let v: Vec<D3> = outline
+        .iter()
+        .map(|&(a, b)| c + cu * snap(a, 1.0 / 64.0) + cw * snap(b, 1.0 / 64.0))
+        .collect();
+    (v, cu.cross(cw).unit())
+}
+
+/// An exactly planar convex (3/4) or non-convex (1/4) source of radius
+/// 0.5–2 centred in `[-1, 1]³`: centre, unit normal, radius, vertices.
 fn source(rng: &mut Rng) -> (D3, D3, f64, Vec<D3>) {
     let c = cube(rng, 1.0);
     let m = sphere(rng);
@@ -301,8 +340,8 @@ fn source(rng: &mut Rng) -> (D3, D3, f64, Vec<D3>) {
         let k = rng.int(3, 8);
         convex_outline(rng, k)
     };
-    let v = place(rng, &outline, c, m, radius);
-    (c, m, radius, v)
+    let (v, m) = place_planar(rng, &outline, c, m, radius);
+    (snap3(c, 1.0 / 65536.0), m, radius, v)
 }
 
 fn near_plane(rng: &mut Rng) -> Case {
@@ -331,16 +370,20 @@ fn near_edge(rng: &mut Rng) -> Case {
 }
 
 fn huge_close(rng: &mut Rng) -> Case {
-    // A source of radius 1 at distance 10⁻⁶…10⁻¹ from a receiver near the
-    // origin, the receiver normal tilted 0–85° from the source's.
+    // An exactly planar source of radius 1 in a plane through the origin,
+    // the receiver at distance 10⁻⁶…10⁻¹ from it (so its coordinates, and
+    // their rounding, are as small as that distance), the receiver normal
+    // tilted 0–85° from the source's.
     let d = rng.log_range(1e-6, 1e-1);
-    let m = sphere(rng);
-    let p = cube(rng, d);
-    let (u, w) = frame(rng, m);
-    let c = p - m * d + u * rng.range(-0.5, 0.5) + w * rng.range(-0.5, 0.5);
     let k = rng.int(3, 8);
     let outline = convex_outline(rng, k);
-    let v = place(rng, &outline, c, m, 1.0);
+    // Off-centre by up to half the radius, within the plane.
+    let (a0, b0) = (rng.range(-0.5, 0.5), rng.range(-0.5, 0.5));
+    let outline: Vec<(f64, f64)> = outline.iter().map(|&(a, b)| (a + a0, b + b0)).collect();
+    let m0 = sphere(rng);
+    let (v, m) = place_planar(rng, &outline, D3(0.0, 0.0, 0.0), m0, 1.0);
+    let (u, w) = frame(rng, m);
+    let p = m * d + (u * rng.range(-1.0, 1.0) + w * rng.range(-1.0, 1.0)) * d;
     let tilt = rng.range(0.0, 85.0_f64.to_radians());
     let az = rng.range(0.0, TAU);
     let n = m * tilt.cos() + (u * az.cos() + w * az.sin()) * tilt.sin();

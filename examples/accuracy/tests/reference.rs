@@ -186,3 +186,47 @@ fn agrees_with_quadrature() {
     }
     assert!(checked > 200);
 }
+
+/// The ill-conditioned families' sources are exactly planar in `f32` (and
+/// their vertices exactly the `f64` values they were built from).
+#[test]
+fn ill_conditioned_sources_are_exactly_planar() {
+    use rug::Float;
+    let hp = |x: f32| Float::with_val(256, x);
+    for (f, fam) in FAMILIES.iter().enumerate() {
+        if !matches!(fam.name, "near-plane" | "near-edge" | "huge-close") {
+            continue;
+        }
+        for i in 0..200 {
+            let Case::Polygon { v, .. } = (fam.make)(&mut Rng::for_case(11, f, i)) else {
+                panic!("{} is not a polygon family", fam.name);
+            };
+            let d: Vec<[Float; 3]> = v
+                .iter()
+                .map(|x| [0, 1, 2].map(|k| hp(x[k]) - hp(v[0][k])))
+                .collect();
+            // A normal from two edges that are not parallel.
+            let cross = |a: &[Float; 3], b: &[Float; 3]| {
+                [
+                    Float::with_val(256, &a[1] * &b[2]) - Float::with_val(256, &a[2] * &b[1]),
+                    Float::with_val(256, &a[2] * &b[0]) - Float::with_val(256, &a[0] * &b[2]),
+                    Float::with_val(256, &a[0] * &b[1]) - Float::with_val(256, &a[1] * &b[0]),
+                ]
+            };
+            let nrm = (2..d.len())
+                .map(|j| cross(&d[1], &d[j]))
+                .find(|c| c.iter().any(|x| !x.is_zero()))
+                .expect("non-degenerate");
+            for (j, x) in d.iter().enumerate() {
+                let dot = Float::with_val(256, &nrm[0] * &x[0])
+                    + Float::with_val(256, &nrm[1] * &x[1])
+                    + Float::with_val(256, &nrm[2] * &x[2]);
+                assert!(
+                    dot.is_zero(),
+                    "{} case {i} vertex {j} off the plane by {dot}",
+                    fam.name
+                );
+            }
+        }
+    }
+}
