@@ -27,8 +27,9 @@
 //!   factor);
 //! - a cyclic shift of the input shifts the output cyclically, bit for bit
 //!   (each output vertex depends on its own edge only);
-//! - for a constructed convex polygon, the vector areas of the two sides
-//!   (`n` and `−n`) add up to the whole (unless it lies in the plane) within
+//! - for a constructed convex polygon cut cleanly (every vertex farther
+//!   from the plane than `tol` and than its non-planarity), the vector
+//!   areas of the two sides (`n` and `−n`) add up to the whole within
 //!   `1e-6 |A| + 64 ε · perimeter · reach`.
 #![no_main]
 
@@ -223,12 +224,18 @@ fuzz_target!(|input: Input| {
         .then_some(4.0 * formfactor_fuzz::GRID * 2.0_f64.powi(e));
     let front = check(poly, p, n, convex).unwrap_or_else(|| panic!("valid clip refused"));
     check_shift(poly, p, n, input.shift, &front, convex);
-    // Area additivity, unless the polygon lies in the plane (then both
-    // sides keep all of it).
-    let in_plane = formfactor_fuzz::heights(poly, p, n)
-        .iter()
-        .all(|&h| h.abs() <= cut_tolerance(poly, p));
-    if convex.is_some() && !in_plane {
+    // Area additivity, where the plane cuts the polygon cleanly: every
+    // vertex farther from it than the cut tolerance and than the polygon's
+    // own non-planarity, so that there are exactly two crossings (several,
+    // on a polygon that is not quite planar, are joined differently on the
+    // two sides and their areas need not add up).
+    let clean = convex.is_some_and(|margin| {
+        let tol = cut_tolerance(poly, p).max(margin);
+        formfactor_fuzz::heights(poly, p, n)
+            .iter()
+            .all(|&h| h.abs() > tol)
+    });
+    if clean {
         let back = check(poly, p, -n, convex).unwrap_or_else(|| panic!("valid clip refused"));
         let (a, af, ab) = (area2(poly), area2(&front), area2(&back));
         let k = poly.len();
