@@ -1,6 +1,7 @@
 //! Validation of a polygon and its supporting plane (shared by the polygon
 //! form factor, the clip and the culling test).
 
+use crate::compensated::difference;
 use crate::error::Error;
 use crate::math::Backend;
 use crate::scale::{exponent_of, mul_pow2, unit};
@@ -121,6 +122,21 @@ impl ReceiverFrame {
     #[inline]
     pub(crate) fn rel(&self, v: Vec3) -> Vec3 {
         (v.scaled_by_pow2(self.pre) - self.p).scaled_by_pow2(self.post)
+    }
+
+    /// `v − p` in the frame, exactly, as `hi + lo` (`hi` is [`rel`](Self::rel)).
+    #[inline]
+    pub(crate) fn rel_split(&self, v: Vec3) -> (Vec3, Vec3) {
+        let (hi, lo) = difference(v.scaled_by_pow2(self.pre), self.p);
+        (hi.scaled_by_pow2(self.post), lo.scaled_by_pow2(self.post))
+    }
+
+    /// The edge vector `b − a` in the frame, exactly, as `hi + lo` (`hi` is
+    /// [`edge`](Self::edge)).
+    #[inline]
+    pub(crate) fn edge_split(&self, a: Vec3, b: Vec3) -> (Vec3, Vec3) {
+        let (hi, lo) = difference(b.scaled_by_pow2(self.pre), a.scaled_by_pow2(self.pre));
+        (hi.scaled_by_pow2(self.post), lo.scaled_by_pow2(self.post))
     }
 
     /// The edge vector `b − a` in the frame, taken from the input

@@ -30,6 +30,7 @@
 
 use core::f32::consts::PI;
 
+use crate::compensated::cross_split;
 use crate::error::Error;
 use crate::math::{Backend, Libm};
 use crate::plane::{ReceiverFrame, check_vertices, polygon_normal};
@@ -179,7 +180,7 @@ pub(crate) fn form_factor<M: Backend>(
         }
         let e = frame.edge(a, b);
         // The edge's moment: its great circle's axis, |c| = |rₐ × r_b|.
-        let c = ra.cross(e);
+        let c = moment(&frame, a, b, ra, e);
         if a_in && b_in {
             let pb = q.vertex::<M>(rb, frame.edge(anchor, b));
             sum.edge::<M>(c, length::<M>(c), ra.dot(rb), &prev, &pb);
@@ -206,6 +207,25 @@ pub(crate) fn form_factor<M: Backend>(
         }
     }
     Ok(unit_interval(sum.total() * (0.5 / PI)))
+}
+
+/// The moment `c = rₐ × e` of the edge from `a` to `b`: its great circle's
+/// axis, with `|c| = |e|` times the distance from the receiver to the
+/// edge's line. Where that line passes close to the receiver (the angle
+/// between `rₐ` and `e` below 1/64), the plain product has lost its digits
+/// to cancellation, and rounding `rₐ` and `e` to `f32` has already moved
+/// the axis by `ε |rₐ| / distance`: the moment is then recomputed from the
+/// exact differences with a compensated product, so the arc stays
+/// consistent with its endpoints.
+#[inline]
+fn moment(frame: &ReceiverFrame, a: Vec3, b: Vec3, ra: Vec3, e: Vec3) -> Vec3 {
+    let c = ra.cross(e);
+    if c.length_squared() * 4096.0 >= ra.length_squared() * e.length_squared() {
+        return c;
+    }
+    let (rh, rl) = frame.rel_split(a);
+    let (eh, el) = frame.edge_split(a, b);
+    cross_split(rh, rl, eh, el)
 }
 
 /// Where the edge from `a` along `e` crosses the tangent plane, as the
