@@ -70,7 +70,7 @@ fn generic(input: &Input) {
         diff <= tol,
         "got {got:e}, oracle {want:e}, |diff| {diff:e} > {tol:e}: {ctx}"
     );
-    if input.quadrature % 8 == 0 {
+    if input.quadrature.is_multiple_of(8) {
         let q = oracle::polygon_quadrature(v64(p), v64(n), &poly64(&poly));
         let diff = (f64::from(got) - q).abs();
         assert!(

@@ -32,6 +32,9 @@ use libfuzzer_sys::fuzz_target;
 
 use formfactor_fuzz::inputs::DiskSamplingInput as Input;
 
+/// One visibility query: receiver, disk centre, the answer given.
+type Query = (Vec3, Vec3, f32);
+
 /// Runs the disk sampling with a hook that answers from `answers` in turn,
 /// and records what it was asked.
 fn sample(
@@ -40,7 +43,7 @@ fn sample(
     poly: &[Vec3],
     s: u16,
     answers: &[f32],
-) -> (Result<f32, Error>, Vec<(Vec3, Vec3, f32)>) {
+) -> (Result<f32, Error>, Vec<Query>) {
     let mut asked = Vec::new();
     let mut hook = |r: Vec3, c: Vec3| {
         let v = answers[asked.len() % answers.len()];
@@ -56,7 +59,7 @@ fn check_queries(
     poly: &[Vec3],
     s: u16,
     got: Result<f32, Error>,
-    asked: &[(Vec3, Vec3, f32)],
+    asked: &[Query],
     ctx: &str,
 ) {
     let max = poly.len().saturating_sub(2) * usize::from(s) * usize::from(s);

@@ -127,7 +127,7 @@ fuzz_target!(|input: Input| {
             assert_eq!(seen, Err(e), "{ctx}");
             assert!(calls.is_empty(), "hook asked on an error: {ctx}");
         }
-        Ok(x) if x == 0.0 => {
+        Ok(0.0) => {
             assert_eq!(seen, Ok(0.0), "{ctx}");
             assert!(calls.is_empty(), "hook asked for a dark disk: {ctx}");
         }

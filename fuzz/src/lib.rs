@@ -16,6 +16,7 @@ use formfactor::{Error, Vec3};
 pub mod inputs;
 
 /// The crate's independent `f64` oracle, shared with its tests (not copied).
+#[allow(clippy::should_implement_trait)] // Its `V3::add` / `sub` are plain methods.
 #[path = "../../tests/common/oracle.rs"]
 pub mod oracle;
 
