@@ -154,9 +154,10 @@ import json, sys
 m = json.load(sys.stdin)
 print([p["manifest_path"] for p in m["packages"] if p["name"] == "libm"][0].rsplit("/", 1)[0])')
 ln -sfn "$LIBM" vsqrt/libm-upstream
-(cd vsqrt && cargo build -q --release --target "$M4" --features fast --bin icount 2>"$OUT/vsqrt-build.log") ||
-  { cat "$OUT/vsqrt-build.log"; fail "vsqrt build"; }
-icount mps2-an386 cortex-m4 "vsqrt/target/$M4/release/icount" m4-vsqrt
+# The parent's target folder: only what depends on libm is built again.
+(cd vsqrt && cargo build -q --release --target "$M4" --features fast --bin icount-vsqrt --target-dir ../target \
+  2>"$OUT/vsqrt-build.log") || { cat "$OUT/vsqrt-build.log"; fail "vsqrt build"; }
+icount mps2-an386 cortex-m4 "target/$M4/release/icount-vsqrt" m4-vsqrt
 
 # --------------------------------------------------- static stack bound --
 step "static stack bound: call graph of the vectors binary (nightly -Z emit-stack-sizes)"
@@ -177,13 +178,15 @@ if cargo +nightly --version >/dev/null 2>&1 && rustup +nightly target add "$M4" 
     # shellcheck disable=SC2086
     timeout "$QEMU_TIMEOUT" qemu-system-arm $machine -nographic -semihosting-config enable=on,target=native \
       -kernel "$elf" >"$OUT/vectors-nightly-$t.log" || fail "$t: nightly vectors"
-    python3 - "$OUT/vectors-nightly-$t.log" "$OUT/static-$t.txt" <<'PY'
+    python3 - "$OUT/vectors-nightly-$t.log" "$OUT/static-$t.txt" <<'PY' ||
 import re, sys
 painted = dict(re.findall(r"^STACK (\S+) +(\d+)$", open(sys.argv[1]).read(), re.M))
-bound = dict(re.findall(r"^STATIC (\S+) +(\d+)", open(sys.argv[2]).read(), re.M))
+bound = dict(re.findall(r"^STATIC (\S+) +(\d+)[~ ]", open(sys.argv[2]).read(), re.M))
 bad = [f for f in bound if f in painted and int(painted[f]) > int(bound[f])]
-print("painted on this binary, at most the bound: " + ("yes" if not bad else "NO for " + ", ".join(bad)))
+print("painted on this binary, at most the closed bounds: " + ("yes" if not bad else "NO for " + ", ".join(bad)))
+sys.exit(1 if bad else 0)
 PY
+      echo "WARNING: $t: a painted stack exceeds its closed static bound: the call-graph analysis misses something"
   done
 else
   echo "no nightly toolchain: static stack bound skipped (the painted figures stand)"

@@ -9,8 +9,8 @@ public function is called from its own never-inlined wrapper
 (`cases::call::*`); the bound of a wrapper is its frame plus the largest
 bound among the functions it calls or tail-calls. Functions without a
 stack-size record (compiler-builtins, assembly) get the size their prologue
-pushes and subtracts, marked `~`. An indirect call makes the bound unknown
-(`?`); recursion is reported.
+pushes and subtracts, marked `~`. Recursion or an indirect call leaves the
+bound open (`?`, with the reason): the figure then counts one level only.
 """
 import re
 import subprocess
@@ -114,6 +114,7 @@ for line in open(dis_txt):
             f["calls"].add(int(t.group(1), 16))
 
 memo = {}
+recursive = set()
 
 
 def worst(fn, stack=()):
@@ -121,7 +122,8 @@ def worst(fn, stack=()):
     if fn in memo:
         return memo[fn]
     if fn in stack:
-        return (0, False, True, [fn + " (recursion)"])
+        recursive.add(fn)
+        return (0, False, True, [])
     f = funcs.get(fn)
     own = sizes.get(fn)
     est = own is None
@@ -162,6 +164,13 @@ for w, public in WRAPPERS:
     if not found:
         print("STATIC %-24s ?  (wrapper not found)" % public)
         continue
+    recursive.clear()
+    memo.clear()
     b, est, unknown, path = worst(found[0])
     mark = "?" if unknown else ("~" if est else "")
-    print("STATIC %-24s %5d%s  (deepest: %s)" % (public, b, mark, " > ".join(pretty(path))))
+    note = ""
+    if recursive:
+        note = "; open: recursion in %s, counted once" % ", ".join(pretty(sorted(recursive)))
+    elif unknown:
+        note = "; open: an indirect or unresolved call"
+    print("STATIC %-24s %5d%s  (deepest: %s%s)" % (public, b, mark, " > ".join(pretty(path)), note))
