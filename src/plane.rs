@@ -4,7 +4,7 @@
 use crate::compensated::difference;
 use crate::error::Error;
 use crate::math::Backend;
-use crate::scale::{exponent_of, mul_pow2, unit};
+use crate::scale::{exponent_of, mul_pow2};
 use crate::vec3::Vec3;
 
 /// How far from planar a polygon may be, relative to its extent.
@@ -46,50 +46,152 @@ pub(crate) fn prescale_exponent(m: f32) -> i32 {
     if m > 1.0e38 { -2 } else { 0 }
 }
 
-/// The unit normal of a validated polygon (right-hand rule over its vertex
-/// order: it points to the side from which the vertices run
-/// counter-clockwise), or the reason the polygon has none.
-///
-/// Checks, in order: vertex count, finiteness, non-zero area, planarity.
+/// The largest absolute component of a finite vector (no NaN handling:
+/// callers have checked finiteness).
+#[inline]
+fn max_abs_finite(v: Vec3) -> f32 {
+    let (x, y, z) = (v.x.abs(), v.y.abs(), v.z.abs());
+    let m = if x > y { x } else { y };
+    if z > m { z } else { m }
+}
+
+/// A validated polygon's supporting plane: its unit normal (right-hand rule
+/// over the vertex order: it points to the side from which the vertices run
+/// counter-clockwise) and what is needed to test the planarity of vertices.
+pub(crate) struct Plane {
+    /// The unit normal.
+    pub(crate) normal: Vec3,
+    /// The first vertex, prescaled.
+    origin: Vec3,
+    /// `2^pre`: 1, or 1/4 for coordinates beyond 1e38.
+    pub(crate) pre_factor: f32,
+    /// The exponent that brings the extent into [1, 2), and `2^k` when
+    /// it is a normal `f32`.
+    k: i32,
+    k_factor: Option<f32>,
+    /// The planarity allowance, in the scaled frame.
+    allowed: f32,
+}
+
+/// The first look at a polygon's vertices: their count and finiteness,
+/// the largest coordinate and the extent, in one pass.
+pub(crate) struct Scan {
+    /// The largest absolute coordinate.
+    pub(crate) big: f32,
+    /// The largest coordinate difference from the first vertex (as
+    /// measured with the prescale of `big`).
+    extent: f32,
+}
+
+impl Scan {
+    /// Checks, in order, the vertex count and finiteness.
+    pub(crate) fn of(vertices: &[Vec3]) -> Result<Scan, Error> {
+        let Some((&first, rest)) = vertices.split_first() else {
+            return Err(Error::TooFewVertices);
+        };
+        if rest.len() < 2 {
+            return Err(Error::TooFewVertices);
+        }
+        let (mut finite, mut big, mut extent) = (first.is_finite(), max_abs_finite(first), 0.0_f32);
+        for &v in rest {
+            finite &= v.is_finite();
+            let b = max_abs_finite(v);
+            let d = max_abs_finite(v - first);
+            if b > big {
+                big = b;
+            }
+            if d > extent {
+                extent = d;
+            }
+        }
+        if !finite {
+            return Err(Error::NonFinite);
+        }
+        let pre_factor = mul_pow2(1.0, prescale_exponent(big));
+        if pre_factor != 1.0 {
+            // Differences may have overflowed: measure them prescaled.
+            let origin = first * pre_factor;
+            extent = rest.iter().fold(0.0_f32, |m, &v| {
+                m.max(max_abs_finite(v * pre_factor - origin))
+            });
+        }
+        Ok(Scan { big, extent })
+    }
+
+    /// The polygon's plane; checks that it has a non-zero area (planarity
+    /// is [`Plane::holds`]).
+    pub(crate) fn plane<M: Backend>(&self, vertices: &[Vec3]) -> Result<Plane, Error> {
+        let Some((&first, rest)) = vertices.split_first() else {
+            return Err(Error::TooFewVertices);
+        };
+        let (big, extent) = (self.big, self.extent);
+        if !(extent > 0.0) {
+            return Err(Error::ZeroArea);
+        }
+        let pre = prescale_exponent(big);
+        let pre_factor = mul_pow2(1.0, pre);
+        // Scale so that the extent lies in [1, 2).
+        let k = exponent_of(extent).saturating_neg();
+        let k_factor = (-126..=127).contains(&k).then(|| mul_pow2(1.0, k));
+        let origin = first * pre_factor;
+        let mut plane = Plane {
+            normal: Vec3::ZERO,
+            origin,
+            pre_factor,
+            k,
+            k_factor,
+            allowed: 0.0,
+        };
+        // Newell normal with q_0 = 0: twice the vector area.
+        let mut area2 = Vec3::ZERO;
+        let mut prev = Vec3::ZERO;
+        for &v in rest {
+            let cur = plane.q(v);
+            area2 += prev.cross(cur);
+            prev = cur;
+        }
+        // With the extent in [1, 2), |area2| ≤ 8 n: no overflow, and the
+        // zero-area threshold keeps it far above the subnormals.
+        let n = vertices.len() as f32;
+        let len = M::sqrt(area2.length_squared());
+        if !(len > 8.0 * n * f32::EPSILON) {
+            return Err(Error::ZeroArea);
+        }
+        plane.normal = area2 / len;
+        // The planarity allowance, in the scaled frame where the extent is
+        // in [1, 2).
+        let scaled_extent = mul_pow2(extent, k);
+        let coordinate_allowance = mul_pow2(big, pre.saturating_add(k)) * (1.0 / 524_288.0);
+        plane.allowed = PLANARITY_TOLERANCE * scaled_extent + coordinate_allowance;
+        Ok(plane)
+    }
+}
+
+impl Plane {
+    /// `v − v₀`, prescaled and scaled so that the extent is in [1, 2).
+    #[inline]
+    fn q(&self, v: Vec3) -> Vec3 {
+        let d = v * self.pre_factor - self.origin;
+        match self.k_factor {
+            Some(f) => d * f,
+            None => d.scaled_by_pow2(self.k),
+        }
+    }
+
+    /// Whether `v` lies within the planarity tolerance of the plane.
+    #[inline]
+    pub(crate) fn holds(&self, v: Vec3) -> bool {
+        self.normal.dot(self.q(v)).abs() <= self.allowed
+    }
+}
+
+/// The unit normal of a validated polygon, or the reason the polygon has
+/// none. Checks, in order: vertex count, finiteness, non-zero area,
+/// planarity.
 pub(crate) fn polygon_normal<M: Backend>(vertices: &[Vec3]) -> Result<Vec3, Error> {
-    check_vertices(vertices)?;
-    let big = max_abs_coordinate(vertices);
-    let pre = prescale_exponent(big);
-    let Some(&first) = vertices.first() else {
-        return Err(Error::TooFewVertices);
-    };
-    let origin = first.scaled_by_pow2(pre);
-    let rel = |v: &Vec3| v.scaled_by_pow2(pre) - origin;
-    let extent = vertices
-        .iter()
-        .fold(0.0_f32, |m, v| m.max(rel(v).max_abs()));
-    if !(extent > 0.0) {
-        return Err(Error::ZeroArea);
-    }
-    // Scale so that the extent lies in [1, 2).
-    let k = exponent_of(extent).saturating_neg();
-    let q = |v: &Vec3| rel(v).scaled_by_pow2(k);
-    // Newell normal with q_0 = 0: twice the vector area.
-    let mut area2 = Vec3::ZERO;
-    let mut prev = Vec3::ZERO;
-    for v in vertices.iter().skip(1) {
-        let cur = q(v);
-        area2 += prev.cross(cur);
-        prev = cur;
-    }
-    let n = vertices.len() as f32;
-    if !(area2.length() > 8.0 * n * f32::EPSILON) {
-        return Err(Error::ZeroArea);
-    }
-    let Some(normal) = unit::<M>(area2) else {
-        return Err(Error::ZeroArea);
-    };
-    // Planarity, in the scaled frame where the extent is in [1, 2).
-    let scaled_extent = mul_pow2(extent, k);
-    let coordinate_allowance = mul_pow2(big, pre.saturating_add(k)) * (1.0 / 524_288.0);
-    let allowed = PLANARITY_TOLERANCE * scaled_extent + coordinate_allowance;
-    if vertices.iter().all(|v| normal.dot(q(v)).abs() <= allowed) {
-        Ok(normal)
+    let plane = Scan::of(vertices)?.plane::<M>(vertices)?;
+    if vertices.iter().all(|&v| plane.holds(v)) {
+        Ok(plane.normal)
     } else {
         Err(Error::NonPlanar)
     }
@@ -100,43 +202,63 @@ pub(crate) fn polygon_normal<M: Backend>(vertices: &[Vec3]) -> Result<Vec3, Erro
 /// `[1, 2)`: no product of two coordinates overflows or underflows, for any
 /// finite input. Form factors are scale-free, so nothing needs undoing.
 pub(crate) struct ReceiverFrame {
-    pre: i32,
     post: i32,
+    /// `2^pre` (1 or 1/4).
+    pre_factor: f32,
+    /// `2^post`, when it is a normal `f32` (all but subnormal reaches).
+    post_factor: Option<f32>,
     p: Vec3,
 }
 
 impl ReceiverFrame {
-    /// The frame of `receiver` for a validated polygon.
+    /// The frame of `receiver` for a validated polygon whose largest
+    /// coordinate is `big` ([`Scan::big`]).
     #[inline]
-    pub(crate) fn new(receiver: Vec3, vertices: &[Vec3]) -> ReceiverFrame {
-        let pre = prescale_exponent(max_abs_coordinate(vertices).max(receiver.max_abs()));
-        let p = receiver.scaled_by_pow2(pre);
+    pub(crate) fn new(receiver: Vec3, vertices: &[Vec3], big: f32) -> ReceiverFrame {
+        let big = big.max(max_abs_finite(receiver));
+        let pre_factor = mul_pow2(1.0, prescale_exponent(big));
+        let p = receiver * pre_factor;
         let reach = vertices
             .iter()
-            .fold(0.0_f32, |m, v| m.max((v.scaled_by_pow2(pre) - p).max_abs()));
+            .fold(0.0_f32, |m, &v| m.max(max_abs_finite(v * pre_factor - p)));
         let post = exponent_of(reach).saturating_neg();
-        ReceiverFrame { pre, post, p }
+        let post_factor = (-126..=127).contains(&post).then(|| mul_pow2(1.0, post));
+        ReceiverFrame {
+            post,
+            pre_factor,
+            post_factor,
+            p,
+        }
+    }
+
+    /// Scales a prescaled difference into the frame.
+    #[inline]
+    fn post(&self, v: Vec3) -> Vec3 {
+        match self.post_factor {
+            Some(f) => v * f,
+            None => v.scaled_by_pow2(self.post),
+        }
     }
 
     /// `v − p` in the frame.
     #[inline]
     pub(crate) fn rel(&self, v: Vec3) -> Vec3 {
-        (v.scaled_by_pow2(self.pre) - self.p).scaled_by_pow2(self.post)
+        self.post(v * self.pre_factor - self.p)
     }
 
     /// `v − p` in the frame, exactly, as `hi + lo` (`hi` is [`rel`](Self::rel)).
     #[inline]
     pub(crate) fn rel_split(&self, v: Vec3) -> (Vec3, Vec3) {
-        let (hi, lo) = difference(v.scaled_by_pow2(self.pre), self.p);
-        (hi.scaled_by_pow2(self.post), lo.scaled_by_pow2(self.post))
+        let (hi, lo) = difference(v * self.pre_factor, self.p);
+        (self.post(hi), self.post(lo))
     }
 
     /// The edge vector `b − a` in the frame, exactly, as `hi + lo` (`hi` is
     /// [`edge`](Self::edge)).
     #[inline]
     pub(crate) fn edge_split(&self, a: Vec3, b: Vec3) -> (Vec3, Vec3) {
-        let (hi, lo) = difference(b.scaled_by_pow2(self.pre), a.scaled_by_pow2(self.pre));
-        (hi.scaled_by_pow2(self.post), lo.scaled_by_pow2(self.post))
+        let (hi, lo) = difference(b * self.pre_factor, a * self.pre_factor);
+        (self.post(hi), self.post(lo))
     }
 
     /// The edge vector `b − a` in the frame, taken from the input
@@ -144,7 +266,7 @@ impl ReceiverFrame {
     /// rounding of both differences).
     #[inline]
     pub(crate) fn edge(&self, a: Vec3, b: Vec3) -> Vec3 {
-        (b.scaled_by_pow2(self.pre) - a.scaled_by_pow2(self.pre)).scaled_by_pow2(self.post)
+        self.post(b * self.pre_factor - a * self.pre_factor)
     }
 
     /// Whether the receiver is strictly in front of a one-sided polygon

@@ -33,8 +33,8 @@ use core::f32::consts::PI;
 use crate::compensated::cross_split;
 use crate::error::Error;
 use crate::math::{Backend, Libm};
-use crate::plane::{ReceiverFrame, check_vertices, polygon_normal};
-use crate::scale::{length, unit};
+use crate::plane::{ReceiverFrame, Scan};
+use crate::scale::{frame_length, frame_length_of, unit};
 use crate::vec3::Vec3;
 
 /// The form factor from a differential area at `receiver` to a planar
@@ -129,33 +129,37 @@ pub(crate) fn form_factor<M: Backend>(
     receiver_normal: Vec3,
     vertices: &[Vec3],
 ) -> Result<f32, Error> {
-    check_vertices(vertices)?;
+    let scan = Scan::of(vertices)?;
     if !receiver.is_finite() || !receiver_normal.is_finite() {
         return Err(Error::NonFinite);
     }
     let n = unit::<M>(receiver_normal).ok_or(Error::ZeroNormal)?;
-    let source_normal = polygon_normal::<M>(vertices)?;
+    let plane = scan.plane::<M>(vertices)?;
+    let source_normal = plane.normal;
 
     // Receiver-relative coordinates, prescaled by powers of two.
-    let frame = ReceiverFrame::new(receiver, vertices);
-    let rel = |v: Vec3| frame.rel(v);
+    let frame = ReceiverFrame::new(receiver, vertices, scan.big);
 
-    // One-sided source: the receiver must be strictly in front of its plane.
-    if !frame.sees_front(source_normal, vertices) {
-        return Ok(0.0);
-    }
-
-    // Heights above the tangent plane; start the clip at the highest vertex.
-    let mut start = 0_usize;
-    let mut top = f32::NEG_INFINITY;
+    // One pass for the side of the source the receiver is on, and for the
+    // heights above the tangent plane: the clip starts at the highest vertex.
+    // The planarity check rides along; its error comes before any result.
+    let (mut side, mut top, mut start, mut planar) = (0.0_f32, f32::NEG_INFINITY, 0_usize, true);
     for (i, &v) in vertices.iter().enumerate() {
-        let h = n.dot(rel(v));
+        planar &= plane.holds(v);
+        let r = frame.rel(v);
+        side += source_normal.dot(r);
+        let h = n.dot(r);
         if h > top {
             top = h;
             start = i;
         }
     }
-    if !(top > 0.0) {
+    if !planar {
+        return Err(Error::NonPlanar);
+    }
+    // One-sided source: the receiver must be strictly in front of its
+    // plane; and some of the source must be above the tangent plane.
+    if !(side < 0.0 && top > 0.0) {
         return Ok(0.0);
     }
     let Some((head, tail)) = vertices.split_at_checked(start) else {
@@ -164,47 +168,48 @@ pub(crate) fn form_factor<M: Backend>(
     let Some(&anchor) = tail.first() else {
         return Ok(0.0);
     };
-    let ordered = || tail.iter().chain(head.iter()).copied();
-    let next = ordered().skip(1).chain(ordered().take(1));
+    let next = tail.iter().chain(head.iter()).skip(1).chain(tail.first());
 
-    let q = Anchor::new::<M>(rel(anchor));
+    let q = Anchor::new::<M>(frame.rel(anchor));
     let mut sum = Sum::new(n, &q);
+    // The edge's start: its input, receiver-relative position and height,
+    // and (while it is kept) its clipped-polygon vertex.
+    let (mut a, mut ra, mut ha) = (anchor, q.r, top);
     let mut prev = q.point();
     let mut exit: Option<Point> = None;
-    for (a, b) in ordered().zip(next) {
-        let (ra, rb) = (rel(a), rel(b));
-        let (ha, hb) = (n.dot(ra), n.dot(rb));
+    for &b in next {
+        let rb = frame.rel(b);
+        let hb = n.dot(rb);
         let (a_in, b_in) = (ha >= 0.0, hb >= 0.0);
-        if !a_in && !b_in {
-            continue;
-        }
-        let e = frame.edge(a, b);
-        // The edge's moment: its great circle's axis, |c| = |rₐ × r_b|.
-        let c = moment(&frame, a, b, ra, e);
-        if a_in && b_in {
-            let pb = q.vertex::<M>(rb, frame.edge(anchor, b));
-            sum.edge::<M>(c, length::<M>(c), ra.dot(rb), &prev, &pb);
-            prev = pb;
-        } else if a_in {
-            // Leaves the half-space at x.
-            let (rx, dx) = crossing(&q, n, frame.edge(anchor, a), e, c, (ha, hb));
-            let px = q.vertex::<M>(rx, dx);
-            sum.edge::<M>(c, length::<M>(ra.cross(rx)), ra.dot(rx), &prev, &px);
-            prev = px;
-            exit = Some(px);
-        } else {
-            // Enters at y.
-            let (ry, dy) = crossing(&q, n, frame.edge(anchor, a), e, c, (ha, hb));
-            let py = q.vertex::<M>(ry, dy);
-            // The horizon edge x→y lies in the tangent plane, so its plane
-            // normal is ±n exactly.
-            if let Some(px) = exit.take() {
-                sum.horizon::<M>(&px, &py);
+        if a_in || b_in {
+            let e = frame.edge(a, b);
+            // The edge's moment: its great circle's axis, |c| = |rₐ × r_b|.
+            let c = moment::<M>(&frame, a, b, ra, e);
+            if a_in && b_in {
+                let pb = q.vertex::<M>(rb, frame.edge(anchor, b));
+                sum.edge::<M>(c, c.1, ra.dot(rb), &prev, &pb);
+                prev = pb;
+            } else if a_in {
+                // Leaves the half-space at x.
+                let (rx, dx) = crossing(&q, n, frame.edge(anchor, a), e, c.0, (ha, hb));
+                let px = q.vertex::<M>(rx, dx);
+                sum.edge::<M>(c, frame_length::<M>(ra.cross(rx)), ra.dot(rx), &prev, &px);
+                exit = Some(px);
+            } else {
+                // Enters at y.
+                let (ry, dy) = crossing(&q, n, frame.edge(anchor, a), e, c.0, (ha, hb));
+                let py = q.vertex::<M>(ry, dy);
+                // The horizon edge x→y lies in the tangent plane, so its
+                // plane normal is ±n exactly.
+                if let Some(px) = exit.take() {
+                    sum.horizon::<M>(&px, &py);
+                }
+                let pb = q.vertex::<M>(rb, frame.edge(anchor, b));
+                sum.edge::<M>(c, frame_length::<M>(ry.cross(rb)), ry.dot(rb), &py, &pb);
+                prev = pb;
             }
-            let pb = q.vertex::<M>(rb, frame.edge(anchor, b));
-            sum.edge::<M>(c, length::<M>(ry.cross(rb)), ry.dot(rb), &py, &pb);
-            prev = pb;
         }
+        (a, ra, ha) = (b, rb, hb);
     }
     Ok(unit_interval(sum.total() * (0.5 / PI)))
 }
@@ -218,14 +223,16 @@ pub(crate) fn form_factor<M: Backend>(
 /// exact differences with a compensated product, so the arc stays
 /// consistent with its endpoints.
 #[inline]
-fn moment(frame: &ReceiverFrame, a: Vec3, b: Vec3, ra: Vec3, e: Vec3) -> Vec3 {
+fn moment<M: Backend>(frame: &ReceiverFrame, a: Vec3, b: Vec3, ra: Vec3, e: Vec3) -> (Vec3, f32) {
     let c = ra.cross(e);
-    if c.length_squared() * 4096.0 >= ra.length_squared() * e.length_squared() {
-        return c;
+    let c2 = c.length_squared();
+    if c2 * 4096.0 >= ra.length_squared() * e.length_squared() {
+        return (c, frame_length_of::<M>(c, c2));
     }
     let (rh, rl) = frame.rel_split(a);
     let (eh, el) = frame.edge_split(a, b);
-    cross_split(rh, rl, eh, el)
+    let c = cross_split(rh, rl, eh, el);
+    (c, frame_length::<M>(c))
 }
 
 /// Where the edge from `a` along `e` crosses the tangent plane, as the
@@ -274,7 +281,7 @@ struct Anchor {
 impl Anchor {
     #[inline]
     fn new<M: Backend>(r: Vec3) -> Anchor {
-        let len = length::<M>(r);
+        let len = frame_length::<M>(r);
         Anchor {
             r,
             len,
@@ -295,14 +302,15 @@ impl Anchor {
     /// The vertex at receiver-relative `r` and anchor-relative `d`.
     #[inline]
     fn vertex<M: Backend>(&self, r: Vec3, d: Vec3) -> Point {
-        let len = length::<M>(r);
+        let r2 = r.length_squared();
+        let len = frame_length_of::<M>(r, r2);
         // r̂ − q̂ = [d − q̂ (d · (r_q + r)) / (|r_q| + |r|)] / |r|: exact
         // algebra that never subtracts two nearly equal unit vectors, and
         // accurate to ε |d| / |r|. When the vertex is nearer the receiver
         // than the anchor is to it (|r| < |d|, a clip point beside the
         // receiver), the plain difference of unit vectors is the accurate
         // one instead.
-        let u = if d.length_squared() < r.length_squared() {
+        let u = if d.length_squared() < r2 {
             (d - self.dir * (d.dot(self.r + r) / (self.len + len))) / len
         } else {
             r / len - self.dir
@@ -322,8 +330,8 @@ struct Point {
 }
 
 /// `θ − sin θ` for `0 ≤ θ ≤ SERIES_LIMIT` by its series, with relative
-/// error below 2⁻²⁴ (the first omitted term, `θ¹³/13!`, is below that
-/// fraction of `θ³/6` there).
+/// error below 2⁻²⁴ (the first omitted term, `θ¹⁵/15!`, is below 2⁻³⁰ of
+/// `θ³/6` there).
 #[inline]
 fn theta_minus_sin(theta: f32) -> f32 {
     let t2 = theta * theta;
@@ -331,14 +339,16 @@ fn theta_minus_sin(theta: f32) -> f32 {
         * t2
         * (1.0 / 6.0
             - t2 * (1.0 / 120.0
-                - t2 * (1.0 / 5040.0 - t2 * (1.0 / 362_880.0 - t2 * (1.0 / 39_916_800.0)))))
+                - t2 * (1.0 / 5040.0
+                    - t2 * (1.0 / 362_880.0
+                        - t2 * (1.0 / 39_916_800.0 - t2 * (1.0 / 6_227_020_800.0))))))
 }
 
-/// Arcs longer than this are halved (at most three times, as `π / 8` is
-/// below it) before their segment is taken from the series: the area of a
+/// Arcs longer than this are halved (at most twice, as `π / 4` is below
+/// it) before their segment is taken from the series: the area of a
 /// long arc's segment then goes into fan triangles, formed from
 /// coordinates, instead of into `θ − sin θ` with its cancellation.
-const SERIES_LIMIT: f32 = 0.75;
+const SERIES_LIMIT: f32 = 1.5;
 
 /// Lambert's sum regrouped into small terms. For each edge of the clipped
 /// polygon: the area between its projected arc and its chord,
@@ -376,15 +386,13 @@ impl Sum {
     /// An edge (or sub-edge) from `a` to `b` on the great circle with
     /// moment `c` (`c ∥ rₐ × r_b`), with `|rₐ × r_b| = s` and `rₐ · r_b = d`.
     #[inline]
-    fn edge<M: Backend>(&mut self, c: Vec3, s: f32, d: f32, a: &Point, b: &Point) {
-        let cl = length::<M>(c);
+    fn edge<M: Backend>(&mut self, (c, cl): (Vec3, f32), s: f32, d: f32, a: &Point, b: &Point) {
         if !(cl > 0.0) {
             // A degenerate edge through the receiver: no area.
             self.fan += self.n.dot(a.u.cross(b.u));
             return;
         }
-        let axis = c / cl;
-        self.arc::<M>(-self.n.dot(axis), axis, M::atan2(s, d), a, b, 0);
+        self.arc::<M>(-self.n.dot(c) / cl, c, M::atan2(s, d), a, b, 0);
     }
 
     /// A horizon edge from `x` to `y`, in the tangent plane: its great
@@ -397,7 +405,7 @@ impl Sum {
         self.arc::<M>(w, axis, M::atan2(s.abs(), x.r.dot(y.r)), x, y, 0);
     }
 
-    /// The arc of angle `theta` from `a` to `b` about `axis`, with weight
+    /// The arc of angle `theta` from `a` to `b` about `axis` (any length), with weight
     /// `w`: its segment and its chord's fan triangle, halved while longer
     /// than [`SERIES_LIMIT`].
     fn arc<M: Backend>(
@@ -414,10 +422,10 @@ impl Sum {
             self.fan += self.n.dot(a.u.cross(b.u));
             return;
         }
-        // The arc's midpoint: the bisector axis × (â − b̂), well conditioned
-        // for long arcs (|â − b̂| > 0.7), also near θ = π.
+        // The arc's midpoint: along the bisector axis × (â − b̂), well
+        // conditioned for long arcs (|â − b̂| > 1.3), also near θ = π.
         let m = axis.cross(a.r / a.len - b.r / b.len);
-        let ml = length::<M>(m);
+        let ml = frame_length::<M>(m);
         let mid = Point {
             r: m / ml,
             len: 1.0,

@@ -99,3 +99,21 @@ pub(crate) fn length<M: Backend>(v: Vec3) -> f32 {
         e,
     )
 }
+
+/// The Euclidean length of a vector whose components are at most a few
+/// units (the receiver frame's): the plain square root when the squared
+/// length is safely normal, [`length`] otherwise.
+#[inline]
+pub(crate) fn frame_length<M: Backend>(v: Vec3) -> f32 {
+    frame_length_of::<M>(v, v.length_squared())
+}
+
+/// [`frame_length`] given `l2 = v · v`.
+#[inline]
+pub(crate) fn frame_length_of<M: Backend>(v: Vec3, l2: f32) -> f32 {
+    if l2 >= 1.0e-30 {
+        M::sqrt(l2)
+    } else {
+        length::<M>(v)
+    }
+}
