@@ -114,7 +114,7 @@ done
 run_vectors() { # target, features, log
   local t=$1 feat=$2 log=$3
   build --target "$t" ${feat:+--features "$feat"} --bin vectors
-  if ! timeout "$QEMU_TIMEOUT" cargo run -q --release --target "$t" ${feat:+--features "$feat"} --bin vectors >"$log" 2>&1; then
+  if ! timeout "$QEMU_TIMEOUT" cargo run -q --release --target "$t" ${feat:+--features "$feat"} --bin vectors >"$log" 2>&1 </dev/null; then
     grep -E "FAIL|PANIC" -A4 "$log" | head -60 || tail -40 "$log"
     fail "$t: test vectors (see $log)"
   fi
@@ -130,7 +130,7 @@ icount() { # machine, cpu, elf, name
   local log=$OUT/trace-$4.log
   timeout "$QEMU_TIMEOUT" qemu-system-arm -cpu "$2" -machine "$1" -nographic \
     -semihosting-config enable=on,target=native -kernel "$3" \
-    -singlestep -d exec,nochain -D "$log" >"$OUT/icount-$4.out" || fail "icount run $4"
+    -singlestep -d exec,nochain -D "$log" >"$OUT/icount-$4.out" </dev/null || fail "icount run $4"
   "$NM" -S "$3" >"$OUT/icount-$4.nm"
   python3 scripts/icount.py "$3" "$log" "$OUT/icount-$4.out" "$OUT/icount-$4.nm" \
     "$OUT/profile-$4.txt" "$NM" >"$OUT/icount-$4.txt"
@@ -155,9 +155,13 @@ m = json.load(sys.stdin)
 print([p["manifest_path"] for p in m["packages"] if p["name"] == "libm"][0].rsplit("/", 1)[0])')
 ln -sfn "$LIBM" vsqrt/libm-upstream
 # The parent's target folder: only what depends on libm is built again.
-(cd vsqrt && cargo build -q --release --target "$M4" --features fast --bin icount-vsqrt --target-dir ../target \
-  2>"$OUT/vsqrt-build.log") || { cat "$OUT/vsqrt-build.log"; fail "vsqrt build"; }
+(cd vsqrt && cargo build -q --release --target "$M4" --features fast --bin icount-vsqrt --bin vectors-vsqrt \
+  --target-dir ../target 2>"$OUT/vsqrt-build.log") || { cat "$OUT/vsqrt-build.log"; fail "vsqrt build"; }
 icount mps2-an386 cortex-m4 "target/$M4/release/icount-vsqrt" m4-vsqrt
+timeout "$QEMU_TIMEOUT" qemu-system-arm -cpu cortex-m4 -machine mps2-an386 -nographic \
+  -semihosting-config enable=on,target=native -kernel "target/$M4/release/vectors-vsqrt" \
+  >"$OUT/vectors-vsqrt.log" </dev/null || { grep -E "FAIL|PANIC" -A4 "$OUT/vectors-vsqrt.log" | head -40; fail "vectors with vsqrt"; }
+grep -E "^RESULT" "$OUT/vectors-vsqrt.log" | sed 's/^/vectors with vsqrt: /'
 
 # --------------------------------------------------- static stack bound --
 step "static stack bound: call graph of the vectors binary (nightly -Z emit-stack-sizes)"
@@ -177,7 +181,7 @@ if cargo +nightly --version >/dev/null 2>&1 && rustup +nightly target add "$M4" 
     case $t in "$M4") machine="-cpu cortex-m4 -machine mps2-an386" ;; *) machine="-cpu cortex-m0 -machine microbit" ;; esac
     # shellcheck disable=SC2086
     timeout "$QEMU_TIMEOUT" qemu-system-arm $machine -nographic -semihosting-config enable=on,target=native \
-      -kernel "$elf" >"$OUT/vectors-nightly-$t.log" || fail "$t: nightly vectors"
+      -kernel "$elf" >"$OUT/vectors-nightly-$t.log" </dev/null || fail "$t: nightly vectors"
     python3 - "$OUT/vectors-nightly-$t.log" "$OUT/static-$t.txt" <<'PY' ||
 import re, sys
 painted = dict(re.findall(r"^STACK (\S+) +(\d+)$", open(sys.argv[1]).read(), re.M))
@@ -237,5 +241,6 @@ grep -E "^ERROR" "$V4" | sed 's/^ERROR/  M4F libm/'
 grep -E "^FAST" "$V0" | sed 's/^FAST/  M0 fast/'
 grep -E "^RESULT" "$V4" | sed 's/^/  M4F: /'
 grep -E "^RESULT" "$V0" | sed 's/^/  M0:  /'
+grep -E "^RESULT" "$OUT/vectors-vsqrt.log" | sed 's/^/  M4F with vsqrt: /'
 echo
 echo "cortex-m: all checks passed"
