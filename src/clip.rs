@@ -6,7 +6,7 @@ use heapless::Vec as HVec;
 
 use crate::error::Error;
 use crate::math::Libm;
-use crate::plane::{check_vertices, max_abs_coordinate, prescale_exponent};
+use crate::plane::check_vertices;
 use crate::scale::unit;
 use crate::vec3::Vec3;
 
@@ -71,8 +71,14 @@ pub fn clip_polygon<const N: usize>(
         return Err(Error::NonFinite);
     }
     let n = unit::<Libm>(plane_normal).ok_or(Error::ZeroNormal)?;
-    // Prescale so that differences of coordinates never overflow.
-    let pre = prescale_exponent(max_abs_coordinate(vertices).max(plane_point.max_abs()));
+    // Prescale only if some difference of coordinates overflows (a prescale
+    // would round subnormal coordinates, and with them small heights).
+    let next = vertices.iter().skip(1).chain(vertices.iter().take(1));
+    let overflows = vertices
+        .iter()
+        .zip(next)
+        .any(|(&a, &b)| !(a - plane_point).is_finite() || !(b - a).is_finite());
+    let pre = if overflows { -2 } else { 0 };
     let p = plane_point.scaled_by_pow2(pre);
     let height = |v: Vec3| n.dot(v - p);
     let back = pre.saturating_neg();

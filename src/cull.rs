@@ -2,7 +2,7 @@
 
 use crate::error::Error;
 use crate::math::Libm;
-use crate::plane::{check_vertices, max_abs_coordinate, polygon_normal, prescale_exponent};
+use crate::plane::{check_vertices, polygon_normal};
 use crate::vec3::Vec3;
 
 /// Whether every vertex of `polygon` lies on or behind the plane of
@@ -33,7 +33,10 @@ pub fn is_wholly_behind(polygon: &[Vec3], reference: &[Vec3]) -> Result<bool, Er
     let Some(&origin) = reference.first() else {
         return Err(Error::TooFewVertices);
     };
-    let pre = prescale_exponent(max_abs_coordinate(polygon).max(max_abs_coordinate(reference)));
+    // Prescale only if a difference overflows (a prescale would round
+    // subnormal coordinates).
+    let overflows = polygon.iter().any(|&v| !(v - origin).is_finite());
+    let pre = if overflows { -2 } else { 0 };
     let o = origin.scaled_by_pow2(pre);
     Ok(polygon
         .iter()

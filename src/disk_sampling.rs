@@ -2,7 +2,7 @@
 
 use crate::error::Error;
 use crate::math::{Backend, Libm};
-use crate::plane::{ReceiverFrame, check_vertices, max_abs_coordinate, polygon_normal};
+use crate::plane::{ReceiverFrame, check_vertices, polygon_normal};
 use crate::point_to_disk::disk_term;
 use crate::point_to_point::Separation;
 use crate::point_to_polygon::unit_interval;
@@ -83,7 +83,7 @@ pub(crate) fn sampled<M: Backend, V: Visibility + ?Sized>(
     if subdivisions == 0 {
         return Err(Error::ZeroSubdivisions);
     }
-    let frame = ReceiverFrame::new(receiver, vertices, max_abs_coordinate(vertices));
+    let frame = ReceiverFrame::new(receiver, vertices);
     let rel = |v: Vec3| frame.rel(v);
     if !frame.sees_front(ns, vertices) {
         return Ok(0.0);

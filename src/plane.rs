@@ -33,19 +33,6 @@ pub(crate) fn check_vertices(vertices: &[Vec3]) -> Result<(), Error> {
     }
 }
 
-/// The largest absolute coordinate of a set of points.
-#[inline]
-pub(crate) fn max_abs_coordinate(vertices: &[Vec3]) -> f32 {
-    vertices.iter().fold(0.0_f32, |m, v| m.max(v.max_abs()))
-}
-
-/// The power-of-two exponent that keeps differences of coordinates up to
-/// `m` in magnitude from overflowing.
-#[inline]
-pub(crate) fn prescale_exponent(m: f32) -> i32 {
-    if m > 1.0e38 { -2 } else { 0 }
-}
-
 /// The largest absolute component of a finite vector (no NaN handling:
 /// callers have checked finiteness).
 #[inline]
@@ -78,6 +65,8 @@ pub(crate) struct Plane {
 pub(crate) struct Scan {
     /// The largest absolute coordinate.
     pub(crate) big: f32,
+    /// `2^pre`: 1, or 1/4 when coordinate differences overflow.
+    pre_factor: f32,
     /// The largest coordinate difference from the first vertex (as
     /// measured with the prescale of `big`).
     extent: f32,
@@ -107,15 +96,21 @@ impl Scan {
         if !finite {
             return Err(Error::NonFinite);
         }
-        let pre_factor = mul_pow2(1.0, prescale_exponent(big));
-        if pre_factor != 1.0 {
-            // Differences may have overflowed: measure them prescaled.
+        // Prescale only when a difference overflowed: a prescale would round
+        // subnormal coordinates.
+        let mut pre_factor = 1.0;
+        if !extent.is_finite() {
+            pre_factor = 0.25;
             let origin = first * pre_factor;
             extent = rest.iter().fold(0.0_f32, |m, &v| {
                 m.max(max_abs_finite(v * pre_factor - origin))
             });
         }
-        Ok(Scan { big, extent })
+        Ok(Scan {
+            big,
+            pre_factor,
+            extent,
+        })
     }
 
     /// The polygon's plane; checks that it has a non-zero area (planarity
@@ -124,12 +119,11 @@ impl Scan {
         let Some((&first, rest)) = vertices.split_first() else {
             return Err(Error::TooFewVertices);
         };
-        let (big, extent) = (self.big, self.extent);
+        let (big, extent, pre_factor) = (self.big, self.extent, self.pre_factor);
         if !(extent > 0.0) {
             return Err(Error::ZeroArea);
         }
-        let pre = prescale_exponent(big);
-        let pre_factor = mul_pow2(1.0, pre);
+        let pre: i32 = if pre_factor == 1.0 { 0 } else { -2 };
         // Scale so that the extent lies in [1, 2).
         let k = exponent_of(extent).saturating_neg();
         let k_factor = (-126..=127).contains(&k).then(|| mul_pow2(1.0, k));
@@ -214,13 +208,22 @@ impl ReceiverFrame {
     /// The frame of `receiver` for a validated polygon whose largest
     /// coordinate is `big` ([`Scan::big`]).
     #[inline]
-    pub(crate) fn new(receiver: Vec3, vertices: &[Vec3], big: f32) -> ReceiverFrame {
-        let big = big.max(max_abs_finite(receiver));
-        let pre_factor = mul_pow2(1.0, prescale_exponent(big));
+    pub(crate) fn new(receiver: Vec3, vertices: &[Vec3]) -> ReceiverFrame {
+        let reach_with = |f: f32| {
+            let p = receiver * f;
+            vertices
+                .iter()
+                .fold(0.0_f32, |m, &v| m.max(max_abs_finite(v * f - p)))
+        };
+        // Prescale only when a difference overflows: a prescale would round
+        // subnormal coordinates.
+        let mut pre_factor = 1.0;
+        let mut reach = reach_with(1.0);
+        if !reach.is_finite() {
+            pre_factor = 0.25;
+            reach = reach_with(0.25);
+        }
         let p = receiver * pre_factor;
-        let reach = vertices
-            .iter()
-            .fold(0.0_f32, |m, &v| m.max(max_abs_finite(v * pre_factor - p)));
         let post = exponent_of(reach).saturating_neg();
         let post_factor = (-126..=127).contains(&post).then(|| mul_pow2(1.0, post));
         ReceiverFrame {

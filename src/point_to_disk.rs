@@ -139,7 +139,15 @@ pub(crate) fn disk_term<M: Backend>(
     // A / (π d² + A) with ρ = A / d², the true d² being d2 · 2^(2k):
     // ρ / (ρ + π) for small ρ (subnormal ρ stays exact), 1 / (1 + π / ρ)
     // for large ρ (an infinite ρ gives 1).
-    let rho = mul_pow2(area / d2, k.saturating_mul(-2));
+    // Scale before dividing when scaling up, after when scaling down, so
+    // that neither step underflows (a subnormal area beside a tiny
+    // separation) before the other restores the range.
+    let up = k.saturating_mul(-2);
+    let rho = if up > 0 {
+        mul_pow2(area, up) / d2
+    } else {
+        mul_pow2(area / d2, up)
+    };
     let g = if rho < 1.0 {
         rho / (rho + PI)
     } else {

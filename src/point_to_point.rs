@@ -5,7 +5,6 @@ use core::f32::consts::PI;
 use crate::compensated::{difference, dot_split};
 use crate::error::Error;
 use crate::math::{Backend, Libm};
-use crate::plane::prescale_exponent;
 use crate::scale::{direction, exponent_of, mul_pow2};
 use crate::vec3::Vec3;
 
@@ -68,8 +67,15 @@ impl Separation {
     /// The separation of two finite points, or `CoincidentPoints`.
     #[inline]
     pub(crate) fn new(receiver: Vec3, source: Vec3) -> Result<Separation, Error> {
-        let pre = prescale_exponent(receiver.max_abs().max(source.max_abs()));
-        let (hi, lo) = difference(source.scaled_by_pow2(pre), receiver.scaled_by_pow2(pre));
+        // Prescale only when the difference overflows: a prescale would
+        // round subnormal components, which may be all there is to a
+        // separation.
+        let (mut hi, mut lo) = difference(source, receiver);
+        let mut pre = 0;
+        if !hi.is_finite() {
+            pre = -2;
+            (hi, lo) = difference(source * 0.25, receiver * 0.25);
+        }
         let m = hi.max_abs();
         if !(m > 0.0) {
             return Err(Error::CoincidentPoints);

@@ -138,7 +138,7 @@ pub(crate) fn form_factor<M: Backend>(
     let source_normal = plane.normal;
 
     // Receiver-relative coordinates, prescaled by powers of two.
-    let frame = ReceiverFrame::new(receiver, vertices, scan.big);
+    let frame = ReceiverFrame::new(receiver, vertices);
 
     // One pass for the side of the source the receiver is on, and for the
     // heights above the tangent plane: the clip starts at the highest vertex.

@@ -22,7 +22,6 @@ use formfactor::{Error, Vec3, point_to_disk, point_to_point, point_to_polygon};
 /// `CoincidentPoints` for distinct points. The receiver's normal is
 /// perpendicular to the separation (edge-on): the kernel is exactly 0.
 #[test]
-#[ignore = "fuzz finding, awaiting fix: prescaling by 2^-2 above 1e38 rounds a subnormal separation to zero (CoincidentPoints for distinct points)"]
 fn prescale_makes_distinct_points_coincident_in_point_to_point() {
     let r = Vec3::new(-9.393_898_6e-26, -1.701_411_8e38, 0.0);
     let s = Vec3::new(-9.393_898_6e-26, -1.701_411_8e38, 1e-45);
@@ -37,7 +36,6 @@ fn prescale_makes_distinct_points_coincident_in_point_to_point() {
 /// to coordinates of 2e38. The form factor is 1 to f32 precision; the crate
 /// reports `CoincidentPoints`.
 #[test]
-#[ignore = "fuzz finding, awaiting fix: prescaling by 2^-2 above 1e38 rounds a subnormal separation to zero (CoincidentPoints for distinct points)"]
 fn prescale_makes_distinct_points_coincident_in_point_to_disk() {
     let r = Vec3::new(0.0, 2e38, 0.0);
     let c = Vec3::new(0.0, 2e38, 1e-45);
@@ -45,11 +43,12 @@ fn prescale_makes_distinct_points_coincident_in_point_to_disk() {
 }
 
 /// Target `point_to_point`. The separation is (0, -1e-45, 3.67e-40) next to
-/// an x of -1.7e38; scaled by 2^-2 its y component rounds to 0, which turns
-/// the source's cosine (about 2.7e-6 in truth) negative, so the crate
-/// returns 0 where the kernel is 4.89e68.
+/// an x of -1.7e38; scaled by 2^-2 its y component rounded to 0, which
+/// turned the source's cosine (about 2.7e-6 in truth) negative, so the
+/// crate returned 0 where the kernel is 4.89e68. Fixed by prescaling only
+/// when the difference overflows: the kernel is now seen to exceed
+/// `f32::MAX`, which is the documented `Overflow`.
 #[test]
-#[ignore = "fuzz finding, awaiting fix: prescaling by 2^-2 above 1e38 rounds subnormal components of the separation (a cosine changes sign)"]
 fn prescale_rounds_a_subnormal_separation_in_point_to_point() {
     let r = Vec3::new(-1.713_613_5e38, 1e-45, 0.0);
     let nr = Vec3::new(0.0, 1.504_633e-36, 8.7531e-41);
@@ -57,11 +56,7 @@ fn prescale_rounds_a_subnormal_separation_in_point_to_point() {
     let ns = Vec3::new(1.368_348_9e-38, 2_706_048.0, 2.294_509e-39);
     let want = oracle::kernel(v64(r), v64(nr), v64(s), v64(ns));
     assert!(want > 4.8e68 && want < 5.0e68, "{want:e}");
-    let got = f64::from(point_to_point(r, nr, s, ns).unwrap());
-    assert!(
-        (got - want).abs() <= 1e-5 * want,
-        "got {got:e}, want {want:e}"
-    );
+    assert_eq!(point_to_point(r, nr, s, ns), Err(Error::Overflow));
 }
 
 // Finding 2.
@@ -71,7 +66,6 @@ fn prescale_rounds_a_subnormal_separation_in_point_to_point() {
 /// an area of 1e-45 (the smallest subnormal) that quotient rounds to 0,
 /// although the true ratio `A / d²` is about 3e15 and the form factor 0.598.
 #[test]
-#[ignore = "fuzz finding, awaiting fix: area / d² is formed before the power-of-two scale is applied and underflows for subnormal areas"]
 fn disk_ratio_underflows_for_a_subnormal_area() {
     let r = Vec3::new(-8.723_873e-31, -8.723_873e-31, -8.721_947e-31);
     let nr = Vec3::new(-8.725_317e-31, 4.802_157e30, 1.007_968_6e31);
@@ -90,7 +84,6 @@ fn disk_ratio_underflows_for_a_subnormal_area() {
 /// The same cause on a coaxial disk: area 2^-149 at height 1.5 · 2^-80, so
 /// `A / d² ≈ 910` and `F = ρ / (ρ + π) ≈ 0.99656`.
 #[test]
-#[ignore = "fuzz finding, awaiting fix: area / d² is formed before the power-of-two scale is applied and underflows for subnormal areas"]
 fn disk_ratio_underflows_on_a_tiny_coaxial_disk() {
     let h = 1.5 * 2.0_f32.powi(-80);
     let area = f32::from_bits(1);
