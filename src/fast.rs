@@ -1,20 +1,23 @@
 //! The same functions on micromath's fast approximations (feature
 //! `micromath`).
 //!
-//! micromath's `atan2` is off by up to about `2.8e-3` rad and its `sqrt` by
-//! up to a few percent, so these functions trade accuracy for speed on
-//! cores without an FPU. Measured by `tests/fast.rs` against the accurate
-//! functions on 3000 random poses (`cargo test --features micromath --test
-//! fast -- --nocapture` prints the figures):
+//! micromath's `atan2` is off by up to about `2.8e-3` rad, and its `sqrt`
+//! by a few percent (refined here by one Newton step), so these functions
+//! trade accuracy for speed on cores without an FPU. Measured by
+//! `tests/fast.rs` against the accurate functions on 3000 random poses
+//! (`cargo test --features micromath --test fast -- --nocapture` prints the
+//! figures):
 //!
 //! | function | worst error measured | bound the test asserts |
 //! |---|---|---|
-//! | `point_to_polygon` | 3.0 % of the sum of the contour terms' magnitudes (≈ F for a source wholly in front; more where terms cancel, up to 31 % of F for a source mostly behind the tangent plane) | 5 % of that sum |
-//! | `point_to_disk` | 16 % relative (grazing angles) | 25 % |
-//! | `point_to_point` | 5.7 % relative | 25 % |
+//! | `point_to_polygon` | 0.30 % of the sum of the contour terms' magnitudes (≈ F for a source wholly in front, more where terms cancel) | 1 % of that sum |
+//! | `point_to_disk` | 0.52 % relative | 2 % |
+//! | `point_to_point` | 0.17 % relative | 2 % |
 //!
 //! Results stay in `[0, 1]`; dark configurations stay exactly 0; clipping,
-//! culling and errors behave as in the accurate functions.
+//! culling and errors behave as in the accurate functions. On a Cortex-M0
+//! the saving is small, since soft-float arithmetic, not the transcendental
+//! functions, dominates there: `examples/cortex-m` measures it.
 
 use crate::error::Error;
 use crate::math::Micromath;

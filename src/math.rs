@@ -27,9 +27,9 @@ impl Backend for Libm {
     }
 }
 
-/// The approximate backend, `micromath` (about 2.8e-3 rad error in atan2 and
-/// up to several percent in sqrt; the `fast` module documents the effect on
-/// form factors).
+/// The approximate backend, `micromath` (about 2.8e-3 rad error in atan2;
+/// its sqrt, up to several percent off, refined by one Newton step; the
+/// `fast` module documents the effect on form factors).
 #[cfg(feature = "micromath")]
 pub(crate) struct Micromath;
 
@@ -37,7 +37,11 @@ pub(crate) struct Micromath;
 impl Backend for Micromath {
     #[inline]
     fn sqrt(x: f32) -> f32 {
-        micromath::F32(x).sqrt().0
+        // micromath's estimate is off by up to a few percent, and the
+        // contour sum's fan terms scale with it directly; one Newton step
+        // (one division) brings it to about 1e-3 of that.
+        let s = micromath::F32(x).sqrt().0;
+        if s > 0.0 { 0.5 * (s + x / s) } else { s }
     }
     #[inline]
     fn atan2(y: f32, x: f32) -> f32 {

@@ -1,5 +1,6 @@
 //! The `fast` module (feature `micromath`) against the accurate functions:
-//! the documented 5 % relative (or 1e-4 absolute) bound, identical dark
+//! the documented bounds (1 % of the contour mass, 2 % relative for the
+//! point functions), identical dark
 //! results and errors. `cargo test --features micromath --test fast -- --nocapture`
 //! prints the measured worst case.
 #![cfg(feature = "micromath")]
@@ -10,7 +11,7 @@ use formfactor::{Error, Vec3, fast};
 
 /// The documented bound of `fast::point_to_disk` and `fast::point_to_point`
 /// relative to the accurate functions.
-const FAST_POINT_REL: f32 = 0.25;
+const FAST_POINT_REL: f32 = 0.02;
 
 #[test]
 fn within_the_documented_bound_of_the_accurate_functions() {
@@ -97,5 +98,5 @@ fn same_errors() {
         &mut formfactor::Unoccluded,
     )
     .unwrap();
-    assert!((f - g).abs() < 0.05 * g);
+    assert!((f - g).abs() < 0.01 * g);
 }

@@ -24,8 +24,10 @@ pub struct Outcome {
     /// The reference is zero by construction (receiver behind, source
     /// wholly behind, a surface facing away).
     pub structural_zero: bool,
-    /// That zero is a tie: within [`TIE_MARGIN`](reference::TIE_MARGIN) of
-    /// going the other way.
+    /// The case's zero-or-not decision is a tie: within
+    /// [`TIE_MARGIN`](reference::TIE_MARGIN) of going the other way (for a
+    /// structural zero, its margin; for a polygon with a value, the margin
+    /// of its side and horizon decisions).
     pub tie: bool,
     /// `|crate − reference|`, computed in 256 bits, rounded to `f64`.
     pub err: f64,
@@ -79,6 +81,24 @@ impl Outcome {
     /// A [`zero_violation`](Outcome::zero_violation) that is not a tie.
     pub fn hard_zero_violation(&self) -> bool {
         self.zero_violation() && !self.tie
+    }
+
+    /// The crate returned exactly `0.0` for a reference that has a value,
+    /// with the decision within the tie margin and an error beyond the
+    /// allowance: the mirror image of a zero-violation tie. (A zero within
+    /// the allowance of a tiny reference is simply measured.)
+    pub fn zero_tie(&self) -> bool {
+        self.tie
+            && !self.structural_zero
+            && matches!(self.result, Ok(f) if f == 0.0)
+            && self.ratio() > 1.0
+    }
+
+    /// The zero-or-not decision went the other way, within the tie margin
+    /// (either direction): the rounding of the inputs decides such cases,
+    /// so they are counted as ties and left out of the error statistics.
+    pub fn decided_by_rounding(&self) -> bool {
+        (self.zero_violation() && self.tie) || self.zero_tie()
     }
 }
 
@@ -150,7 +170,14 @@ pub fn evaluate(family: usize, index: usize, case: &Case) -> Outcome {
         result,
         reference: r.to_f64(),
         structural_zero: exact.is_structural_zero(),
-        tie: exact.is_tie(),
+        tie: exact.is_tie()
+            || match case {
+                Case::Polygon { p, n, v } => {
+                    !exact.is_structural_zero()
+                        && reference::polygon_margin(*p, *n, v) < reference::TIE_MARGIN
+                }
+                _ => false,
+            },
         err,
         ulp: ulp_f32(&r),
         floor: abs_diff(&rounded.value(), &r),

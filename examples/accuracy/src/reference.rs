@@ -167,6 +167,35 @@ pub fn polygon_floor(p: [f32; 3], n: [f32; 3], vertices: &[[f32; 3]]) -> Referen
     contour(&Hp::from_f32(n).unit(), &r)
 }
 
+/// How close the polygon case's two decisions (receiver in front of the
+/// source; some vertex above the tangent plane) are to going the other way,
+/// relative to the size of the inputs, whichever way they go: the smaller
+/// of `|N · (p − centroid)| / (k |N| reach)` and `|max height| / reach`.
+/// Below [`TIE_MARGIN`] the `f32` rounding of the inputs can flip either.
+pub fn polygon_margin(p: [f32; 3], n: [f32; 3], vertices: &[[f32; 3]]) -> f64 {
+    let ph = Hp::from_f32(p);
+    let r: Vec<Hp> = vertices.iter().map(|&v| Hp::from_f32(v).sub(&ph)).collect();
+    let n = Hp::from_f32(n).unit();
+    let k = r.len();
+    let mut newell = Hp::from_f32([0.0; 3]);
+    let mut centroid = Hp::from_f32([0.0; 3]);
+    for i in 0..k {
+        newell = newell.add(&r[i].cross(&r[(i + 1) % k]));
+        centroid = centroid.add(&r[i]);
+    }
+    let reach = r.iter().map(|x| x.length().to_f64()).fold(0.0, f64::max);
+    let nl = newell.length().to_f64();
+    let side = (newell.dot(&centroid).to_f64() / (k as f64 * nl * reach)).abs();
+    let top = r
+        .iter()
+        .map(|x| n.dot(x).to_f64())
+        .fold(f64::NEG_INFINITY, f64::max)
+        .abs()
+        / reach;
+    let m = side.min(top);
+    if m.is_finite() { m } else { 0.0 }
+}
+
 /// The contour sum for the receiver at the origin with unit normal `n` and
 /// receiver-relative vertices `r`.
 fn contour(n: &Hp, r: &[Hp]) -> Reference {

@@ -155,7 +155,12 @@ struct Summary {
 
 fn summarise(family: &Family, out: &[Outcome]) -> Summary {
     let bounded = family.name != "kernel";
-    let measured: Vec<&Outcome> = out.iter().filter(|o| o.err.is_finite()).collect();
+    // Ties (the zero-or-not decision within the margin of going the other
+    // way, in either direction) are counted, not measured.
+    let measured: Vec<&Outcome> = out
+        .iter()
+        .filter(|o| o.err.is_finite() && !o.decided_by_rounding())
+        .collect();
     // Ulp statistics leave out the references that are zero by
     // construction: those have their own columns.
     let valued: Vec<&Outcome> = measured
@@ -178,7 +183,7 @@ fn summarise(family: &Family, out: &[Outcome]) -> Summary {
         out_of_range: out.iter().filter(|o| o.out_of_range(bounded)).count(),
         ref_zeros: out.iter().filter(|o| o.structural_zero).count(),
         zero_violations: out.iter().filter(|o| o.hard_zero_violation()).count(),
-        zero_ties: out.iter().filter(|o| o.zero_violation() && o.tie).count(),
+        zero_ties: out.iter().filter(|o| o.decided_by_rounding()).count(),
         median: quantile(&ulps, 0.5),
         p99: quantile(&ulps, 0.99),
         p999: quantile(&ulps, 0.999),
@@ -366,8 +371,11 @@ fn main() -> ExitCode {
     println!(
         "zero/≠0/tie: cases whose reference is 0 by construction (receiver behind, source wholly \
          behind, a surface facing away) / of those, results not exactly 0.0 with the decision's \
-         margin at least 2^-18 of the inputs' size (failures) / with a smaller margin (ties, \
-         reported only). Ulp statistics leave these cases out; max abs and ratio include them."
+         margin at least 2^-18 of the inputs' size (failures) / ties: cases whose zero-or-not \
+         decision went the other way (nonzero for a zero reference, or exactly 0 for a nonzero \
+         one) with a margin under 2^-18, which the rounding of the inputs decides (reported \
+         only). Ulp statistics leave the zero references out; the ties are left out of every \
+         statistic."
     );
     println!();
     println!(
@@ -457,7 +465,7 @@ fn main() -> ExitCode {
     let ties: Vec<&Outcome> = by
         .iter()
         .flatten()
-        .filter(|x| x.zero_violation() && x.tie)
+        .filter(|x| x.decided_by_rounding())
         .collect();
     println!();
     println!(
@@ -469,8 +477,8 @@ fn main() -> ExitCode {
         print_case(o.seed, x.family, x, "robustness failure");
     }
     println!(
-        "ties (not failures): {} case(s) whose reference is 0 by a margin under 2^-18 of the \
-         inputs' size, where the crate returned nonzero",
+        "ties (not failures): {} case(s) whose zero-or-not decision went the other way with a \
+         margin under 2^-18 of the inputs' size",
         ties.len()
     );
     for x in ties.iter().take(3) {
