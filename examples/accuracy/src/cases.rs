@@ -71,6 +71,13 @@ fn hemisphere(rng: &mut Rng, toward: D3) -> D3 {
     if v.dot(toward) < 0.0 { -v } else { v }
 }
 
+/// A unit vector at angle `acos(cos)` from the unit vector `axis`, at a
+/// random azimuth.
+fn at_cosine(rng: &mut Rng, axis: D3, cos: f64) -> D3 {
+    let (u, _) = frame(rng, axis);
+    axis * cos + u * (1.0 - cos * cos).max(0.0).sqrt()
+}
+
 fn cube(rng: &mut Rng, half: f64) -> D3 {
     D3(
         rng.range(-half, half),
@@ -273,21 +280,39 @@ fn offset(rng: &mut Rng) -> Case {
     polygon(p + o, n, &v)
 }
 
-fn tiny_far(rng: &mut Rng) -> Case {
-    // The source near the origin (its f32 coordinates resolve its shape),
-    // the receiver at distance 0.5–3.
+/// A tiny source near the origin (its f32 coordinates resolve its shape),
+/// the receiver at distance 0.5–3, the two surfaces' cosines drawn
+/// uniformly from `[lo, hi]` (`tiny-far`) or log-uniformly from
+/// `[1e-6, 0.2]` for one of them (`tiny-grazing`).
+fn tiny(rng: &mut Rng, grazing: bool) -> Case {
     let ratio = rng.log_range(1e-6, 1e-1);
     let d = rng.range(0.5, 3.0);
     let radius = ratio * d;
     let c = cube(rng, radius);
     let s = sphere(rng);
     let p = c - s * d;
-    let n = hemisphere(rng, s);
-    let m = hemisphere(rng, -s);
+    let (mut cr, mut cs) = (rng.range(0.2, 1.0), rng.range(0.2, 1.0));
+    if grazing {
+        let g = rng.log_range(1e-6, 0.2);
+        if rng.range(0.0, 1.0) < 0.5 { cr = g } else { cs = g }
+    }
+    let n = at_cosine(rng, s, cr);
+    let m = at_cosine(rng, -s, cs);
     let k = rng.int(3, 8);
     let outline = convex_outline(rng, k);
     let v = place(rng, &outline, c, m, radius);
     polygon(p, n, &v)
+}
+
+/// Tiny far sources, both surfaces within 78° of facing each other.
+fn tiny_far(rng: &mut Rng) -> Case {
+    tiny(rng, false)
+}
+
+/// Tiny far sources seen at a grazing angle, or grazing the receiver's
+/// horizon: one cosine in 1e-6…0.2.
+fn tiny_grazing(rng: &mut Rng) -> Case {
+    tiny(rng, true)
 }
 
 fn snap(x: f64, q: f64) -> f64 {
@@ -523,11 +548,19 @@ pub const FAMILIES: &[Family] = &[
     },
     Family {
         name: "tiny-far",
-        about: "size/distance 1e-6..1e-1",
+        about: "size/distance 1e-6..1e-1, cosines 0.2..1",
         goal: Goal::TinyFar,
         full: 50_000,
         short: 10_000,
         make: tiny_far,
+    },
+    Family {
+        name: "tiny-grazing",
+        about: "size/distance 1e-6..1e-1, one cosine 1e-6..0.2",
+        goal: Goal::IllConditioned,
+        full: 50_000,
+        short: 10_000,
+        make: tiny_grazing,
     },
     Family {
         name: "near-plane",

@@ -379,7 +379,7 @@ fn main() -> ExitCode {
     );
     println!();
     println!(
-        "{:<11} {:>6} {:>4} {:>7} {:>6} {:>11} {:>7} {:>9} {:>9} {:>9} {:>9} {:>9} {:>9}",
+        "{:<12} {:>6} {:>4} {:>7} {:>6} {:>11} {:>7} {:>9} {:>9} {:>9} {:>9} {:>9} {:>9}",
         "family",
         "cases",
         "Err",
@@ -398,7 +398,7 @@ fn main() -> ExitCode {
     for &(f, _) in &jobs {
         let s = summarise(&FAMILIES[f], &by[f]);
         println!(
-            "{:<11} {:>6} {:>4} {:>7} {:>6} {:>11} {:>7} {:>9} {:>9} {:>9} {:>9.2e} {:>9} {:>8.4}%",
+            "{:<12} {:>6} {:>4} {:>7} {:>6} {:>11} {:>7} {:>9} {:>9} {:>9} {:>9.2e} {:>9} {:>8.4}%",
             FAMILIES[f].name,
             s.count,
             s.errs,
@@ -442,10 +442,10 @@ fn main() -> ExitCode {
             Goal::Formula => "all <= 16 ulp + 2^-24",
         };
         match goal_missed(fam, s) {
-            None => println!("  {:<11} met     ({goal})", fam.name),
+            None => println!("  {:<12} met     ({goal})", fam.name),
             Some(why) => {
                 missed += 1;
-                println!("  {:<11} MISSED  ({goal}): {why}", fam.name);
+                println!("  {:<12} MISSED  ({goal}): {why}", fam.name);
             }
         }
     }
