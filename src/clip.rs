@@ -77,7 +77,7 @@ pub fn clip_polygon<const N: usize>(
     let overflows = vertices
         .iter()
         .zip(next)
-        .any(|(&a, &b)| !(a - plane_point).is_finite() || !(b - a).is_finite());
+        .any(|(&a, &b)| !n.dot(a - plane_point).is_finite() || !(b - a).is_finite());
     let pre = if overflows { -2 } else { 0 };
     let p = plane_point.scaled_by_pow2(pre);
     let height = |v: Vec3| n.dot(v - p);

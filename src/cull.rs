@@ -35,7 +35,7 @@ pub fn is_wholly_behind(polygon: &[Vec3], reference: &[Vec3]) -> Result<bool, Er
     };
     // Prescale only if a difference overflows (a prescale would round
     // subnormal coordinates).
-    let overflows = polygon.iter().any(|&v| !(v - origin).is_finite());
+    let overflows = polygon.iter().any(|&v| !normal.dot(v - origin).is_finite());
     let pre = if overflows { -2 } else { 0 };
     let o = origin.scaled_by_pow2(pre);
     Ok(polygon

@@ -77,7 +77,18 @@ use crate::vec3::Vec3;
 ///
 /// The result is in `[0, 1]` for every valid input, and finite at every
 /// coordinate scale (power-of-two prescaling: scaling a scene by `2^k`
-/// gives bit-identical results). Measured by `tests/point_to_polygon.rs`
+/// gives bit-identical results). Against a 256-bit reference on the same
+/// inputs (the accuracy report, `examples/accuracy`, 650 000 cases; the
+/// README has its table): median error 1.5–3.7 ulp on generic, offset,
+/// straddling, scaled and non-convex sources, every case within
+/// `64 (ulp + 2⁻²⁴)`; 1.2 ulp median and at most 71 ulp on tiny far sources
+/// facing the receiver; on ill-conditioned poses (receiver near the source
+/// plane, an edge near the receiver, huge close sources) every case within
+/// `8 × floor + 64 (ulp + 2⁻²⁴)`, the floor being the effect of rounding the
+/// inputs' differences. A receiver within about 1e-7 (relative) of the
+/// source's plane or of its own horizon through a vertex has its side
+/// decided by rounding. The error grows as `ε / cos` for a small source
+/// seen at a grazing angle. Also measured by `tests/point_to_polygon.rs`
 /// and `tests/properties.rs` against an independent `f64` oracle on the
 /// same `f32` inputs (`cargo test --release --test point_to_polygon --
 /// --nocapture` prints the figures):

@@ -149,3 +149,31 @@ fn prescale_findings_still_return_documented_results() {
         Ok(_) | Err(Error::CoincidentPoints) | Err(Error::Overflow)
     ));
 }
+
+// Finding 4.
+
+/// Target `clip_polygon`. Prescaling only when a coordinate difference
+/// overflows (the fix of finding 1) left out the heights: here every
+/// difference is finite, but `n · (v − p)` for the vertex at
+/// (1.8e-43, 3.39e38, 3.40e38) overflows (the components add up), so the
+/// crossing's fraction was `∞ / ∞` and a NaN vertex came out. The prescale
+/// is now also taken when a height overflows.
+#[test]
+fn clip_height_overflow_gave_a_nan_vertex() {
+    let poly = [
+        Vec3::new(-0.5, -0.5, 1.0),
+        Vec3::new(-0.5, 0.5, 1.175_494_4e-38),
+        Vec3::new(1.8e-43, 1.8e-43, 1.8e-43),
+        Vec3::new(1.8e-43, 3.389_557_4e38, 3.396_151_4e38),
+    ];
+    let p = Vec3::new(4.5918e-41, 4.5918e-41, 4.5918e-41);
+    let out = formfactor::clip_polygon::<8>(&poly, p, p).unwrap();
+    assert!(out.iter().all(|v| v.is_finite()), "{out:?}");
+    // Every vertex kept or made lies on the kept side, n · (v − p) ≥ 0,
+    // to within rounding of its own size.
+    let n = common::V3::new(1.0, 1.0, 1.0).unit();
+    for v in &out {
+        let h = n.dot(v64(*v).sub(v64(p)));
+        assert!(h >= -1e-6 * v64(*v).norm(), "{v:?} behind: {h:e}");
+    }
+}
