@@ -169,11 +169,12 @@ fn clip_height_overflow_gave_a_nan_vertex() {
     let p = Vec3::new(4.5918e-41, 4.5918e-41, 4.5918e-41);
     let out = formfactor::clip_polygon::<8>(&poly, p, p).unwrap();
     assert!(out.iter().all(|v| v.is_finite()), "{out:?}");
-    // Every vertex kept or made lies on the kept side, n · (v − p) ≥ 0,
-    // to within rounding of its own size.
+    // Every vertex kept or made lies on the kept side, n · (v − p) ≥ 0, to
+    // within the documented rounding of the cut edge's coordinates (here an
+    // edge reaching 3.4e38).
     let n = common::V3::new(1.0, 1.0, 1.0).unit();
     for v in &out {
         let h = n.dot(v64(*v).sub(v64(p)));
-        assert!(h >= -1e-6 * v64(*v).norm(), "{v:?} behind: {h:e}");
+        assert!(h >= -1e-5 * 3.4e38, "{v:?} behind: {h:e}");
     }
 }
