@@ -19,12 +19,58 @@ pub(crate) struct Libm;
 impl Backend for Libm {
     #[inline]
     fn sqrt(x: f32) -> f32 {
-        libm::sqrtf(x)
+        #[cfg(all(target_arch = "arm", target_abi = "eabihf"))]
+        {
+            hardware_sqrt(x)
+        }
+        #[cfg(not(all(target_arch = "arm", target_abi = "eabihf")))]
+        {
+            libm::sqrtf(x)
+        }
     }
     #[inline]
     fn atan2(y: f32, x: f32) -> f32 {
         libm::atan2f(y, x)
     }
+}
+
+/// The FPU's square root on hard-float ARM targets (Cortex-M4F, M7, M33…).
+///
+/// libm has no hardware path on ARM: its `sqrtf` is a software loop of
+/// about 76 instructions on a Cortex-M4F, and a polygon evaluation takes
+/// about eleven square roots. `vsqrt.f32` is correctly rounded, like
+/// `sqrtf`, so results are bit-identical; `examples/cortex-m` measures
+/// 10–21 % fewer instructions per evaluation with it. Stable `core` has no
+/// `f32::sqrt`, so this is the crate's one `unsafe` block.
+#[cfg(all(target_arch = "arm", target_abi = "eabihf"))]
+#[allow(unsafe_code)]
+#[inline]
+fn hardware_sqrt(x: f32) -> f32 {
+    let r: u32;
+    // The value travels in a core register: stable Rust cannot name the
+    // FPU's registers on these targets (its `sreg` class asks for a `vfp2`
+    // feature that single-precision FPUs lack), so the block saves `s0`,
+    // uses it, and restores it.
+    //
+    // SAFETY: the block reads `x`'s bits from one core register and writes
+    // the root's bits to another. It saves and restores `s0` on the stack
+    // (balanced push and pop), touches no other memory and no condition
+    // flags (only FPSCR's cumulative exception bits, which nothing reads),
+    // and every hard-float ARM ABI target has the VFP unit that executes
+    // it.
+    unsafe {
+        core::arch::asm!(
+            "vpush {{s0}}",
+            "vmov s0, {x}",
+            "vsqrt.f32 s0, s0",
+            "vmov {r}, s0",
+            "vpop {{s0}}",
+            x = in(reg) x.to_bits(),
+            r = lateout(reg) r,
+            options(pure, nomem, preserves_flags)
+        );
+    }
+    f32::from_bits(r)
 }
 
 /// The approximate backend, `micromath` (about 2.8e-3 rad error in atan2;
