@@ -74,11 +74,14 @@ pub fn clip_polygon<const N: usize>(
     // Prescale only if some difference of coordinates overflows (a prescale
     // would round subnormal coordinates, and with them small heights).
     let next = vertices.iter().skip(1).chain(vertices.iter().take(1));
+    // The difference of two heights must not overflow either, hence the
+    // bound of f32::MAX / 2 on each; 2^-3 keeps every height below that for
+    // any finite input (|n · (v − p)| ≤ √3 · 2 · f32::MAX / 8).
     let overflows = vertices
         .iter()
         .zip(next)
-        .any(|(&a, &b)| !n.dot(a - plane_point).is_finite() || !(b - a).is_finite());
-    let pre = if overflows { -2 } else { 0 };
+        .any(|(&a, &b)| !(n.dot(a - plane_point).abs() <= 1.0e38) || !(b - a).is_finite());
+    let pre = if overflows { -3 } else { 0 };
     let p = plane_point.scaled_by_pow2(pre);
     let height = |v: Vec3| n.dot(v - p);
     let back = pre.saturating_neg();

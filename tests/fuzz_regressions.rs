@@ -178,3 +178,30 @@ fn clip_height_overflow_gave_a_nan_vertex() {
         assert!(h >= -1e-5 * 3.4e38, "{v:?} behind: {h:e}");
     }
 }
+
+// Finding 5.
+
+/// Target `clip_polygon`. The heights were finite, but their difference
+/// `h_a − h_b` (the crossing's denominator) overflowed: an edge from
+/// 3.4e38 to the origin across a plane near 3.4e38 has heights of about
+/// ±1.96e38, the fraction became `h_a / ∞ = 0`, and the crossing collapsed
+/// onto the kept vertex instead of lying halfway. The clip now prescales by
+/// 2⁻³ whenever a height exceeds 1e38.
+#[test]
+fn clip_height_difference_overflow_collapsed_a_crossing() {
+    let poly = [
+        Vec3::new(3.396_125_6e38, 3.396_151_4e38, 1.375_72e-40),
+        Vec3::new(-0.0, -0.0, -0.0),
+        Vec3::new(-0.0, 0.0, 0.0),
+        Vec3::new(0.0, 0.0, 0.0),
+    ];
+    let p = Vec3::new(3.389_531_4e38, 4.9e-44, 0.0);
+    let n = Vec3::new(3.396_151_4e38, 3.396_151_4e38, -3.396_151_4e38);
+    let out = formfactor::clip_polygon::<8>(&poly, p, n).unwrap();
+    let want = common::oracle::clip(&poly64(&poly), v64(p), v64(n).unit());
+    assert_eq!(out.len(), want.len(), "{out:?} vs {want:?}");
+    for (g, w) in out.iter().zip(&want) {
+        let d = v64(*g).sub(*w).norm();
+        assert!(d <= 1e-5 * w.norm().max(1.0), "{g:?} vs {w:?}");
+    }
+}
