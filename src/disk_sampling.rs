@@ -66,6 +66,26 @@ pub fn point_to_polygon_disks<V: Visibility + ?Sized>(
     )
 }
 
+/// The world-space point `w0 + a (w1 − w0) + b (w2 − w0)` of a triangle,
+/// finite for any finite corners: formed from halved coordinates as
+/// `(1 − a − b) w0 + a w1 + b w2` (no edge vector, which could overflow),
+/// and kept within the corners' bounding box, which rounding at the very
+/// top of the range could otherwise leave.
+#[inline]
+fn barycentric(w0: Vec3, w1: Vec3, w2: Vec3, a: f32, b: f32) -> Vec3 {
+    let c = 1.0 - a - b;
+    let one = |x0: f32, x1: f32, x2: f32| {
+        let v = 2.0 * (c * (0.5 * x0) + a * (0.5 * x1) + b * (0.5 * x2));
+        let (lo, hi) = (x0.min(x1).min(x2), x0.max(x1).max(x2));
+        v.max(lo).min(hi)
+    };
+    Vec3::new(
+        one(w0.x, w1.x, w2.x),
+        one(w0.y, w1.y, w2.y),
+        one(w0.z, w1.z, w2.z),
+    )
+}
+
 /// The disk sampling, generic over the math backend.
 pub(crate) fn sampled<M: Backend, V: Visibility + ?Sized>(
     receiver: Vec3,
@@ -103,8 +123,6 @@ pub(crate) fn sampled<M: Backend, V: Visibility + ?Sized>(
         let orientation = if ns.dot(t) >= 0.0 { 1.0 } else { -1.0 };
         // Area of each sub-triangle, in the scaled frame.
         let area = 0.5 * length::<M>(t) / count;
-        // World-space edges for the visibility queries.
-        let (f1, f2) = (w1 - w0, w2 - w0);
         let mut disk = |a: f32, b: f32| -> Result<f32, Error> {
             let c = r0 + e1 * a + e2 * b;
             let m = c.max_abs();
@@ -121,7 +139,7 @@ pub(crate) fn sampled<M: Backend, V: Visibility + ?Sized>(
             if g == 0.0 {
                 return Ok(0.0);
             }
-            let center = w0 + f1 * a + f2 * b;
+            let center = barycentric(w0, w1, w2, a, b);
             Ok(g * checked_fraction(visibility.visible_fraction(receiver, center))?)
         };
         for i in 0..k {

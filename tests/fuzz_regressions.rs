@@ -205,3 +205,29 @@ fn clip_height_difference_overflow_collapsed_a_crossing() {
         assert!(d <= 1e-5 * w.norm().max(1.0), "{g:?} vs {w:?}");
     }
 }
+
+// Finding 6.
+
+/// Target `disk_sampling`. The visibility hook was asked about the point
+/// `w0 + a (w1 − w0) + b (w2 − w0)`, whose edge vectors overflow for
+/// corners near ±3.4e38: the hook got an infinite coordinate (and, asked
+/// with it, returned NaN). The sample point is now a convex combination of
+/// halved corners, always finite and inside the triangle's bounding box.
+#[test]
+fn disk_sampling_asked_about_an_infinite_point() {
+    let poly = [
+        Vec3::new(-0.5, -3.376_239_1e38, -3.402_823_5e38),
+        Vec3::new(-0.503_906_2, 1.175_494_4e-38, 1.701_450_6e38),
+        Vec3::new(0.500_015_2, -2.21e-43, 8.8e-44),
+        Vec3::new(8.8e-44, 6.8606e-41, 6.8518e-41),
+    ];
+    let mut asked = Vec::new();
+    let mut hook = |_: Vec3, s: Vec3| {
+        asked.push(s);
+        if s.is_finite() { 1.0 } else { f32::NAN }
+    };
+    let n = Vec3::new(0.0, 1.1e-44, 1.0);
+    let got = formfactor::point_to_polygon_disks(Vec3::ZERO, n, &poly, 3, &mut hook);
+    assert!(asked.iter().all(|s| s.is_finite()), "{asked:?}");
+    assert!(got.is_ok(), "{got:?}");
+}
