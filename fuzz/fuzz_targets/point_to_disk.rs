@@ -8,10 +8,9 @@
 //!   docs give no order, so any applicable error is accepted) and is `Ok`
 //!   otherwise;
 //! - an `Ok` value is a form factor (finite, in `[0, 1]`), exactly `0.0`
-//!   for `area == 0`, and matches the `f64` formula (the oracle's
-//!   `disk_approx`, in `f64`) within the documented `16 ulp + 2⁻²⁴`,
-//!   widened by the oracle's own error at grazing angles
-//!   (`kernel_tolerance`);
+//!   for `area == 0`, and matches the formula evaluated exactly (the
+//!   cosines from `separation_geometry`, whose dot products are summed
+//!   exactly in `f64`) within the documented `16 ulp + 2⁻²⁴`;
 //! - `point_to_disk_visible` asks the hook at most once, with the receiver
 //!   and the centre, and not at all when the geometry gives `0.0` or an
 //!   error; it returns `InvalidVisibility` for a fraction outside `[0, 1]`
@@ -22,8 +21,8 @@
 
 use formfactor::{Error, Vec3, point_to_disk, point_to_disk_visible, with_visibility};
 use formfactor_fuzz::{
-    EPS, TINY, disk_ratio_underflows, f, is_form_factor, is_zero, kernel_tolerance, oracle,
-    prescale_rounds, tolerate_known_findings, v64, vec,
+    EPS, TINY, disk_ratio_underflows, f, is_form_factor, is_zero, prescale_rounds,
+    separation_geometry, tolerate_known_findings, ulp32, vec,
 };
 use libfuzzer_sys::fuzz_target;
 
@@ -78,14 +77,14 @@ fn check_disk(r: Vec3, nr: Vec3, c: Vec3, nd: Vec3, area: f32) -> Result<f32, Er
             if area == 0.0 {
                 assert_eq!(v.to_bits(), 0.0_f32.to_bits(), "area 0: {ctx}");
             }
-            let d = v64(c).sub(v64(r));
-            let len = d.norm();
-            let cr = v64(nr).unit().dot(d) / len;
-            let cs = -v64(nd).unit().dot(d) / len;
+            let (cr, cs, len) = separation_geometry(r, nr, c, nd);
             let a = f64::from(area);
-            let g = a / (core::f64::consts::PI * len * len + a);
-            let want = oracle::disk_approx(v64(r), v64(nr), v64(c), v64(nd), a);
-            let tol = kernel_tolerance(want, cr, cs, g, 2.0_f64.powi(-24));
+            let want = if cr > 0.0 && cs > 0.0 {
+                a * cr * cs / (core::f64::consts::PI * len * len + a)
+            } else {
+                0.0
+            };
+            let tol = 16.0 * ulp32(want) + 2.0_f64.powi(-24) + 1e-13 * want;
             let diff = (f64::from(v) - want).abs();
             assert!(
                 diff <= tol,

@@ -6,30 +6,31 @@
 //!   `CoincidentPoints` for equal points, else `Overflow` only where the
 //!   `f64` kernel (plus its tolerance) exceeds `f32::MAX`;
 //! - an `Ok` value is finite and `≥ 0` (a density, not bounded by 1) and
-//!   matches the formula (the oracle's `kernel`, in `f64`) within the
-//!   documented 16 ulp, widened by the oracle's own error at grazing
-//!   angles (`kernel_tolerance`);
+//!   matches the formula evaluated exactly (`separation_geometry`: the dot
+//!   products summed exactly in `f64`, so grazing cosines keep their
+//!   digits) within the documented 16 ulp;
 //! - reciprocity: swapping receiver and source gives the same outcome;
 //! - the same holds after scaling both points by `2^k` (exact).
 #![no_main]
 
 use formfactor::{Error, Vec3, point_to_point};
 use formfactor_fuzz::{
-    is_zero, kernel_tolerance, oracle, prescale_rounds, tolerate_known_findings, v64, vec,
+    is_zero, prescale_rounds, separation_geometry, tolerate_known_findings, ulp32, vec,
 };
 use libfuzzer_sys::fuzz_target;
 
 use formfactor_fuzz::inputs::PointInput as Input;
 
-/// The `f64` kernel and the error bound of an `f32` evaluation of it.
+/// The kernel to `f64` precision ([`separation_geometry`]) and the
+/// documented bound: 16 ulp, plus `1e-13` relative for the reference.
 fn expected(r: Vec3, nr: Vec3, s: Vec3, ns: Vec3) -> (f64, f64) {
-    let d = v64(s).sub(v64(r));
-    let len = d.norm();
-    let cr = v64(nr).unit().dot(d) / len;
-    let cs = -v64(ns).unit().dot(d) / len;
-    let want = oracle::kernel(v64(r), v64(nr), v64(s), v64(ns));
-    let tol = kernel_tolerance(want, cr, cs, 1.0 / (core::f64::consts::PI * len * len), 0.0);
-    (want, tol)
+    let (cr, cs, len) = separation_geometry(r, nr, s, ns);
+    let want = if cr > 0.0 && cs > 0.0 {
+        cr * cs / (core::f64::consts::PI * len * len)
+    } else {
+        0.0
+    };
+    (want, 16.0 * ulp32(want) + 1e-13 * want)
 }
 
 fn check(r: Vec3, nr: Vec3, s: Vec3, ns: Vec3) -> Result<f32, Error> {

@@ -408,14 +408,67 @@ pub fn ulp32(x: f64) -> f64 {
 }
 
 /// The documented bound of the point kernel and the disk approximation
-/// against the formula evaluated exactly: `16 ulp` of the exact value (plus
-/// `abs`), widened by the error of the `f64` oracle itself, whose cosines
-/// carry about `4 · 2⁻⁵³` absolute each (so `8 · 2⁻⁵³ (|cs| + |cr|)` times
-/// the remaining factor `scale`), which also covers a sign that the oracle
-/// decides at grazing angles. `cr`, `cs` are the unclamped cosines.
+/// against the formula evaluated exactly, for a reference computed by the
+/// crate's `f64` oracle: `16 ulp` of the value (plus `abs`), widened by the
+/// oracle's own error: its cosines carry about `δ = 4 · 2⁻⁵³` absolute
+/// each, so `(δ (|cr| + |cs|) + δ²)` times the remaining factor `scale`.
+/// `cr`, `cs` are the unclamped cosines. For generic poses; at extreme
+/// grazing angles use [`separation_geometry`] instead.
 pub fn kernel_tolerance(want: f64, cr: f64, cs: f64, scale: f64, abs: f64) -> f64 {
-    let oracle_error = 8.0 * f64::EPSILON / 2.0 * (cr.abs() + cs.abs()) * scale;
+    let delta = 2.0 * f64::EPSILON;
+    let oracle_error = (delta * (cr.abs() + cs.abs()) + delta * delta) * scale;
     16.0 * ulp32(want) + abs + oracle_error
+}
+
+/// The exact sum of `f64` terms, rounded once at the end (Shewchuk's
+/// non-overlapping partials, as in Python's `math.fsum`; within an ulp).
+pub fn exact_sum(terms: &[f64]) -> f64 {
+    let mut partials: Vec<f64> = Vec::new();
+    for &t in terms {
+        let mut x = t;
+        let mut kept = 0;
+        for j in 0..partials.len() {
+            let mut y = partials[j];
+            if x.abs() < y.abs() {
+                core::mem::swap(&mut x, &mut y);
+            }
+            let hi = x + y;
+            let lo = y - (hi - x);
+            if lo != 0.0 {
+                partials[kept] = lo;
+                kept += 1;
+            }
+            x = hi;
+        }
+        partials.truncate(kept);
+        partials.push(x);
+    }
+    partials.iter().sum()
+}
+
+/// The geometry of a pair of points with normals, to `f64` precision for
+/// any `f32` input: the cosines `cr = n_r · d / (|n_r| |d|)` and
+/// `cs = −n_s · d / (|n_s| |d|)` (unclamped) and `|d|`, `d = s − r`. The
+/// dot products `n · (s − r)` are summed exactly from the products
+/// `nᵢ sᵢ`, `nᵢ rᵢ` (exact in `f64`: `f32` times `f32`), so a cosine that
+/// cancels down to `1e-30` keeps its digits, where the plain `f64` formula
+/// (the crate's oracle) loses them.
+pub fn separation_geometry(r: Vec3, nr: Vec3, s: Vec3, ns: Vec3) -> (f64, f64, f64) {
+    let dot = |n: Vec3| {
+        let (n, r, s) = (v64(n), v64(r), v64(s));
+        exact_sum(&[
+            n.x * s.x,
+            n.y * s.y,
+            n.z * s.z,
+            -n.x * r.x,
+            -n.y * r.y,
+            -n.z * r.z,
+        ])
+    };
+    let len = v64(s).sub(v64(r)).norm();
+    let cr = dot(nr) / (v64(nr).norm() * len);
+    let cs = -dot(ns) / (v64(ns).norm() * len);
+    (cr, cs, len)
 }
 
 /// `got` within `rel · |want| + abs` of `want`, not NaN.
