@@ -10,7 +10,7 @@
 mod common;
 use common::oracle;
 use common::{poly64, v64};
-use formfactor::{Error, Vec3, point_to_disk, point_to_point, point_to_polygon};
+use formfactor::{Error, Vec3, clip_polygon, point_to_disk, point_to_point, point_to_polygon};
 
 // Finding 1. Above 1e38 the point functions multiply both points by 2^-2
 // before subtracting them (so the difference cannot overflow), which rounds
@@ -230,4 +230,72 @@ fn disk_sampling_asked_about_an_infinite_point() {
     let got = formfactor::point_to_polygon_disks(Vec3::ZERO, n, &poly, 3, &mut hook);
     assert!(asked.iter().all(|s| s.is_finite()), "{asked:?}");
     assert!(got.is_ok(), "{got:?}");
+}
+
+// Crashes that were the targets' own (a property stated too strongly), kept
+// as tests of the behaviour the targets now check.
+
+/// Target `point_to_point`: cosines of 2e-17, below what the plain `f64`
+/// formula resolves (the separation's x component, -9.25e-28 - 4.8e-44,
+/// rounds in `f64`, so the oracle's `kernel` returns 0); the crate forms
+/// the separation exactly and gets the kernel, `(34 · 2⁻¹⁴⁹)² / (3π |d|⁴)`
+/// with `|d| = √2 · 9.250028e-28`, about 8.2e19. The target now sums the
+/// dot products exactly.
+#[test]
+fn kernel_at_cosines_below_f64_resolution() {
+    let a = 9.250_028e-28_f32;
+    let r = Vec3::new(f32::from_bits(34), 0.0, 0.0);
+    let s = Vec3::new(-a, 0.0, a);
+    let nr = Vec3::new(-a, -a, -a);
+    let ns = Vec3::new(4.609_175e-28, 4.609_175e-28, 4.609_175e-28);
+    let tiny = f64::from(f32::from_bits(34));
+    let d2 = 2.0 * f64::from(a) * f64::from(a);
+    let want = tiny * tiny / (3.0 * core::f64::consts::PI * d2 * d2);
+    let got = f64::from(point_to_point(r, nr, s, ns).unwrap());
+    assert!(
+        (got - want).abs() <= 16.0 * f64::from(f32::EPSILON) * want,
+        "got {got:e}, want {want:e}"
+    );
+}
+
+/// Target `clip_polygon`: a cut point in the subnormal range lies on the
+/// plane only to within a subnormal ulp (2⁻¹⁴⁹), not to a relative bound.
+#[test]
+fn subnormal_cut_point_is_within_a_subnormal_ulp_of_the_plane() {
+    let poly = [
+        Vec3::new(3.35e-43, 0.0, 0.0),
+        Vec3::ZERO,
+        Vec3::ZERO,
+        Vec3::ZERO,
+        Vec3::ZERO,
+    ];
+    let p = Vec3::new(0.0, 0.0, 1.86e-43);
+    let n = Vec3::new(-1.479_338_3e29, -1.485_139_6e29, -1.485_139_6e29);
+    let out = clip_polygon::<8>(&poly, p, n).unwrap();
+    let nn = v64(n).unit();
+    for x in out.iter().filter(|x| !poly.contains(x)) {
+        let h = nn.dot(v64(*x).sub(v64(p)));
+        assert!(
+            h.abs() <= 2.0 * f64::from(f32::from_bits(1)),
+            "{x:?} at {h:e}"
+        );
+    }
+}
+
+/// Target `clip_polygon`: a polygon lying in the clip plane is kept whole
+/// by both sides (vertices on the plane are kept), so the two sides' areas
+/// do not add up to the whole; the target's additivity check now needs a
+/// clean cut.
+#[test]
+fn polygon_in_the_clip_plane_is_kept_by_both_sides() {
+    let square = [
+        Vec3::new(0.0, 0.0, 0.0),
+        Vec3::new(1.0, 0.0, 0.0),
+        Vec3::new(1.0, 1.0, 0.0),
+        Vec3::new(0.0, 1.0, 0.0),
+    ];
+    for n in [Vec3::Z, -Vec3::Z] {
+        let out = clip_polygon::<8>(&square, Vec3::ZERO, n).unwrap();
+        assert_eq!(out.as_slice(), &square[..]);
+    }
 }

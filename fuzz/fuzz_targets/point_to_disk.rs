@@ -20,10 +20,7 @@
 #![no_main]
 
 use formfactor::{Error, Vec3, point_to_disk, point_to_disk_visible, with_visibility};
-use formfactor_fuzz::{
-    EPS, TINY, disk_ratio_underflows, f, is_form_factor, is_zero, prescale_rounds,
-    separation_geometry, tolerate_known_findings, ulp32, vec,
-};
+use formfactor_fuzz::{EPS, TINY, f, is_form_factor, is_zero, separation_geometry, ulp32, vec};
 use libfuzzer_sys::fuzz_target;
 
 use formfactor_fuzz::inputs::DiskInput as Input;
@@ -52,17 +49,6 @@ fn check_disk(r: Vec3, nr: Vec3, c: Vec3, nd: Vec3, area: f32) -> Result<f32, Er
     let got = point_to_disk(r, nr, c, nd, area);
     let ctx = format!("point_to_disk({r:?}, {nr:?}, {c:?}, {nd:?}, {area:e}) = {got:?}");
     let allowed = allowed_errors(r, nr, c, nd, area);
-    // Findings 1 and 2: skip the value checks where they apply.
-    if allowed.is_empty()
-        && tolerate_known_findings()
-        && (prescale_rounds(r, c) || disk_ratio_underflows(area))
-    {
-        match got {
-            Ok(v) => assert!(is_form_factor(v), "not a form factor: {ctx}"),
-            Err(e) => assert_eq!(e, Error::CoincidentPoints, "{ctx}"),
-        }
-        return got;
-    }
     match got {
         Err(e) => assert!(
             allowed.contains(&e),

@@ -14,9 +14,7 @@
 #![no_main]
 
 use formfactor::{Error, Vec3, point_to_point};
-use formfactor_fuzz::{
-    is_zero, prescale_rounds, separation_geometry, tolerate_known_findings, ulp32, vec,
-};
+use formfactor_fuzz::{is_zero, separation_geometry, ulp32, vec};
 use libfuzzer_sys::fuzz_target;
 
 use formfactor_fuzz::inputs::PointInput as Input;
@@ -50,17 +48,6 @@ fn check(r: Vec3, nr: Vec3, s: Vec3, ns: Vec3) -> Result<f32, Error> {
     }
     let (want, tol) = expected(r, nr, s, ns);
     let max = f64::from(f32::MAX);
-    // Finding 1: skip the value checks where the prescale rounds.
-    if tolerate_known_findings() && prescale_rounds(r, s) {
-        match got {
-            Ok(k) => assert!(k.is_finite() && k >= 0.0, "not a density: {ctx}"),
-            Err(e) => assert!(
-                matches!(e, Error::CoincidentPoints | Error::Overflow),
-                "{ctx}"
-            ),
-        }
-        return got;
-    }
     match got {
         Ok(k) => {
             assert!(k.is_finite() && k >= 0.0, "not a density: {ctx}");

@@ -570,34 +570,17 @@ pub fn pow2_scale(v: Vec3, e: i32) -> Vec3 {
 // ---------------------------------------------------------------------------
 // Findings the targets tolerate until the crate is fixed.
 
-/// Known crate findings, each with a regression test in
-/// `tests/fuzz_regressions.rs`. A target that hits one skips the property
-/// it breaks (and only that), so a campaign keeps looking for others. Set
-/// `FUZZ_STRICT=1` to make them fail again (to confirm a fix).
+/// Whether the targets tolerate open crate findings. While a finding is
+/// open (its regression test in `tests/fuzz_regressions.rs` `#[ignore]`d),
+/// the target it hit skips the one property it breaks, for the inputs it
+/// concerns only (a predicate next to this function), so a campaign keeps
+/// looking for others; `FUZZ_STRICT=1` makes them fail again, to confirm a
+/// fix. No finding is open at present: findings 1, 2, 4, 5 and 6 are
+/// fixed and their tolerances removed, finding 3 was fixed before it had
+/// one.
 pub fn tolerate_known_findings() -> bool {
     static STRICT: std::sync::OnceLock<bool> = std::sync::OnceLock::new();
     !*STRICT.get_or_init(|| std::env::var_os("FUZZ_STRICT").is_some_and(|v| v == "1"))
-}
-
-/// Finding 1 (`tests/fuzz_regressions.rs`, `prescale_*`): when a
-/// coordinate exceeds `1e38`, the point functions multiply both points by
-/// `2⁻²` before subtracting them, which rounds coordinates below `2⁻¹²⁴`
-/// (subnormal after the scaling). A separation made of such components is
-/// then wrong (a cosine's sign flips) or vanishes (`CoincidentPoints` for
-/// distinct points). True when that rounding happens for `r` and `s`.
-pub fn prescale_rounds(r: Vec3, s: Vec3) -> bool {
-    let inexact = |x: f32| x != 0.0 && (x * 0.25) * 4.0 != x;
-    r.max_abs().max(s.max_abs()) > 1.0e38
-        && [r.x, r.y, r.z, s.x, s.y, s.z].iter().any(|&x| inexact(x))
-}
-
-/// Finding 2 (`tests/fuzz_regressions.rs`, `disk_ratio_*`): the disk
-/// approximation forms `area / d²` on the separation scaled to `[1, 2)`
-/// before scaling the ratio back, so an area below about `12 · 2⁻¹²⁶`
-/// loses its bits in the subnormal range (down to 0) even when the true
-/// ratio is large. True for the areas that can hit it.
-pub fn disk_ratio_underflows(area: f32) -> bool {
-    area > 0.0 && area < 2.0_f32.powi(-122)
 }
 
 // ---------------------------------------------------------------------------
