@@ -9,7 +9,8 @@
 # is the one in the checkout this script sits in: running a copy's
 # .ci/fuzz.sh fuzzes the copy.
 #
-# Environment: FUZZ_SECONDS (per target), FUZZ_TARGETS (space-separated
+# Environment: FUZZ_SECONDS (per target), FUZZ_SEED (libFuzzer's -seed,
+# fixed by default), FUZZ_TARGETS (space-separated
 # subset), FUZZ_CORPUS (a corpus folder to keep; default a fresh temporary
 # one), FUZZ_STRICT=1 (known findings fail too, see fuzz/README.md).
 set -euo pipefail
@@ -32,6 +33,10 @@ if ! command -v c++ >/dev/null 2>&1; then
 fi
 
 secs="${FUZZ_SECONDS:-35}"
+# A fixed libFuzzer seed makes the smoke run explore the same inputs every
+# time (a prefix of them on a slower machine), so CI is not a lottery; long
+# campaigns (fuzz/long_run.sh) use random seeds. FUZZ_SEED overrides it.
+seed="${FUZZ_SEED:-20261214}"
 read -r -a targets <<< "${FUZZ_TARGETS:-$(cargo fuzz list | tr '\n' ' ')}"
 corpus="${FUZZ_CORPUS:-$(mktemp -d)}"
 
@@ -53,7 +58,7 @@ for t in "${targets[@]}"; do
   mkdir -p "$corpus/$t"
   echo "--- $t, ${secs}s"
   if ! cargo fuzz run -s none -a "$t" "$corpus/$t" "seeds/$t" -- \
-      -max_total_time="$secs" -print_final_stats=1 > "$corpus/$t.log" 2>&1; then
+      -max_total_time="$secs" -seed="$seed" -print_final_stats=1 > "$corpus/$t.log" 2>&1; then
     tail -n 60 "$corpus/$t.log"
     echo "fuzz.sh: $t failed; artifacts:" >&2
     ls -l "artifacts/$t" >&2 || true

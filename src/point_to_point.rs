@@ -5,7 +5,7 @@ use core::f32::consts::PI;
 use crate::compensated::{difference, dot_split};
 use crate::error::Error;
 use crate::math::{Backend, Libm};
-use crate::scale::{direction, exponent_of, mul_pow2};
+use crate::scale::{direction, exponent_of, mul_pow2, split_exponent};
 use crate::vec3::Vec3;
 
 /// The form-factor kernel between two differential areas, per unit source
@@ -122,8 +122,21 @@ pub(crate) fn kernel<M: Backend>(
     if !(cr > 0.0 && cs > 0.0) {
         return Ok(0.0);
     }
+    // Every factor split into a mantissa in [1, 2) and an exponent, and the
+    // exponents added before the one final scaling: a cosine below the f32
+    // range times a tiny distance's huge 1/r² is still a finite kernel.
     let d2 = d.length_squared();
-    let value = mul_pow2((cr / lr) * (cs / ls) / (PI * d2 * d2), k.saturating_mul(-2));
+    let (mr, er) = split_exponent(cr);
+    let (ms, es) = split_exponent(cs);
+    let (mlr, elr) = split_exponent(lr);
+    let (mls, els) = split_exponent(ls);
+    let mantissa = (mr * ms) / (mlr * mls * PI * d2 * d2);
+    let exponent = er
+        .saturating_add(es)
+        .saturating_sub(elr)
+        .saturating_sub(els)
+        .saturating_sub(k.saturating_mul(2));
+    let value = mul_pow2(mantissa, exponent);
     if value.is_finite() {
         Ok(value)
     } else {

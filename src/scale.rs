@@ -51,9 +51,13 @@ pub(crate) fn mul_pow2(x: f32, e: i32) -> f32 {
 }
 
 /// `v` scaled exactly by a power of two so that its largest component lies
-/// in `[1, 2)`, and the length of the scaled vector; `None` for a zero or
-/// non-finite `v`. Unlike [`unit`] the direction carries no rounding, so a
-/// dot product with it stays accurate at grazing angles.
+/// in `[2⁶⁰, 2⁶¹)`, and the length of the scaled vector; `None` for a zero
+/// or non-finite `v`. Unlike [`unit`] the direction carries no rounding, so
+/// a dot product with it stays accurate at grazing angles; and the 2⁶⁰
+/// headroom keeps components up to 2¹⁸⁵ times smaller than the largest out
+/// of the subnormal range, where a scale to `[1, 2)` would flush them (and
+/// with them the cosine of a direction they alone decide). The squared
+/// length stays below `3 · 2¹²²`.
 #[inline]
 pub(crate) fn direction<M: Backend>(v: Vec3) -> Option<(Vec3, f32)> {
     if !v.is_finite() {
@@ -63,8 +67,16 @@ pub(crate) fn direction<M: Backend>(v: Vec3) -> Option<(Vec3, f32)> {
     if !(m > 0.0) {
         return None;
     }
-    let s = v.scaled_by_pow2(exponent_of(m).saturating_neg());
+    let s = v.scaled_by_pow2(60_i32.saturating_sub(exponent_of(m)));
     Some((s, M::sqrt(s.length_squared())))
+}
+
+/// `x = m · 2^e` with `m ∈ [1, 2)`, for finite `x > 0` (subnormals
+/// included; scaling them up is exact).
+#[inline]
+pub(crate) fn split_exponent(x: f32) -> (f32, i32) {
+    let e = exponent_of(x);
+    (mul_pow2(x, e.saturating_neg()), e)
 }
 
 /// The unit vector along `v`, or `None` for a zero or non-finite `v`.

@@ -299,3 +299,27 @@ fn polygon_in_the_clip_plane_is_kept_by_both_sides() {
         assert_eq!(out.as_slice(), &square[..]);
     }
 }
+
+// Finding 7.
+
+/// Target `point_to_point`. The receiver's normal (524288, 2.6e-41, 0) was
+/// scaled to a largest component of 1, which flushed its tiny y component,
+/// the only one that meets the separation: the cosine became 0 and the
+/// kernel 0, where the exact value is 1.74e21 (a cosine of 1e-50, below the
+/// f32 range, over a separation of 1.5e-36). Normals now keep 2⁶⁰ of
+/// headroom, and the kernel's factors are combined by their exponents
+/// before the one final scaling.
+#[test]
+fn kernel_with_a_cosine_below_the_f32_range() {
+    let p = Vec3::new(0.0, 3.59e-43, 1.504_678_5e-36);
+    let np = Vec3::new(524_288.0, 2.6187e-41, 0.0);
+    let q = Vec3::new(0.0, 3.673_42e-40, 6.703_991e-39);
+    let nq = Vec3::new(0.0, -0.0, 1.000_007_5);
+    let want = oracle::kernel(v64(p), v64(np), v64(q), v64(nq));
+    assert!(want > 1.7e21 && want < 1.8e21, "{want:e}");
+    let got = f64::from(point_to_point(p, np, q, nq).unwrap());
+    assert!(
+        (got - want).abs() <= 1e-5 * want,
+        "got {got:e}, want {want:e}"
+    );
+}
