@@ -51,13 +51,14 @@ pub(crate) fn mul_pow2(x: f32, e: i32) -> f32 {
 }
 
 /// `v` scaled exactly by a power of two so that its largest component lies
-/// in `[2⁶⁰, 2⁶¹)`, and the length of the scaled vector; `None` for a zero
+/// in `[2¹⁰⁰, 2¹⁰¹)`, and the length of the scaled vector; `None` for a zero
 /// or non-finite `v`. Unlike [`unit`] the direction carries no rounding, so
-/// a dot product with it stays accurate at grazing angles; and the 2⁶⁰
-/// headroom keeps components up to 2¹⁸⁵ times smaller than the largest out
-/// of the subnormal range, where a scale to `[1, 2)` would flush them (and
-/// with them the cosine of a direction they alone decide). The squared
-/// length stays below `3 · 2¹²²`.
+/// a dot product with it stays accurate at grazing angles; and the headroom
+/// keeps components up to 2²²⁶ times smaller than the largest at full
+/// precision, where a scale to `[1, 2)` would flush them (and with them the
+/// cosine of a direction they alone decide). 2¹⁰⁰ leaves room for
+/// Dekker's split (`4097 · x`) and for dot products with vectors of
+/// components below 4; the length is taken without overflow.
 #[inline]
 pub(crate) fn direction<M: Backend>(v: Vec3) -> Option<(Vec3, f32)> {
     if !v.is_finite() {
@@ -67,8 +68,8 @@ pub(crate) fn direction<M: Backend>(v: Vec3) -> Option<(Vec3, f32)> {
     if !(m > 0.0) {
         return None;
     }
-    let s = v.scaled_by_pow2(60_i32.saturating_sub(exponent_of(m)));
-    Some((s, M::sqrt(s.length_squared())))
+    let s = v.scaled_by_pow2(100_i32.saturating_sub(exponent_of(m)));
+    Some((s, length::<M>(s)))
 }
 
 /// `x = m · 2^e` with `m ∈ [1, 2)`, for finite `x > 0` (subnormals

@@ -306,7 +306,7 @@ fn polygon_in_the_clip_plane_is_kept_by_both_sides() {
 /// scaled to a largest component of 1, which flushed its tiny y component,
 /// the only one that meets the separation: the cosine became 0 and the
 /// kernel 0, where the exact value is 1.74e21 (a cosine of 1e-50, below the
-/// f32 range, over a separation of 1.5e-36). Normals now keep 2⁶⁰ of
+/// f32 range, over a separation of 1.5e-36). Normals now keep 2¹⁰⁰ of
 /// headroom, and the kernel's factors are combined by their exponents
 /// before the one final scaling.
 #[test]
@@ -320,6 +320,24 @@ fn kernel_with_a_cosine_below_the_f32_range() {
     let got = f64::from(point_to_point(p, np, q, nq).unwrap());
     assert!(
         (got - want).abs() <= 1e-5 * want,
+        "got {got:e}, want {want:e}"
+    );
+}
+
+/// Target `point_to_point`, after the first fix of finding 7: a source
+/// normal whose components span 2²⁰⁹ (6.2e32 beside 1.6e-30, the small one
+/// alone meeting the separation) still lost its small component to the
+/// subnormal range with 2⁶⁰ of headroom (41 ulp); 2¹⁰⁰ keeps it exact.
+#[test]
+fn kernel_with_a_normal_spanning_two_hundred_binades() {
+    let p = Vec3::new(1.7937e-41, 1.136_872_7e-13, -1.454_326_1e-7);
+    let np = Vec3::new(1.18e-43, -3.020_084_2e-13, 6.1223e-41);
+    let q = Vec3::new(1.7937e-41, 0.0, -1.454_326_1e-7);
+    let nq = Vec3::new(3.580_361_7e17, 1.577_721_8e-30, -6.235_846_3e32);
+    let want = oracle::kernel(v64(p), v64(np), v64(q), v64(nq));
+    let got = f64::from(point_to_point(p, np, q, nq).unwrap());
+    assert!(
+        (got - want).abs() <= 16.0 * common::ulp32(want),
         "got {got:e}, want {want:e}"
     );
 }
