@@ -56,7 +56,42 @@ pub(crate) fn dot_split(a: Vec3, hi: Vec3, lo: Vec3) -> f32 {
     let (pz, ez) = two_product(a.z, hi.z);
     let (s, t1) = two_sum(px, py);
     let (s, t2) = two_sum(s, pz);
-    s + (t1 + t2 + (ex + ey + ez) + a.dot(lo))
+    let r = s + (t1 + t2 + (ex + ey + ez) + a.dot(lo));
+    // The error is about ε |r| + ε² Σ |aᵢ hiᵢ|: fine unless the terms
+    // cancel by more than 2³⁰. Then (a direction almost in a surface's
+    // plane, to 1e-9) sum the twelve exact partial products with three
+    // error-free distillation passes, accurate to ε |r| + ε³ Σ |aᵢ hiᵢ|.
+    if r.abs() >= (px.abs() + py.abs() + pz.abs()) * (1.0 / 1_073_741_824.0) {
+        return r;
+    }
+    let (qx, fx) = two_product(a.x, lo.x);
+    let (qy, fy) = two_product(a.y, lo.y);
+    let (qz, fz) = two_product(a.z, lo.z);
+    let mut t = [px, py, pz, ex, ey, ez, qx, qy, qz, fx, fy, fz];
+    for _ in 0..3 {
+        t = distill(t);
+    }
+    let (&first, rest) = t.split_first().unwrap_or((&0.0, &[]));
+    first + rest.iter().sum::<f32>()
+}
+
+/// One error-free pass over twelve terms (Ogita, Rump and Oishi's VecSum,
+/// in reverse): the running sum goes first, each step's rounding error
+/// takes its term's place. The terms' exact sum is unchanged.
+#[inline]
+fn distill(t: [f32; 12]) -> [f32; 12] {
+    let mut out = [0.0_f32; 12];
+    let mut s = 0.0_f32;
+    for (o, &x) in out.iter_mut().zip(t.iter()) {
+        let (next, e) = two_sum(s, x);
+        *o = e;
+        s = next;
+    }
+    // The first error is always 0 (0 + t₀ is exact): its slot takes the sum.
+    if let Some(o) = out.first_mut() {
+        *o = s;
+    }
+    out
 }
 
 /// `(ah + al) × (bh + bl)` with the accuracy of a product computed in twice

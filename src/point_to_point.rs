@@ -43,7 +43,11 @@ use crate::vec3::Vec3;
 /// same inputs, within 16 ulp (measured worst 7.5 ulp): the separation is
 /// formed exactly (two-sum) and the cosines by compensated dot products
 /// with the normals scaled exactly rather than rounded to unit length, so
-/// grazing angles (cosines down to 1e-6) keep the bound. Checked on 10 000
+/// grazing angles (cosines down to 1e-6) keep the bound. The bound holds
+/// for cosines of at least `2⁻¹⁰⁰` (directions farther than 1e-30 rad from
+/// either surface's plane); below that the products forming a cosine reach
+/// the subnormal range and lose precision, and the kernel, still finite and
+/// non-negative, can be off by more. Checked on 10 000
 /// random and grazing pairs by `tests/point_to_point.rs`.
 #[inline]
 pub fn point_to_point(

@@ -341,3 +341,28 @@ fn kernel_with_a_normal_spanning_two_hundred_binades() {
         "got {got:e}, want {want:e}"
     );
 }
+
+/// Target `point_to_point`. The separation's large components cancel in the
+/// receiver's cosine, leaving the 1e-24 parts: the compensated dot product
+/// (error `ε² Σ |aᵢ bᵢ|`) was off by 3.5e-5 relative on a condition number
+/// of 1e16. Cancellation beyond 2³⁰ now takes an exact distillation of the
+/// partial products.
+#[test]
+fn kernel_cosine_cancelling_by_1e16() {
+    let p = Vec3::new(-3.944_456e-24, -7.534_539e-14, -7.534_539e-14);
+    let np = Vec3::new(-7.534_539e-14, -7.534_539e-14, -7.534_539e-14);
+    let q = Vec3::new(-7.534_539e-14, -7.534_539e-14, -3.944_522_6e-24);
+    let nq = Vec3::new(-3.238_878_3e-24, -3.943_708e-24, -3.944_516e-24);
+    // Plain f64 is not enough here (the cosine cancels by 1e16): this value
+    // is the fuzz target's reference, `separation_geometry` in
+    // fuzz/src/lib.rs, which sums the dot products' exact f64 products
+    // exactly. The plain f64 oracle gives 6.4e8, which shows the trap.
+    let want = 7.833_201_482_670_608e8;
+    let plain = oracle::kernel(v64(p), v64(np), v64(q), v64(nq));
+    assert!((plain - want).abs() > 1e7, "the plain f64 formula loses it");
+    let got = f64::from(point_to_point(p, np, q, nq).unwrap());
+    assert!(
+        (got - want).abs() <= 16.0 * common::ulp32(want),
+        "got {got:e}, want {want:e}"
+    );
+}

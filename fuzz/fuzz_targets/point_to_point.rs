@@ -8,7 +8,8 @@
 //! - an `Ok` value is finite and `≥ 0` (a density, not bounded by 1) and
 //!   matches the formula evaluated exactly (`separation_geometry`: the dot
 //!   products summed exactly in `f64`, so grazing cosines keep their
-//!   digits) within the documented 16 ulp;
+//!   digits) within the documented 16 ulp where both cosines are at least
+//!   2^-100 (the documented range of the bound);
 //! - reciprocity: swapping receiver and source gives the same outcome;
 //! - the same holds after scaling both points by `2^k` (exact).
 #![no_main]
@@ -51,6 +52,12 @@ fn check(r: Vec3, nr: Vec3, s: Vec3, ns: Vec3) -> Result<f32, Error> {
     match got {
         Ok(k) => {
             assert!(k.is_finite() && k >= 0.0, "not a density: {ctx}");
+            let (cr, cs, _) = separation_geometry(r, nr, s, ns);
+            if cr < 2.0_f64.powi(-100) || cs < 2.0_f64.powi(-100) {
+                // Outside the documented range of the bound: a cosine below
+                // 2^-100 is formed from subnormal intermediates.
+                return got;
+            }
             let diff = (f64::from(k) - want).abs();
             assert!(
                 diff <= tol,
