@@ -78,7 +78,7 @@ use crate::vec3::Vec3;
 /// The result is in `[0, 1]` for every valid input, and finite at every
 /// coordinate scale (power-of-two prescaling: scaling a scene by `2^k`
 /// gives bit-identical results). Against a 256-bit reference on the same
-/// inputs (the accuracy report, `examples/accuracy`, 650 000 cases; the
+/// inputs (the accuracy report, `examples/accuracy`, 600 000 polygon cases; the
 /// README has its table): median error 1.5–3.7 ulp on generic, offset,
 /// straddling, scaled and non-convex sources, every case within
 /// `64 (ulp + 2⁻²⁴)`; 1.2 ulp median and at most 71 ulp on tiny far sources
