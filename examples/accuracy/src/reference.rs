@@ -177,13 +177,7 @@ pub fn polygon_margin(p: [f32; 3], n: [f32; 3], vertices: &[[f32; 3]]) -> f64 {
     let r: Vec<Hp> = vertices.iter().map(|&v| Hp::from_f32(v).sub(&ph)).collect();
     let n = Hp::from_f32(n).unit();
     let k = r.len();
-    let mut newell = Hp::from_f32([0.0; 3]);
-    let mut centroid = Hp::from_f32([0.0; 3]);
-    for i in 0..k {
-        newell = newell.add(&r[i].cross(&r[(i + 1) % k]));
-        centroid = centroid.add(&r[i]);
-    }
-    let reach = r.iter().map(|x| x.length().to_f64()).fold(0.0, f64::max);
+    let (newell, centroid, reach) = newell_centroid_reach(&r);
     let nl = newell.length().to_f64();
     let side = (newell.dot(&centroid).to_f64() / (k as f64 * nl * reach)).abs();
     let top = r
@@ -196,12 +190,10 @@ pub fn polygon_margin(p: [f32; 3], n: [f32; 3], vertices: &[[f32; 3]]) -> f64 {
     if m.is_finite() { m } else { 0.0 }
 }
 
-/// The contour sum for the receiver at the origin with unit normal `n` and
-/// receiver-relative vertices `r`.
-fn contour(n: &Hp, r: &[Hp]) -> Reference {
+/// For receiver-relative vertices `r`: twice the vector area (Newell), the
+/// sum of the vertices (`k` times the centroid) and the largest `|r|`.
+fn newell_centroid_reach(r: &[Hp]) -> (Hp, Hp, f64) {
     let k = r.len();
-    // One-sided source: the Newell normal must point towards the receiver,
-    // N · (p − centroid) > 0 with p at the origin.
     let mut newell = Hp::from_f32([0.0; 3]);
     let mut centroid = Hp::from_f32([0.0; 3]);
     for i in 0..k {
@@ -209,6 +201,16 @@ fn contour(n: &Hp, r: &[Hp]) -> Reference {
         centroid = centroid.add(&r[i]);
     }
     let reach = r.iter().map(|x| x.length().to_f64()).fold(0.0, f64::max);
+    (newell, centroid, reach)
+}
+
+/// The contour sum for the receiver at the origin with unit normal `n` and
+/// receiver-relative vertices `r`.
+fn contour(n: &Hp, r: &[Hp]) -> Reference {
+    let k = r.len();
+    // One-sided source: the Newell normal must point towards the receiver,
+    // N · (p − centroid) > 0 with p at the origin.
+    let (newell, centroid, reach) = newell_centroid_reach(r);
     let side = newell.dot(&centroid);
     if side.cmp0() != Some(Ordering::Less) {
         let nl = newell.length().to_f64();
