@@ -294,7 +294,11 @@ fn tiny(rng: &mut Rng, grazing: bool) -> Case {
     let (mut cr, mut cs) = (rng.range(0.2, 1.0), rng.range(0.2, 1.0));
     if grazing {
         let g = rng.log_range(1e-6, 0.2);
-        if rng.range(0.0, 1.0) < 0.5 { cr = g } else { cs = g }
+        if rng.range(0.0, 1.0) < 0.5 {
+            cr = g
+        } else {
+            cs = g
+        }
     }
     let n = at_cosine(rng, s, cr);
     let m = at_cosine(rng, -s, cs);
