@@ -232,6 +232,42 @@ fn disk_sampling_asked_about_an_infinite_point() {
     assert!(got.is_ok(), "{got:?}");
 }
 
+// Finding 9 (finding 3 again, on the regrouped sum).
+
+/// Target `point_to_polygon`, on 596e6a3. A triangle wholly in front of the
+/// tangent plane, seen 1.3° from edge-on (the receiver 0.056 in front of
+/// its plane, 2.3–3.6 away): mass 4.6 F, so the docs' "well-conditioned
+/// poses" bullet promises 1e-5 relative, but the input sensitivity is 424 F
+/// and the crate is off by 1.026e-5 F. The docs' 256-bit figures allow
+/// `8 × floor` here (about 4e-8 absolute, the error is 2.3e-9): either the
+/// bullet's criterion should include the sensitivity, or the accuracy
+/// improve by a few percent for such poses.
+#[test]
+#[ignore = "fuzz finding, awaiting fix: well-conditioned criterion (mass <= 8F) ignores input sensitivity; 1.026e-5 relative on a source seen 1.3 degrees from edge-on"]
+fn well_conditioned_by_mass_but_nearly_edge_on_again() {
+    let p = Vec3::new(-5.501_129, -6.252_578_7, -3.432_754_5);
+    let n = Vec3::new(0.0, 0.707_560_06, -0.706_653_24);
+    let poly = [
+        Vec3::new(-3.905_883_8, -3.293_914_8, -4.708_13),
+        Vec3::new(-3.772_415_2, -4.525_436_4, -3.339_569),
+        Vec3::new(-4.118_118_3, -4.459_152, -3.751_739_5),
+    ];
+    let (p64, n64, q) = (v64(p), v64(n), poly64(&poly));
+    let want = oracle::polygon_contour(p64, n64, &q);
+    let mass = oracle::polygon_contour_mass(p64, n64, &q);
+    assert!(
+        mass <= 8.0 * want,
+        "not well-conditioned by the docs' criterion"
+    );
+    let got = f64::from(point_to_polygon(p, n, &poly).unwrap());
+    let tol = (1e-5 * want).max(1e-9);
+    assert!(
+        (got - want).abs() <= tol,
+        "got {got:e}, want {want:e}, rel {:e}",
+        (got - want).abs() / want
+    );
+}
+
 // Crashes that were the targets' own (a property stated too strongly), kept
 // as tests of the behaviour the targets now check.
 

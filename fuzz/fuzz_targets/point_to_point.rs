@@ -9,7 +9,8 @@
 //!   matches the formula evaluated exactly (`separation_geometry`: the dot
 //!   products summed exactly in `f64`, so grazing cosines keep their
 //!   digits) within the documented 16 ulp where both cosines are at least
-//!   2^-100 (the documented range of the bound);
+//!   2^-100 in magnitude (the documented range of the bound; a pair facing
+//!   away by more than that must give exactly 0);
 //! - reciprocity: swapping receiver and source gives the same outcome;
 //! - the same holds after scaling both points by `2^k` (exact).
 #![no_main]
@@ -53,9 +54,11 @@ fn check(r: Vec3, nr: Vec3, s: Vec3, ns: Vec3) -> Result<f32, Error> {
         Ok(k) => {
             assert!(k.is_finite() && k >= 0.0, "not a density: {ctx}");
             let (cr, cs, _) = separation_geometry(r, nr, s, ns);
-            if cr < 2.0_f64.powi(-100) || cs < 2.0_f64.powi(-100) {
+            if cr.abs() < 2.0_f64.powi(-100) || cs.abs() < 2.0_f64.powi(-100) {
                 // Outside the documented range of the bound: a cosine below
-                // 2^-100 is formed from subnormal intermediates.
+                // 2^-100 in magnitude is formed from subnormal intermediates.
+                // (A clearly negative cosine stays checked: the kernel must
+                // then be exactly 0.)
                 return got;
             }
             let diff = (f64::from(k) - want).abs();

@@ -29,8 +29,9 @@
 
 use formfactor::{Unoccluded, Vec3, is_wholly_behind, point_to_polygon, point_to_polygon_disks};
 use formfactor_fuzz::{
-    build_pose, clearly_behind, contour_budget, contract_tolerance, grid_translation,
-    is_form_factor, is_plane_error, polygon_input_error, pose_exponent, pow2_scale, vec,
+    build_pose, clearly_behind, contour_budget, contract_tolerance, edge_on_allowance,
+    grid_translation, is_form_factor, is_plane_error, polygon_input_error, polygon_tolerance,
+    pose_exponent, pow2_scale, vec,
 };
 use libfuzzer_sys::fuzz_target;
 
@@ -111,10 +112,18 @@ fn pose_checks(input: &Input) {
     assert!(is_form_factor(f), "{ctx}");
     let (want, tol, well) = contract_tolerance(p, n, poly);
     let diff = (f64::from(f) - want).abs();
-    assert!(
-        diff <= tol,
-        "oracle {want:e}, |diff| {diff:e} > tol {tol:e} (well-conditioned: {well}): {ctx}"
-    );
+    if diff > tol {
+        // Finding 9, while open: see `edge_on_allowance`.
+        let extra = if well {
+            edge_on_allowance(p, n, poly)
+        } else {
+            0.0
+        };
+        assert!(
+            diff <= tol + extra,
+            "oracle {want:e}, |diff| {diff:e} > tol {tol:e} (well-conditioned: {well}): {ctx}"
+        );
+    }
     let budget = contour_budget(p, n, poly);
 
     // Cyclic shift.
@@ -169,8 +178,9 @@ fn pose_checks(input: &Input) {
         .collect();
     let fa = point_to_polygon(p, n, &a).unwrap_or_else(|err| panic!("{err:?} part {a:?}: {ctx}"));
     let fb = point_to_polygon(p, n, &b).unwrap_or_else(|err| panic!("{err:?} part {b:?}: {ctx}"));
-    let (_, ta, _) = contract_tolerance(p, n, &a);
-    let (_, tb, _) = contract_tolerance(p, n, &b);
+    let tol = polygon_tolerance(p, n, poly);
+    let ta = polygon_tolerance(p, n, &a);
+    let tb = polygon_tolerance(p, n, &b);
     let sum = f64::from(fa) + f64::from(fb);
     assert!(
         (sum - f64::from(f)).abs() <= tol + ta + tb,

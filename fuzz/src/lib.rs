@@ -575,12 +575,39 @@ pub fn pow2_scale(v: Vec3, e: i32) -> Vec3 {
 /// the target it hit skips the one property it breaks, for the inputs it
 /// concerns only (a predicate next to this function), so a campaign keeps
 /// looking for others; `FUZZ_STRICT=1` makes them fail again, to confirm a
-/// fix. No finding is open at present: findings 1, 2, 4, 5 and 6 are
-/// fixed and their tolerances removed, finding 3 was fixed before it had
+/// fix. Open: finding 9 ([`edge_on_allowance`]). Findings 1, 2, 4–8 are
+/// fixed and their tolerances removed; finding 3 was fixed before it had
 /// one.
 pub fn tolerate_known_findings() -> bool {
     static STRICT: std::sync::OnceLock<bool> = std::sync::OnceLock::new();
     !*STRICT.get_or_init(|| std::env::var_os("FUZZ_STRICT").is_some_and(|v| v == "1"))
+}
+
+/// Finding 9 (`tests/fuzz_regressions.rs`,
+/// `well_conditioned_by_mass_but_nearly_edge_on_again`): the docs' test for
+/// a well-conditioned pose (`mass ≤ 8 F`, then `1e-5` relative) does not
+/// look at the input sensitivity, which is large for a source seen nearly
+/// edge-on; there the rounding of the inputs' differences moves `F` by up
+/// to about `ε/2 · sensitivity` (the "floor" of the docs' 256-bit figures,
+/// which allow `8 × floor`), beyond `1e-5 F`. The allowance while the
+/// finding is open: `8 × floor = 4 ε · sensitivity`, for well-conditioned
+/// poses only, and only with known findings tolerated.
+pub fn edge_on_allowance(p: Vec3, n: Vec3, poly: &[Vec3]) -> f64 {
+    if !tolerate_known_findings() {
+        return 0.0;
+    }
+    4.0 * EPS * oracle::polygon_sensitivity(v64(p), v64(n), &poly64(poly))
+}
+
+/// [`contract_tolerance`] plus, for a well-conditioned pose, the allowance
+/// of finding 9 ([`edge_on_allowance`]).
+pub fn polygon_tolerance(p: Vec3, n: Vec3, poly: &[Vec3]) -> f64 {
+    let (_, tol, well) = contract_tolerance(p, n, poly);
+    if well {
+        tol + edge_on_allowance(p, n, poly)
+    } else {
+        tol
+    }
 }
 
 // ---------------------------------------------------------------------------
