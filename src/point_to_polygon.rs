@@ -96,14 +96,16 @@ use crate::vec3::Vec3;
 /// - published closed-form cases: within `2e-6` relative (or `1e-9`
 ///   absolute below `1e-3`);
 /// - well-conditioned poses, where the contour terms' magnitudes sum to at
-///   most `8 F` (sources in front of the receiver, and most straddling
-///   ones): within `1e-5` relative (or `1e-9` absolute below `1e-3`);
-///   measured worst `7.6e-7` on 1970 random poses;
+///   most `8 F` and the input sensitivity `Σ |∂F/∂x|·|x|` over the
+///   coordinates relative to the receiver and the normal's is at most
+///   `64 F` (sources in front of the receiver and not seen nearly edge-on,
+///   and most straddling ones): within `1e-5` relative (or `1e-9` absolute
+///   below `1e-3`); measured worst `4.6e-7` on 1970 random poses;
 /// - ill-conditioned poses (slivers just above the tangent plane, sources
 ///   seen nearly edge-on, where the terms cancel): within
 ///   `max(64 ε (mass + sensitivity), 1e-8)` absolute, where `mass` is the
 ///   sum of the terms' magnitudes and `sensitivity` the effect of rounding
-///   the inputs; measured worst `3.6e-8` absolute on 1030 random poses.
+///   the inputs; measured worst `2.3e-8` absolute on 1030 random poses.
 /// - sources far smaller than their distance keep their relative accuracy
 ///   (no cancellation: the fan terms are formed from anchor-relative
 ///   coordinates), and so do edges passing close to the receiving point

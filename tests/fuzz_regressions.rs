@@ -108,10 +108,12 @@ fn disk_ratio_underflows_on_a_tiny_coaxial_disk() {
 /// Target `point_to_polygon`, against the contour sum of 2361104. A
 /// triangle seen 1.8° from edge-on (the receiver 0.0125 in front of its
 /// plane, 0.4 away): the terms of the sum do not cancel (mass 7.3 F ≤ 8 F),
-/// so the docs call the pose well-conditioned and promise 1e-5 relative,
-/// but the input sensitivity is 290 F and rounding `v − p` to f32 moved F
-/// by 1.58e-5 F. The regrouped sum of b9e9ea4 / bc948ab (anchor-relative
-/// differences) brings it to 9e-7.
+/// so the docs then called the pose well-conditioned and promised 1e-5
+/// relative, but the input sensitivity is 290 F and rounding `v − p` to f32
+/// moved F by 1.58e-5 F. The regrouped sum of b9e9ea4 / bc948ab
+/// (anchor-relative differences) brings it to 9e-7. Since finding 9 the
+/// docs call such a pose ill-conditioned (sensitivity above 64 F); the
+/// test keeps the 1e-5 the crate reaches here.
 #[test]
 fn well_conditioned_by_mass_but_nearly_edge_on() {
     let p = Vec3::new(0.885_299_7, 0.283_016_2, 0.723_918_9);
@@ -124,10 +126,7 @@ fn well_conditioned_by_mass_but_nearly_edge_on() {
     let (p64, n64, q) = (v64(p), v64(n), poly64(&poly));
     let want = oracle::polygon_contour(p64, n64, &q);
     let mass = oracle::polygon_contour_mass(p64, n64, &q);
-    assert!(
-        mass <= 8.0 * want,
-        "not well-conditioned by the docs' criterion"
-    );
+    assert!(mass <= 8.0 * want, "not well-conditioned by the mass alone");
     let got = f64::from(point_to_polygon(p, n, &poly).unwrap());
     let tol = (1e-5 * want).max(1e-9);
     assert!(
@@ -237,13 +236,14 @@ fn disk_sampling_asked_about_an_infinite_point() {
 /// Target `point_to_polygon`, on 596e6a3. A triangle wholly in front of the
 /// tangent plane, seen 1.3° from edge-on (the receiver 0.056 in front of
 /// its plane, 2.3–3.6 away): mass 4.6 F, so the docs' "well-conditioned
-/// poses" bullet promises 1e-5 relative, but the input sensitivity is 424 F
-/// and the crate is off by 1.026e-5 F. The docs' 256-bit figures allow
-/// `8 × floor` here (about 4e-8 absolute, the error is 2.3e-9): either the
-/// bullet's criterion should include the sensitivity, or the accuracy
-/// improve by a few percent for such poses.
+/// poses" bullet, whose criterion was then the mass alone, promised 1e-5
+/// relative; the crate was off by 1.026e-5 F. The cause was the claim: the
+/// input sensitivity is 424 F, so rounding the inputs alone moves `F` by
+/// about `ε/2 · 424 F = 2.5e-5 F`, and no f32 formulation can promise 1e-5.
+/// The docs' class now also requires a sensitivity of at most 64 F; this
+/// pose is ill-conditioned and held to that bound, and to the 256-bit
+/// report's `8 × floor` (`4 ε · sensitivity`).
 #[test]
-#[ignore = "fuzz finding, awaiting fix: well-conditioned criterion (mass <= 8F) ignores input sensitivity; 1.026e-5 relative on a source seen 1.3 degrees from edge-on"]
 fn well_conditioned_by_mass_but_nearly_edge_on_again() {
     let p = Vec3::new(-5.501_129, -6.252_578_7, -3.432_754_5);
     let n = Vec3::new(0.0, 0.707_560_06, -0.706_653_24);
@@ -255,16 +255,23 @@ fn well_conditioned_by_mass_but_nearly_edge_on_again() {
     let (p64, n64, q) = (v64(p), v64(n), poly64(&poly));
     let want = oracle::polygon_contour(p64, n64, &q);
     let mass = oracle::polygon_contour_mass(p64, n64, &q);
+    let sensitivity = oracle::polygon_sensitivity(p64, n64, &q);
     assert!(
         mass <= 8.0 * want,
-        "not well-conditioned by the docs' criterion"
+        "the mass alone calls it well-conditioned"
     );
-    let got = f64::from(point_to_polygon(p, n, &poly).unwrap());
-    let tol = (1e-5 * want).max(1e-9);
     assert!(
-        (got - want).abs() <= tol,
-        "got {got:e}, want {want:e}, rel {:e}",
-        (got - want).abs() / want
+        !oracle::is_well_conditioned(p64, n64, &q, want, mass),
+        "sensitivity {:.0} F",
+        sensitivity / want
+    );
+    let (regime, _) = common::check_polygon(p, n, &poly);
+    assert_eq!(regime, common::Regime::IllConditioned);
+    let got = f64::from(point_to_polygon(p, n, &poly).unwrap());
+    let floor8 = 4.0 * f64::from(f32::EPSILON) * sensitivity;
+    assert!(
+        (got - want).abs() <= floor8,
+        "got {got:e}, want {want:e}, 8 x floor {floor8:e}"
     );
 }
 

@@ -31,11 +31,11 @@ const SEED: u64 = 0xC0A7_E3F4_2026_0004;
 /// Published cases: 2e-6 relative, or 1e-9 absolute below 1e-3.
 const PUB_REL: f64 = 2e-6;
 const PUB_ABS: f64 = 1e-9;
-/// Well-conditioned polygon poses (contour mass at most `POLY_KAPPA · F`):
-/// 1e-5 relative, or 1e-9 absolute below 1e-3.
+/// Well-conditioned polygon poses (`oracle::is_well_conditioned`: contour
+/// mass at most 8 F, input sensitivity at most 64 F): 1e-5 relative, or
+/// 1e-9 absolute below 1e-3.
 const POLY_REL: f64 = 1e-5;
 const POLY_ABS: f64 = 1e-9;
-const POLY_KAPPA: f64 = 8.0;
 /// Ill-conditioned poses: `max(POLY_COND · ε₃₂ · (mass + sensitivity),
 /// POLY_ILL_ABS)` absolute.
 const POLY_COND: f64 = 64.0;
@@ -611,7 +611,7 @@ fn random(t: &mut Table) {
         straddling += usize::from(crosses);
         let want = oracle::polygon_contour(p64, n64, &q64);
         let mass = oracle::polygon_contour_mass(p64, n64, &q64);
-        let ill = mass > POLY_KAPPA * want;
+        let ill = !oracle::is_well_conditioned(p64, n64, &q64, want, mass);
         let name = match (back > 0.0, ill, crosses, k) {
             (true, _, _, _) => "random back-facing polygon",
             (false, true, _, _) => "random ill-conditioned polygon",

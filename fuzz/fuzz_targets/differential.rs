@@ -9,8 +9,8 @@
 //! rounded inputs. Checked:
 //! - `point_to_polygon` against the oracle's contour sum within the
 //!   documented accuracy: `1e-5` relative (or `1e-9` absolute below
-//!   `1e-3`) when `mass ≤ 8 F`, the documented ill-conditioned bound
-//!   otherwise; against the adaptive quadrature (tolerance `1e-12`) on one
+//!   `1e-3`) when well-conditioned (`mass ≤ 8 F`, sensitivity ≤ 64 F),
+//!   the documented ill-conditioned bound otherwise; against the adaptive quadrature (tolerance `1e-12`) on one
 //!   input in eight, to the same tolerance;
 //! - the same source reversed: exactly `0.0`;
 //! - `point_to_point` and `point_to_disk` between the receiver and the

@@ -29,9 +29,9 @@
 
 use formfactor::{Unoccluded, Vec3, is_wholly_behind, point_to_polygon, point_to_polygon_disks};
 use formfactor_fuzz::{
-    build_pose, clearly_behind, contour_budget, contract_tolerance, edge_on_allowance,
-    grid_translation, is_form_factor, is_plane_error, polygon_input_error, polygon_tolerance,
-    pose_exponent, pow2_scale, vec,
+    build_pose, clearly_behind, contour_budget, contract_tolerance, grid_translation,
+    is_form_factor, is_plane_error, polygon_input_error, polygon_tolerance, pose_exponent,
+    pow2_scale, vec,
 };
 use libfuzzer_sys::fuzz_target;
 
@@ -112,18 +112,10 @@ fn pose_checks(input: &Input) {
     assert!(is_form_factor(f), "{ctx}");
     let (want, tol, well) = contract_tolerance(p, n, poly);
     let diff = (f64::from(f) - want).abs();
-    if diff > tol {
-        // Finding 9, while open: see `edge_on_allowance`.
-        let extra = if well {
-            edge_on_allowance(p, n, poly)
-        } else {
-            0.0
-        };
-        assert!(
-            diff <= tol + extra,
-            "oracle {want:e}, |diff| {diff:e} > tol {tol:e} (well-conditioned: {well}): {ctx}"
-        );
-    }
+    assert!(
+        diff <= tol,
+        "oracle {want:e}, |diff| {diff:e} > tol {tol:e} (well-conditioned: {well}): {ctx}"
+    );
     let budget = contour_budget(p, n, poly);
 
     // Cyclic shift.

@@ -381,15 +381,16 @@ pub fn contour_budget(p: Vec3, n: Vec3, poly: &[Vec3]) -> f64 {
 /// The documented accuracy of `point_to_polygon` against the `f64` oracle
 /// (its docs, "Accuracy"), for one pose: the oracle's value, the
 /// tolerance, and whether the docs call the pose well-conditioned.
-/// Well-conditioned poses (the contour terms' magnitudes sum to at most
-/// `8 F`): `1e-5` relative, or `1e-9` absolute below `1e-3` (the larger of
-/// the two is allowed). Ill-conditioned ones: `max(64 ε (mass +
+/// Well-conditioned poses ([`oracle::is_well_conditioned`]: the contour
+/// terms' magnitudes sum to at most `8 F` and the input sensitivity is at
+/// most `64 F`): `1e-5` relative, or `1e-9` absolute below `1e-3` (the
+/// larger of the two is allowed). Ill-conditioned ones: `max(64 ε (mass +
 /// sensitivity), 1e-8)` absolute.
 pub fn contract_tolerance(p: Vec3, n: Vec3, poly: &[Vec3]) -> (f64, f64, bool) {
     let (p, n, q) = (v64(p), v64(n), poly64(poly));
     let want = oracle::polygon_contour(p, n, &q);
     let mass = oracle::polygon_contour_mass(p, n, &q);
-    if mass <= 8.0 * want {
+    if oracle::is_well_conditioned(p, n, &q, want, mass) {
         let abs = if want < 1e-3 { 1e-9 } else { 0.0 };
         (want, (1e-5 * want).max(abs), true)
     } else {
@@ -575,39 +576,16 @@ pub fn pow2_scale(v: Vec3, e: i32) -> Vec3 {
 /// the target it hit skips the one property it breaks, for the inputs it
 /// concerns only (a predicate next to this function), so a campaign keeps
 /// looking for others; `FUZZ_STRICT=1` makes them fail again, to confirm a
-/// fix. Open: finding 9 ([`edge_on_allowance`]). Findings 1, 2, 4–8 are
-/// fixed and their tolerances removed; finding 3 was fixed before it had
-/// one.
+/// fix. Open: none. Findings 1, 2, 4–9 are fixed and their tolerances
+/// removed; finding 3 was fixed before it had one.
 pub fn tolerate_known_findings() -> bool {
     static STRICT: std::sync::OnceLock<bool> = std::sync::OnceLock::new();
     !*STRICT.get_or_init(|| std::env::var_os("FUZZ_STRICT").is_some_and(|v| v == "1"))
 }
 
-/// Finding 9 (`tests/fuzz_regressions.rs`,
-/// `well_conditioned_by_mass_but_nearly_edge_on_again`): the docs' test for
-/// a well-conditioned pose (`mass ≤ 8 F`, then `1e-5` relative) does not
-/// look at the input sensitivity, which is large for a source seen nearly
-/// edge-on; there the rounding of the inputs' differences moves `F` by up
-/// to about `ε/2 · sensitivity` (the "floor" of the docs' 256-bit figures,
-/// which allow `8 × floor`), beyond `1e-5 F`. The allowance while the
-/// finding is open: `8 × floor = 4 ε · sensitivity`, for well-conditioned
-/// poses only, and only with known findings tolerated.
-pub fn edge_on_allowance(p: Vec3, n: Vec3, poly: &[Vec3]) -> f64 {
-    if !tolerate_known_findings() {
-        return 0.0;
-    }
-    4.0 * EPS * oracle::polygon_sensitivity(v64(p), v64(n), &poly64(poly))
-}
-
-/// [`contract_tolerance`] plus, for a well-conditioned pose, the allowance
-/// of finding 9 ([`edge_on_allowance`]).
+/// [`contract_tolerance`]'s tolerance alone.
 pub fn polygon_tolerance(p: Vec3, n: Vec3, poly: &[Vec3]) -> f64 {
-    let (_, tol, well) = contract_tolerance(p, n, poly);
-    if well {
-        tol + edge_on_allowance(p, n, poly)
-    } else {
-        tol
-    }
+    contract_tolerance(p, n, poly).1
 }
 
 // ---------------------------------------------------------------------------

@@ -175,14 +175,11 @@ pub fn at_cosine(rng: &mut Rng, axis: V3, c: f64) -> V3 {
 pub const POLY_REL: f64 = 1e-5;
 pub const POLY_ABS: f64 = 1e-9;
 
-/// Poses whose contour sum cancels by more than this factor
-/// (`mass / F > POLY_KAPPA`, see `oracle::polygon_contour_mass`) are
-/// ill-conditioned: slivers above the tangent plane, sources seen nearly
-/// edge-on. There no f32 formulation can promise a relative bound, since
-/// rounding the inputs alone moves `F` by about `ε · mass`.
-pub const POLY_KAPPA: f64 = 8.0;
-
-/// The bound for ill-conditioned poses:
+/// Poses that are not well-conditioned (`oracle::is_well_conditioned`: the
+/// contour sum cancels, or rounding the inputs alone moves `F` by more than
+/// `64 ε F`: slivers above the tangent plane, sources seen nearly edge-on)
+/// are ill-conditioned; there no f32 formulation can promise a relative
+/// bound. The bound for them:
 /// `max(POLY_COND · ε₃₂ · (mass + sensitivity), POLY_ILL_ABS)`, where
 /// `sensitivity` is the floor set by rounding the inputs
 /// (`oracle::polygon_sensitivity`). The absolute part covers slivers just
@@ -197,7 +194,7 @@ pub const POLY_ILL_ABS: f64 = 1e-8;
 pub fn polygon_tolerance(p: V3, n: V3, q: &[V3]) -> (f64, f64) {
     let want = oracle::polygon_contour(p, n, q);
     let mass = oracle::polygon_contour_mass(p, n, q);
-    if mass <= POLY_KAPPA * want {
+    if oracle::is_well_conditioned(p, n, q, want, mass) {
         (
             want,
             POLY_REL * want + if want < 1e-3 { POLY_ABS } else { 0.0 },
@@ -231,7 +228,7 @@ pub fn check_polygon(p: Vec3, n: Vec3, poly: &[Vec3]) -> (Regime, f64) {
         (0.0..=1.0).contains(&got),
         "out of range: {got} for {p:?} {n:?} {poly:?}"
     );
-    if mass <= POLY_KAPPA * want {
+    if oracle::is_well_conditioned(p64, n64, &q, want, mass) {
         assert_close(got, want, POLY_REL, POLY_ABS, &(p, n, poly));
         (Regime::WellConditioned, (got as f64 - want).abs() / want)
     } else {

@@ -367,3 +367,18 @@ pub fn polygon_sensitivity(p: V3, n: V3, poly: &[V3]) -> f64 {
     }
     s
 }
+
+/// The docs' well-conditioned poses (`point_to_polygon`, "Accuracy"): the
+/// contour terms' magnitudes sum to at most `WELL_MASS · F` (the sum does
+/// not cancel) and the input sensitivity ([`polygon_sensitivity`]) is at
+/// most `WELL_SENSITIVITY · F` (rounding the inputs moves `F` by little
+/// relative to itself; a source seen nearly edge-on fails this one while
+/// passing the first).
+pub const WELL_MASS: f64 = 8.0;
+pub const WELL_SENSITIVITY: f64 = 64.0;
+
+/// Whether a pose is well-conditioned in the docs' sense, given the
+/// oracle's `F` and contour mass for it (see [`WELL_MASS`]).
+pub fn is_well_conditioned(p: V3, n: V3, poly: &[V3], f: f64, mass: f64) -> bool {
+    mass <= WELL_MASS * f && polygon_sensitivity(p, n, poly) <= WELL_SENSITIVITY * f
+}
