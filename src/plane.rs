@@ -4,7 +4,7 @@
 use crate::compensated::difference;
 use crate::error::Error;
 use crate::math::Backend;
-use crate::scale::{exponent_of, mul_pow2};
+use crate::scale::{exponent_of, mul_pow2, normal_pow2};
 use crate::vec3::Vec3;
 
 /// How far from planar a polygon may be, relative to its extent.
@@ -126,7 +126,7 @@ impl Scan {
         let pre: i32 = if pre_factor == 1.0 { 0 } else { -2 };
         // Scale so that the extent lies in [1, 2).
         let k = exponent_of(extent).saturating_neg();
-        let k_factor = (-126..=127).contains(&k).then(|| mul_pow2(1.0, k));
+        let k_factor = normal_pow2(k);
         let origin = first * pre_factor;
         let mut plane = Plane {
             normal: Vec3::ZERO,
@@ -170,6 +170,15 @@ impl Plane {
             Some(f) => d * f,
             None => d.scaled_by_pow2(self.k),
         }
+    }
+
+    /// `(2^pre, 2^k, v₀ · 2^pre, allowance)` when `2^k` is a normal `f32`:
+    /// [`holds`](Self::holds) is then `|normal · ((v · 2^pre − v₀ · 2^pre) ·
+    /// 2^k)| ≤ allowance`, which a loop can apply without the per-call test.
+    #[inline]
+    pub(crate) fn factors(&self) -> Option<(f32, f32, Vec3, f32)> {
+        self.k_factor
+            .map(|f| (self.pre_factor, f, self.origin, self.allowed))
     }
 
     /// Whether `v` lies within the planarity tolerance of the plane.
@@ -225,7 +234,7 @@ impl ReceiverFrame {
         }
         let p = receiver * pre_factor;
         let post = exponent_of(reach).saturating_neg();
-        let post_factor = (-126..=127).contains(&post).then(|| mul_pow2(1.0, post));
+        let post_factor = normal_pow2(post);
         ReceiverFrame {
             post,
             pre_factor,
@@ -235,7 +244,7 @@ impl ReceiverFrame {
     }
 
     /// Scales a prescaled difference into the frame.
-    #[inline]
+    #[inline(always)]
     fn post(&self, v: Vec3) -> Vec3 {
         match self.post_factor {
             Some(f) => v * f,
@@ -243,8 +252,18 @@ impl ReceiverFrame {
         }
     }
 
-    /// `v − p` in the frame.
+    /// `(2^pre, 2^post, p · 2^pre)` when `2^post` is a normal `f32` (every
+    /// frame but those of subnormal reaches): [`rel`](Self::rel) is then
+    /// `(v · 2^pre − p · 2^pre) · 2^post` and [`edge`](Self::edge)
+    /// `(b · 2^pre − a · 2^pre) · 2^post`, which a loop can apply without
+    /// the per-call test.
     #[inline]
+    pub(crate) fn factors(&self) -> Option<(f32, f32, Vec3)> {
+        self.post_factor.map(|f| (self.pre_factor, f, self.p))
+    }
+
+    /// `v − p` in the frame.
+    #[inline(always)]
     pub(crate) fn rel(&self, v: Vec3) -> Vec3 {
         self.post(v * self.pre_factor - self.p)
     }
@@ -267,7 +286,7 @@ impl ReceiverFrame {
     /// The edge vector `b − a` in the frame, taken from the input
     /// coordinates (not from `rel(b) − rel(a)`, which would carry the
     /// rounding of both differences).
-    #[inline]
+    #[inline(always)]
     pub(crate) fn edge(&self, a: Vec3, b: Vec3) -> Vec3 {
         self.post(b * self.pre_factor - a * self.pre_factor)
     }

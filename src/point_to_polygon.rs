@@ -27,6 +27,15 @@
 //! edge vector `e = v_b − v_a` taken from the input coordinates, never
 //! `acos`; the horizon edges that the clip creates lie in the tangent plane
 //! and get their weight `w = ±1` exactly.
+//!
+//! A source wholly above the tangent plane whose sum does not cancel takes
+//! the plain sum `Σ w θ` instead, at about half the cost: when every edge's
+//! moment is well conditioned and the angles `θ` total at most 16 times
+//! `|Σ w θ|`, each term's error is a few ε of its angle and the plain sum
+//! is within a few ulp, like the regrouped one (the accuracy report
+//! measures both paths together: 41 % of its generic poses take this one).
+//! Anything else (clipped, small against its distance, seen edge-on, an
+//! edge near the receiver) takes the regrouped sum.
 
 use core::f32::consts::PI;
 
@@ -156,17 +165,25 @@ pub(crate) fn form_factor<M: Backend>(
     // One pass for the side of the source the receiver is on, and for the
     // heights above the tangent plane: the clip starts at the highest vertex.
     // The planarity check rides along; its error comes before any result.
-    let (mut side, mut top, mut start, mut planar) = (0.0_f32, f32::NEG_INFINITY, 0_usize, true);
-    for (i, &v) in vertices.iter().enumerate() {
-        planar &= plane.holds(v);
-        let r = frame.rel(v);
-        side += source_normal.dot(r);
-        let h = n.dot(r);
-        if h > top {
-            top = h;
-            start = i;
-        }
-    }
+    // With normal scale factors (all but subnormal extents and reaches) the
+    // pass applies them directly: the same arithmetic, without a test per
+    // vertex.
+    let Survey {
+        planar,
+        side,
+        top,
+        start,
+        low,
+    } = match (plane.factors(), frame.factors()) {
+        (Some((qpre, qk, origin, allowed)), Some((pre, post, p))) => survey(
+            vertices,
+            n,
+            source_normal,
+            |v| source_normal.dot((v * qpre - origin) * qk).abs() <= allowed,
+            |v| (v * pre - p) * post,
+        ),
+        _ => survey(vertices, n, source_normal, |v| plane.holds(v), |v| frame.rel(v)),
+    };
     if !planar {
         return Err(Error::NonPlanar);
     }
@@ -174,6 +191,11 @@ pub(crate) fn form_factor<M: Backend>(
     // plane; and some of the source must be above the tangent plane.
     if !(side < 0.0 && top > 0.0) {
         return Ok(0.0);
+    }
+    if low > 0.0 {
+        if let Some(f) = plain_sum::<M>(&frame, n, vertices) {
+            return Ok(f);
+        }
     }
     let Some((head, tail)) = vertices.split_at_checked(start) else {
         return Ok(0.0);
@@ -227,6 +249,89 @@ pub(crate) fn form_factor<M: Backend>(
     Ok(unit_interval(sum.total() * (0.5 / PI)))
 }
 
+/// What the first pass over the vertices finds.
+struct Survey {
+    /// Every vertex within the planarity tolerance.
+    planar: bool,
+    /// `Σ m · rᵢ` for the source's unit normal `m`: negative when the
+    /// receiver is in front of the source.
+    side: f32,
+    /// The largest and smallest height `n · rᵢ` above the tangent plane,
+    /// and the index of the highest vertex (the first if tied).
+    top: f32,
+    start: usize,
+    low: f32,
+}
+
+/// The first pass: `holds` tests planarity, `rel` gives `rᵢ` in the frame.
+#[inline(always)]
+fn survey(
+    vertices: &[Vec3],
+    n: Vec3,
+    m: Vec3,
+    holds: impl Fn(Vec3) -> bool,
+    rel: impl Fn(Vec3) -> Vec3,
+) -> Survey {
+    let mut s = Survey {
+        planar: true,
+        side: 0.0,
+        top: f32::NEG_INFINITY,
+        start: 0,
+        low: f32::INFINITY,
+    };
+    for (i, &v) in vertices.iter().enumerate() {
+        s.planar &= holds(v);
+        let r = rel(v);
+        s.side += m.dot(r);
+        let h = n.dot(r);
+        if h > s.top {
+            s.top = h;
+            s.start = i;
+        }
+        if h < s.low {
+            s.low = h;
+        }
+    }
+    s
+}
+
+/// The plain sum `2π F = Σ w θ` over a source wholly above the tangent
+/// plane, used where it is as accurate as the regrouped one: every edge's
+/// moment well conditioned (as in [`moment`]) and the angles' total at most
+/// [`PLAIN_PERIMETER`] times the sum (no cancellation: each term's error is
+/// a few ε of its angle). `None` sends the source to the regrouped sum.
+#[inline]
+fn plain_sum<M: Backend>(frame: &ReceiverFrame, n: Vec3, vertices: &[Vec3]) -> Option<f32> {
+    let (pre, post, p) = frame.factors()?;
+    let (&last, _) = vertices.split_last()?;
+    let mut a = last * pre;
+    let mut ra = (a - p) * post;
+    let (mut sum, mut perimeter) = (0.0_f32, 0.0_f32);
+    for &b in vertices {
+        let b = b * pre;
+        let rb = (b - p) * post;
+        let e = (b - a) * post;
+        let c = ra.cross(e);
+        let c2 = c.length_squared();
+        if !(c2 >= 1.0e-30 && c2 * 4096.0 >= ra.length_squared() * e.length_squared()) {
+            return None;
+        }
+        let cl = M::sqrt(c2);
+        let theta = M::atan2(cl, ra.dot(rb));
+        sum -= n.dot(c) / cl * theta;
+        perimeter += theta;
+        (a, ra) = (b, rb);
+    }
+    if perimeter <= PLAIN_PERIMETER * sum {
+        Some(unit_interval(sum * (0.5 / PI)))
+    } else {
+        None
+    }
+}
+
+/// See [`plain_sum`].
+const PLAIN_PERIMETER: f32 = 16.0;
+
 /// The moment `c = rₐ × e` of the edge from `a` to `b`: its great circle's
 /// axis, with `|c| = |e|` times the distance from the receiver to the
 /// edge's line. Where that line passes close to the receiver (the angle
@@ -235,7 +340,7 @@ pub(crate) fn form_factor<M: Backend>(
 /// the axis by `ε |rₐ| / distance`: the moment is then recomputed from the
 /// exact differences with a compensated product, so the arc stays
 /// consistent with its endpoints.
-#[inline]
+#[inline(always)]
 fn moment<M: Backend>(frame: &ReceiverFrame, a: Vec3, b: Vec3, ra: Vec3, e: Vec3) -> (Vec3, f32) {
     let c = ra.cross(e);
     let c2 = c.length_squared();

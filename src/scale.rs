@@ -32,6 +32,12 @@ fn pow2(e: i32) -> f32 {
     f32::from_bits((e.saturating_add(127) as u32) << 23)
 }
 
+/// `2^e` when it is a normal `f32` (`e ∈ [-126, 127]`).
+#[inline]
+pub(crate) fn normal_pow2(e: i32) -> Option<f32> {
+    (-126..=127).contains(&e).then(|| pow2(e))
+}
+
 /// `x · 2^e`, exact unless the result overflows or is subnormal.
 #[inline]
 pub(crate) fn mul_pow2(x: f32, e: i32) -> f32 {

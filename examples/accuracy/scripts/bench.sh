@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # The cost benchmark: instructions per call of formfactor::point_to_polygon
 # and of the plain edge-vector baseline (callgrind, the difference between
-# two call counts so start-up cancels), then wall-clock time per call.
+# two call counts so start-up cancels; the generic mix's 1000 inputs go round
+# exactly 10 times between them), then wall-clock time per call.
 # Needs valgrind (apt-get install -y valgrind). Run from anywhere.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -17,7 +18,7 @@ count() { # case impl n -> total instructions
 
 echo "instructions per call (callgrind, ($hi - $lo) calls)"
 printf '%-8s %12s %12s %8s\n' case crate baseline ratio
-for case in quad clipped; do
+for case in quad clipped generic; do
   declare -A per
   for impl in crate baseline; do
     a=$(count "$case" "$impl" "$lo")

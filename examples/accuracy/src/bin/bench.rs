@@ -4,8 +4,15 @@
 //! ```text
 //! bench                          wall-clock time per call and the ratio
 //! bench count CASE IMPL N        N calls, for instruction counting
-//!                                (CASE: quad | clipped, IMPL: crate | baseline)
+//!                                (CASE: quad | clipped | generic,
+//!                                IMPL: crate | baseline)
 //! ```
+//!
+//! `quad` and `clipped` repeat one input; `generic` cycles through the
+//! first 1000 cases of the accuracy report's `generic` family (seed
+//! 20250505: convex 3–8 vertices, random poses, some straddling the
+//! tangent plane), so it shows the cost over a mix of the crate's paths
+//! (the plain sum where it is as accurate, the regrouped one elsewhere).
 //!
 //! `scripts/bench.sh` runs the `count` mode under callgrind at two values of
 //! `N` and reports the instructions per call (the difference, so start-up
@@ -20,6 +27,8 @@ use std::process::ExitCode;
 use std::time::Instant;
 
 use formfactor::{Error, Vec3};
+use formfactor_accuracy::cases::{Case, FAMILIES};
+use formfactor_accuracy::rng::Rng;
 
 /// The plain edge-vector formulation: `r_i = v_i − p`, `c = r_a × e` with
 /// `e = v_b − v_a`, `θ = atan2(|c|, r_a · r_b)` through libm, the
@@ -154,26 +163,70 @@ fn implementation(name: &str) -> Option<Impl> {
     }
 }
 
+/// The inputs of a bench case: one or many `(p, n, vertices)`.
+struct Inputs {
+    name: &'static str,
+    poses: Vec<(Vec3, Vec3, Vec<Vec3>)>,
+    /// The published value, for the single-input cases.
+    expected: Option<f32>,
+}
+
+/// The seed and size of the `generic` mix (the report's default seed).
+const MIX_SEED: u64 = 20_250_505;
+const MIX_CASES: usize = 1000;
+
+fn inputs() -> Vec<Inputs> {
+    let mut all: Vec<Inputs> = CASES
+        .iter()
+        .map(|s| Inputs {
+            name: s.name,
+            poses: vec![(s.p, s.n, s.v.to_vec())],
+            expected: Some(s.expected),
+        })
+        .collect();
+    let v3 = |a: [f32; 3]| Vec3::new(a[0], a[1], a[2]);
+    let family = FAMILIES.iter().position(|f| f.name == "generic");
+    let poses = (0..MIX_CASES)
+        .filter_map(|i| {
+            let f = family?;
+            match (FAMILIES[f].make)(&mut Rng::for_case(MIX_SEED, f, i)) {
+                Case::Polygon { p, n, v } => Some((v3(p), v3(n), v.into_iter().map(v3).collect())),
+                _ => None,
+            }
+        })
+        .collect();
+    all.push(Inputs {
+        name: "generic",
+        poses,
+        expected: None,
+    });
+    all
+}
+
 #[inline(never)]
-fn calls(f: Impl, s: &Setup, count: u64) -> f32 {
+fn calls(f: Impl, s: &Inputs, count: u64) -> f32 {
     let mut acc = 0.0;
+    let mut poses = s.poses.iter().cycle();
     for _ in 0..count {
-        let v = black_box(&s.v);
-        acc += f(black_box(s.p), black_box(s.n), v).unwrap_or(f32::NAN);
+        let Some((p, n, v)) = poses.next() else {
+            break;
+        };
+        acc += f(black_box(*p), black_box(*n), black_box(v)).unwrap_or(f32::NAN);
     }
     acc
 }
 
 fn usage() -> ExitCode {
-    eprintln!("usage: bench | bench count (quad|clipped) (crate|baseline) N");
+    eprintln!("usage: bench | bench count (quad|clipped|generic) (crate|baseline) N");
     ExitCode::from(2)
 }
 
 fn main() -> ExitCode {
     let args: Vec<String> = std::env::args().skip(1).collect();
+    let all = inputs();
     if let [mode, case, which, count] = args.as_slice() {
         let (Some(s), Some(f), Ok(count)) = (
-            CASES.iter().find(|s| s.name == case),
+            all.iter().find(|s| s.name == case),
             implementation(which),
             count.parse::<u64>(),
         ) else {
@@ -199,18 +252,25 @@ fn main() -> ExitCode {
         "{:<8} {:>11} {:>11} {:>8}   values (crate, baseline, expected)",
         "case", "crate ns", "baseline ns", "ratio"
     );
-    for s in &CASES {
+    for s in &all {
         let fc: Impl = formfactor::point_to_polygon;
         let fb: Impl = baseline;
-        let (vc, vb) = (fc(s.p, s.n, &s.v), fb(s.p, s.n, &s.v));
+        // One call's values (the first input's, for the mix), and calls in
+        // whole cycles of the inputs.
+        let (p, n, v) = &s.poses[0];
+        let (vc, vb) = (fc(*p, *n, v), fb(*p, *n, v));
+        let calls_per_round = CALLS - CALLS % s.poses.len() as u64;
         let mut best = [f64::INFINITY; 2];
         for _ in 0..ROUNDS {
             for (i, f) in [fc, fb].into_iter().enumerate() {
                 let t = Instant::now();
-                black_box(calls(f, s, CALLS));
-                best[i] = best[i].min(t.elapsed().as_secs_f64() * 1e9 / CALLS as f64);
+                black_box(calls(f, s, calls_per_round));
+                best[i] = best[i].min(t.elapsed().as_secs_f64() * 1e9 / calls_per_round as f64);
             }
         }
+        let expected = s
+            .expected
+            .map_or_else(|| "-".to_string(), |e| e.to_string());
         println!(
             "{:<8} {:>11.2} {:>11.2} {:>8.3}   {:?}, {:?}, {}",
             s.name,
@@ -219,7 +279,7 @@ fn main() -> ExitCode {
             best[0] / best[1],
             vc,
             vb,
-            s.expected
+            expected
         );
     }
     ExitCode::SUCCESS
