@@ -11,12 +11,18 @@ pub(crate) trait Backend {
     fn sqrt(x: f32) -> f32;
     /// Four-quadrant arctangent of `y / x`, in `[-π, π]`.
     fn atan2(y: f32, x: f32) -> f32;
+    /// Whether `atan2` is accurate relative to its result (a few ulp), so
+    /// that a sum of angles keeps the accuracy of its terms; an absolute
+    /// error instead swamps small angles, and `point_to_polygon` then
+    /// always takes its regrouped sum.
+    const RELATIVE_ATAN2: bool;
 }
 
 /// The accurate backend, `libm`.
 pub(crate) struct Libm;
 
 impl Backend for Libm {
+    const RELATIVE_ATAN2: bool = true;
     #[inline]
     fn sqrt(x: f32) -> f32 {
         #[cfg(all(target_arch = "arm", target_abi = "eabihf"))]
@@ -81,6 +87,7 @@ pub(crate) struct Micromath;
 
 #[cfg(feature = "micromath")]
 impl Backend for Micromath {
+    const RELATIVE_ATAN2: bool = false;
     #[inline]
     fn sqrt(x: f32) -> f32 {
         // micromath's estimate is off by up to a few percent, and the

@@ -33,7 +33,9 @@
 //! moment is well conditioned and the angles `θ` total at most 16 times
 //! `|Σ w θ|`, each term's error is a few ε of its angle and the plain sum
 //! is within a few ulp, like the regrouped one (the accuracy report
-//! measures both paths together: 41 % of its generic poses take this one).
+//! measures the two paths together; `examples/accuracy/scripts/bench.sh`
+//! measures their cost on one quad, one clipped quad and a mix of the
+//! report's generic poses).
 //! Anything else (clipped, small against its distance, seen edge-on, an
 //! edge near the receiver) takes the regrouped sum.
 
@@ -182,7 +184,13 @@ pub(crate) fn form_factor<M: Backend>(
             |v| source_normal.dot((v * qpre - origin) * qk).abs() <= allowed,
             |v| (v * pre - p) * post,
         ),
-        _ => survey(vertices, n, source_normal, |v| plane.holds(v), |v| frame.rel(v)),
+        _ => survey(
+            vertices,
+            n,
+            source_normal,
+            |v| plane.holds(v),
+            |v| frame.rel(v),
+        ),
     };
     if !planar {
         return Err(Error::NonPlanar);
@@ -192,7 +200,7 @@ pub(crate) fn form_factor<M: Backend>(
     if !(side < 0.0 && top > 0.0) {
         return Ok(0.0);
     }
-    if low > 0.0 {
+    if M::RELATIVE_ATAN2 && low > 0.0 {
         if let Some(f) = plain_sum::<M>(&frame, n, vertices) {
             return Ok(f);
         }

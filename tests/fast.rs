@@ -38,7 +38,7 @@ fn within_the_documented_bound_of_the_accurate_functions() {
         );
         let err = (approx - exact).abs() as f64;
         assert!(
-            err <= 0.05 * mass + 1e-6,
+            err <= 0.01 * mass + 1e-6,
             "{approx} vs {exact}, mass {mass}"
         );
         worst = worst.max((err / mass) as f32);
