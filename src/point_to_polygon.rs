@@ -200,10 +200,11 @@ pub(crate) fn form_factor<M: Backend>(
     if !(side < 0.0 && top > 0.0) {
         return Ok(0.0);
     }
-    if M::RELATIVE_ATAN2 && low > 0.0 {
-        if let Some(f) = plain_sum::<M>(&frame, n, vertices) {
-            return Ok(f);
-        }
+    if M::RELATIVE_ATAN2
+        && low > 0.0
+        && let Some(f) = plain_sum::<M>(&frame, n, vertices)
+    {
+        return Ok(f);
     }
     let Some((head, tail)) = vertices.split_at_checked(start) else {
         return Ok(0.0);
