@@ -70,11 +70,26 @@ pub(crate) struct Scan {
     /// The largest coordinate difference from the first vertex (as
     /// measured with the prescale of `big`).
     extent: f32,
+    /// The largest coordinate difference from the receiver
+    /// ([`Scan::seen_from`]; 0 from [`Scan::of`]), unscaled: infinite when
+    /// a difference overflows.
+    pub(crate) reach: f32,
 }
 
 impl Scan {
     /// Checks, in order, the vertex count and finiteness.
     pub(crate) fn of(vertices: &[Vec3]) -> Result<Scan, Error> {
+        Scan::measure::<false>(vertices, Vec3::ZERO)
+    }
+
+    /// [`Scan::of`], also measuring the reach from a finite `receiver`
+    /// for [`ReceiverFrame::new`] in the same pass.
+    pub(crate) fn seen_from(vertices: &[Vec3], receiver: Vec3) -> Result<Scan, Error> {
+        Scan::measure::<true>(vertices, receiver)
+    }
+
+    #[inline(always)]
+    fn measure<const REACH: bool>(vertices: &[Vec3], receiver: Vec3) -> Result<Scan, Error> {
         let Some((&first, rest)) = vertices.split_first() else {
             return Err(Error::TooFewVertices);
         };
@@ -82,6 +97,11 @@ impl Scan {
             return Err(Error::TooFewVertices);
         }
         let (mut finite, mut big, mut extent) = (first.is_finite(), max_abs_finite(first), 0.0_f32);
+        let mut reach = if REACH {
+            max_abs_finite(first - receiver)
+        } else {
+            0.0
+        };
         for &v in rest {
             finite &= v.is_finite();
             let b = max_abs_finite(v);
@@ -91,6 +111,12 @@ impl Scan {
             }
             if d > extent {
                 extent = d;
+            }
+            if REACH {
+                let r = max_abs_finite(v - receiver);
+                if r > reach {
+                    reach = r;
+                }
             }
         }
         if !finite {
@@ -110,6 +136,7 @@ impl Scan {
             big,
             pre_factor,
             extent,
+            reach,
         })
     }
 
@@ -136,14 +163,12 @@ impl Scan {
             k_factor,
             allowed: 0.0,
         };
-        // Newell normal with q_0 = 0: twice the vector area.
-        let mut area2 = Vec3::ZERO;
-        let mut prev = Vec3::ZERO;
-        for &v in rest {
-            let cur = plane.q(v);
-            area2 += prev.cross(cur);
-            prev = cur;
-        }
+        // Newell normal with q_0 = 0: twice the vector area (with a normal
+        // scale factor, applied without the per-vertex test).
+        let area2 = match k_factor {
+            Some(f) => newell(rest, |v| (v * pre_factor - origin) * f),
+            None => newell(rest, |v| plane.q(v)),
+        };
         // With the extent in [1, 2), |area2| ≤ 8 n: no overflow, and the
         // zero-area threshold keeps it far above the subnormals.
         let n = vertices.len() as f32;
@@ -159,6 +184,20 @@ impl Scan {
         plane.allowed = PLANARITY_TOLERANCE * scaled_extent + coordinate_allowance;
         Ok(plane)
     }
+}
+
+/// `Σ qᵢ × qᵢ₊₁` over `0, q(v₁), …, q(vₖ)`: twice the vector area of a
+/// polygon whose first vertex maps to the origin.
+#[inline(always)]
+fn newell(rest: &[Vec3], q: impl Fn(Vec3) -> Vec3) -> Vec3 {
+    let mut area2 = Vec3::ZERO;
+    let mut prev = Vec3::ZERO;
+    for &v in rest {
+        let cur = q(v);
+        area2 += prev.cross(cur);
+        prev = cur;
+    }
+    area2
 }
 
 impl Plane {
@@ -214,10 +253,19 @@ pub(crate) struct ReceiverFrame {
 }
 
 impl ReceiverFrame {
-    /// The frame of `receiver` for a validated polygon whose largest
-    /// coordinate is `big` ([`Scan::big`]).
+    /// The frame of a finite `receiver` for validated vertices.
     #[inline]
     pub(crate) fn new(receiver: Vec3, vertices: &[Vec3]) -> ReceiverFrame {
+        let reach = vertices
+            .iter()
+            .fold(0.0_f32, |m, &v| m.max(max_abs_finite(v - receiver)));
+        ReceiverFrame::with_reach(receiver, vertices, reach)
+    }
+
+    /// [`ReceiverFrame::new`] given the unscaled reach
+    /// ([`Scan::seen_from`]).
+    #[inline]
+    pub(crate) fn with_reach(receiver: Vec3, vertices: &[Vec3], reach: f32) -> ReceiverFrame {
         let reach_with = |f: f32| {
             let p = receiver * f;
             vertices
@@ -227,7 +275,7 @@ impl ReceiverFrame {
         // Prescale only when a difference overflows: a prescale would round
         // subnormal coordinates.
         let mut pre_factor = 1.0;
-        let mut reach = reach_with(1.0);
+        let mut reach = reach;
         if !reach.is_finite() {
             pre_factor = 0.25;
             reach = reach_with(0.25);

@@ -153,7 +153,7 @@ pub(crate) fn form_factor<M: Backend>(
     receiver_normal: Vec3,
     vertices: &[Vec3],
 ) -> Result<f32, Error> {
-    let scan = Scan::of(vertices)?;
+    let scan = Scan::seen_from(vertices, receiver)?;
     if !receiver.is_finite() || !receiver_normal.is_finite() {
         return Err(Error::NonFinite);
     }
@@ -162,7 +162,7 @@ pub(crate) fn form_factor<M: Backend>(
     let source_normal = plane.normal;
 
     // Receiver-relative coordinates, prescaled by powers of two.
-    let frame = ReceiverFrame::new(receiver, vertices);
+    let frame = ReceiverFrame::with_reach(receiver, vertices, scan.reach);
 
     // One pass for the side of the source the receiver is on, and for the
     // heights above the tangent plane: the clip starts at the highest vertex.
@@ -512,7 +512,7 @@ impl Sum {
 
     /// An edge (or sub-edge) from `a` to `b` on the great circle with
     /// moment `c` (`c ∥ rₐ × r_b`), with `|rₐ × r_b| = s` and `rₐ · r_b = d`.
-    #[inline]
+    #[inline(always)]
     fn edge<M: Backend>(&mut self, (c, cl): (Vec3, f32), s: f32, d: f32, a: &Point, b: &Point) {
         if !(cl > 0.0) {
             // A degenerate edge through the receiver: no area.
@@ -524,7 +524,7 @@ impl Sum {
 
     /// A horizon edge from `x` to `y`, in the tangent plane: its great
     /// circle's axis is `±n`, so `w = ∓1` exactly, with the sign of the turn.
-    #[inline]
+    #[inline(always)]
     fn horizon<M: Backend>(&mut self, x: &Point, y: &Point) {
         let n = self.n;
         let s = n.dot(x.r.cross(y.r));
@@ -535,6 +535,7 @@ impl Sum {
     /// The arc of angle `theta` from `a` to `b` about `axis` (any length), with weight
     /// `w`: its segment and its chord's fan triangle, halved while longer
     /// than [`SERIES_LIMIT`].
+    #[inline(always)]
     fn arc<M: Backend>(
         &mut self,
         w: f32,
@@ -547,8 +548,23 @@ impl Sum {
         if theta <= SERIES_LIMIT || depth >= 3 {
             self.segments += w * theta_minus_sin(theta);
             self.fan += self.n.dot(a.u.cross(b.u));
-            return;
+        } else {
+            self.halve::<M>(w, axis, theta, a, b, depth);
         }
+    }
+
+    /// [`arc`](Self::arc) for an arc longer than [`SERIES_LIMIT`]: its two
+    /// halves.
+    #[inline(never)]
+    fn halve<M: Backend>(
+        &mut self,
+        w: f32,
+        axis: Vec3,
+        theta: f32,
+        a: &Point,
+        b: &Point,
+        depth: u32,
+    ) {
         // The arc's midpoint: along the bisector axis × (â − b̂), well
         // conditioned for long arcs (|â − b̂| > 1.3), also near θ = π.
         let m = axis.cross(a.r / a.len - b.r / b.len);
