@@ -108,10 +108,6 @@ impl Vec3 {
     #[inline]
     #[must_use]
     pub(crate) fn scaled_by_pow2(self, e: i32) -> Vec3 {
-        if let Some(f) = crate::scale::normal_pow2(e) {
-            // One factor for all three: the same products as below.
-            return self * f;
-        }
         Vec3::new(
             crate::scale::mul_pow2(self.x, e),
             crate::scale::mul_pow2(self.y, e),
