@@ -56,7 +56,11 @@ pub fn point_to_disk(
 }
 
 /// [`point_to_polygon`](crate::point_to_polygon) on micromath's
-/// approximations.
+/// approximations, always through the regrouped sum: the accurate
+/// function's plain-sum path for sources in front needs an `atan2` accurate
+/// relative to small angles, which micromath's is not (with it the worst
+/// error was 3 % of the contour mass instead of 0.3 %). On a Cortex-M0 this
+/// makes a quad wholly in front slower than the accurate function.
 ///
 /// # Errors
 ///

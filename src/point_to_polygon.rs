@@ -90,7 +90,7 @@ use crate::vec3::Vec3;
 /// coordinate scale (power-of-two prescaling: scaling a scene by `2^k`
 /// gives bit-identical results). Against a 256-bit reference on the same
 /// inputs (the accuracy report, `examples/accuracy`, 600 000 polygon cases; the
-/// README has its table): median error 1.5–3.7 ulp on generic, offset,
+/// README has its table): median error 1.7–3.7 ulp on generic, offset,
 /// straddling, scaled and non-convex sources, every case within
 /// `64 (ulp + 2⁻²⁴)`; 1.2 ulp median and at most 71 ulp on tiny far sources
 /// facing the receiver; on ill-conditioned poses (receiver near the source
@@ -111,7 +111,7 @@ use crate::vec3::Vec3;
 ///   coordinates relative to the receiver and the normal's is at most
 ///   `64 F` (sources in front of the receiver and not seen nearly edge-on,
 ///   and most straddling ones): within `1e-5` relative (or `1e-9` absolute
-///   below `1e-3`); measured worst `4.6e-7` on 1970 random poses;
+///   below `1e-3`); measured worst `8.6e-7` on 1970 random poses;
 /// - ill-conditioned poses (slivers just above the tangent plane, sources
 ///   seen nearly edge-on, where the terms cancel): within
 ///   `max(64 ε (mass + sensitivity), 1e-8)` absolute, where `mass` is the
