@@ -267,3 +267,29 @@ fn vertex_on_the_tangent_plane() {
         &t,
     );
 }
+
+/// A unit square straight overhead, raised from 0.5 to 64: its angles
+/// total about `2h` times `2π F`, so the crate's plain sum (taken while that
+/// ratio is at most 16, up to h ≈ 8) hands over to the regrouped sum on
+/// the way. Both sides of the switch match the closed form (Howell B-3,
+/// four corner rectangles) within 2e-6 relative, and `F` falls strictly:
+/// no step at the switch.
+#[test]
+fn plain_and_regrouped_sums_agree_across_the_switch() {
+    let mut last = f32::INFINITY;
+    for i in 0..=96 {
+        // Heights in geometric steps of 2^(1/16), 0.5 ... 32 ... 64.
+        let h = 0.5 * 2.0_f64.powf(f64::from(i) / 16.0) as f32;
+        let square = [
+            Vec3::new(-0.5, -0.5, h),
+            Vec3::new(-0.5, 0.5, h),
+            Vec3::new(0.5, 0.5, h),
+            Vec3::new(0.5, -0.5, h),
+        ];
+        let got = point_to_polygon(Vec3::ZERO, Vec3::Z, &square).unwrap();
+        let want = 4.0 * common::oracle::howell_corner(0.5, 0.5, f64::from(h));
+        assert_close(got, want, 2e-6, 0.0, &h);
+        assert!(got < last, "not falling at h = {h}: {got} after {last}");
+        last = got;
+    }
+}
