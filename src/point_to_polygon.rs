@@ -338,7 +338,14 @@ fn plain_sum<M: Backend>(frame: &ReceiverFrame, n: Vec3, vertices: &[Vec3]) -> O
     }
 }
 
-/// See [`plain_sum`].
+/// The largest ratio of the edges' angles' total to `Σ w θ = 2π F` for
+/// which [`plain_sum`] is kept. Beyond it the terms cancel: a small source
+/// at distance `d` has a ratio of about `2 d / size` divided by its two
+/// cosines, so the report's tiny-far family (size at most `d / 10`) never
+/// takes the plain sum, and its figures are those of the regrouped one.
+/// The bound of the plain sum's error, a few ε times the angles' total,
+/// is then at most a few dozen ε of `2π F`; measured by the report, the
+/// generic family's median went from 1.53 to 1.77 ulp with it.
 const PLAIN_PERIMETER: f32 = 16.0;
 
 /// The moment `c = rₐ × e` of the edge from `a` to `b`: its great circle's
