@@ -341,8 +341,9 @@ fn plain_sum<M: Backend>(frame: &ReceiverFrame, n: Vec3, vertices: &[Vec3]) -> O
 /// The largest ratio of the edges' angles' total to `Σ w θ = 2π F` for
 /// which [`plain_sum`] is kept. Beyond it the terms cancel: a small source
 /// at distance `d` has a ratio of about `2 d / size` divided by its two
-/// cosines, so the report's tiny-far family (size at most `d / 10`) never
-/// takes the plain sum, and its figures are those of the regrouped one.
+/// cosines, so in the report's tiny-far family (size at most `d / 10`)
+/// only the largest sources, facing the receiver squarely, take the plain
+/// sum; the family's ulp figures are the same with and without it.
 /// The bound of the plain sum's error, a few ε times the angles' total,
 /// is then at most a few dozen ε of `2π F`; measured by the report, the
 /// generic family's median went from 1.53 to 1.77 ulp with it.
