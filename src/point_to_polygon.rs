@@ -397,7 +397,12 @@ fn crossing(q: &Anchor, n: Vec3, da: Vec3, e: Vec3, c: Vec3, (ha, hb): (f32, f32
     let d = da + e * t;
     if proper {
         let r = n.cross(c) / ne;
-        if r.length_squared() < d.length_squared() {
+        let d2 = d.length_squared();
+        // The formula's rounding, about ε |c| / |n · e|, must also stay
+        // below that of `q.r + d`, about ε (|r_q| + |d|): for an edge
+        // nearly parallel to the plane it does not, and the point would
+        // move off the edge's line (fuzz finding 10).
+        if r.length_squared() < d2 && c.length_squared() <= ne * ne * (q.len * q.len + d2) {
             return (r, r - q.r);
         }
     }

@@ -275,6 +275,34 @@ fn well_conditioned_by_mass_but_nearly_edge_on_again() {
     );
 }
 
+// Finding 10.
+
+/// Target `point_to_polygon` (split additivity), on b60749d. One half of a
+/// split octagon has a vertex whose height above the tangent plane rounds
+/// to exactly 0, after a vertex 7.8e-8 below it: the entry point on that
+/// edge, nearly parallel to the plane (`n · e = 7.8e-8`), was taken from
+/// the moment formula `n × c / (n · e)`, whose rounding (`ε |c| / |n · e|`,
+/// here 0.04) moved it off the edge's line; F came out 6e-5 too high on a
+/// well-conditioned pose. The formula is now used only where its rounding
+/// is below that of the anchor-relative point.
+#[test]
+fn entry_on_an_edge_nearly_parallel_to_the_tangent_plane() {
+    let p = Vec3::new(-3.965_911_9, -3.968_75, -4.031_25);
+    let n = Vec3::new(3.384_971_3e-7, -0.707_106_95, -0.707_106_6);
+    let poly = [
+        Vec3::new(-4.0, -4.0, -4.0),
+        Vec3::new(-4.0, -3.795_99, -3.795_99),
+        Vec3::new(-3.890_655_5, -3.908_325_2, -3.798_980_7),
+        Vec3::new(-3.847_046, -4.078_613_3, -3.925_659_2),
+        Vec3::new(-3.952_377_3, -4.218_399, -4.170_761),
+        Vec3::new(-4.069_107, -4.148_102, -4.217_209),
+        Vec3::new(-4.108_291_6, -4.090_454, -4.198_745_7),
+        Vec3::new(-4.152_42, -3.923_797_6, -4.076_202_4),
+    ];
+    let (regime, err) = common::check_polygon(p, n, &poly);
+    assert_eq!(regime, common::Regime::WellConditioned, "{err:e}");
+}
+
 // Crashes that were the targets' own (a property stated too strongly), kept
 // as tests of the behaviour the targets now check.
 
