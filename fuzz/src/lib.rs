@@ -577,7 +577,7 @@ pub fn pow2_scale(v: Vec3, e: i32) -> Vec3 {
 /// concerns only (a predicate next to this function), so a campaign keeps
 /// looking for others; `FUZZ_STRICT=1` makes them fail again, to confirm a
 /// fix. Open: none. Findings 1, 2, 4–9 are fixed and their tolerances
-/// removed; finding 3 was fixed before it had one.
+/// removed; findings 3 and 10 were fixed before they had one.
 pub fn tolerate_known_findings() -> bool {
     static STRICT: std::sync::OnceLock<bool> = std::sync::OnceLock::new();
     !*STRICT.get_or_init(|| std::env::var_os("FUZZ_STRICT").is_some_and(|v| v == "1"))
