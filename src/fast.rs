@@ -59,7 +59,9 @@ pub fn point_to_disk(
 /// approximations, always through the regrouped sum: the accurate
 /// function's plain-sum path for sources in front needs an `atan2` accurate
 /// relative to small angles, which micromath's is not (with it the worst
-/// error was 3 % of the contour mass instead of 0.3 %). On a Cortex-M0 this
+/// error was 3 % of the contour mass instead of 0.3 %: `tests/fast.rs`
+/// with `RELATIVE_ATAN2` set to `true` for micromath in `src/math.rs`
+/// prints it). On a Cortex-M0 this
 /// makes a quad wholly in front slower than the accurate function.
 ///
 /// # Errors

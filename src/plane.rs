@@ -211,13 +211,15 @@ impl Plane {
         }
     }
 
-    /// `(2^pre, 2^k, v₀ · 2^pre, allowance)` when `2^k` is a normal `f32`:
-    /// [`holds`](Self::holds) is then `|normal · ((v · 2^pre − v₀ · 2^pre) ·
-    /// 2^k)| ≤ allowance`, which a loop can apply without the per-call test.
+    /// [`holds`](Self::holds) with the scale factor `2^k` fixed, when it is
+    /// a normal `f32`: the same arithmetic without the per-call test, for
+    /// a loop over the vertices.
     #[inline]
-    pub(crate) fn factors(&self) -> Option<(f32, f32, Vec3, f32)> {
+    pub(crate) fn scaled_holds(&self) -> Option<impl Fn(Vec3) -> bool> {
+        let (pre, origin, normal, allowed) =
+            (self.pre_factor, self.origin, self.normal, self.allowed);
         self.k_factor
-            .map(|f| (self.pre_factor, f, self.origin, self.allowed))
+            .map(move |k| move |v: Vec3| normal.dot((v * pre - origin) * k).abs() <= allowed)
     }
 
     /// Whether `v` lies within the planarity tolerance of the plane.
@@ -308,6 +310,14 @@ impl ReceiverFrame {
     #[inline]
     pub(crate) fn factors(&self) -> Option<(f32, f32, Vec3)> {
         self.post_factor.map(|f| (self.pre_factor, f, self.p))
+    }
+
+    /// [`rel`](Self::rel) with the [`factors`](Self::factors) fixed, when
+    /// `2^post` is a normal `f32`.
+    #[inline]
+    pub(crate) fn scaled_rel(&self) -> Option<impl Fn(Vec3) -> Vec3> {
+        self.factors()
+            .map(|(pre, post, p)| move |v: Vec3| (v * pre - p) * post)
     }
 
     /// `v − p` in the frame.

@@ -176,14 +176,8 @@ pub(crate) fn form_factor<M: Backend>(
         top,
         start,
         low,
-    } = match (plane.factors(), frame.factors()) {
-        (Some((qpre, qk, origin, allowed)), Some((pre, post, p))) => survey(
-            vertices,
-            n,
-            source_normal,
-            |v| source_normal.dot((v * qpre - origin) * qk).abs() <= allowed,
-            |v| (v * pre - p) * post,
-        ),
+    } = match (plane.scaled_holds(), frame.scaled_rel()) {
+        (Some(holds), Some(rel)) => survey(vertices, n, source_normal, holds, rel),
         _ => survey(
             vertices,
             n,
@@ -346,7 +340,8 @@ fn plain_sum<M: Backend>(frame: &ReceiverFrame, n: Vec3, vertices: &[Vec3]) -> O
 /// sum; the family's ulp figures are the same with and without it.
 /// The bound of the plain sum's error, a few ε times the angles' total,
 /// is then at most a few dozen ε of `2π F`; measured by the report, the
-/// generic family's median went from 1.53 to 1.77 ulp with it.
+/// generic family's median is 1.77 ulp with it and 1.53 without (rerun the
+/// report with this constant at 0, which turns the plain sum off).
 const PLAIN_PERIMETER: f32 = 16.0;
 
 /// The moment `c = rₐ × e` of the edge from `a` to `b`: its great circle's
@@ -581,11 +576,11 @@ impl Sum {
         // The arc's midpoint: along the bisector axis × (â − b̂), well
         // conditioned for long arcs (|â − b̂| > 1.3), also near θ = π.
         let m = axis.cross(a.r / a.len - b.r / b.len);
-        let ml = frame_length::<M>(m);
+        let r = m / frame_length::<M>(m);
         let mid = Point {
-            r: m / ml,
+            r,
             len: 1.0,
-            u: m / ml - self.q,
+            u: r - self.q,
         };
         let half = 0.5 * theta;
         self.arc::<M>(w, axis, half, a, &mid, depth.saturating_add(1));
