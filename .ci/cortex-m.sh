@@ -3,13 +3,15 @@
 # thumbv7em-none-eabihf (Cortex-M4F) and thumbv6m-none-eabi (Cortex-M0),
 # proves at link time that no panic path is left, runs the test vectors
 # under QEMU (mps2-an386 and microbit), and prints a size / stack /
-# instruction-count report. With a nightly toolchain it also bounds the
-# stack statically from the call graph (-Z emit-stack-sizes).
+# instruction-count report against the crate's budgets (the table BUDGETS
+# below). With a nightly toolchain it also bounds the stack statically from
+# the call graph (-Z emit-stack-sizes).
 #
 # Run from anywhere, as root, on a fresh machine: it installs what it needs
 # (rustup targets, llvm-tools, QEMU unpacked from Debian's package into
 # examples/cortex-m/target/qemu, its shared libraries) and skips what is
-# already there. Fails on a panic path, a failing vector or a failed build.
+# already there. Fails on a panic path, a failing vector, a failed build,
+# or a measurement over its budget.
 set -euo pipefail
 
 ROOT=$(cd "$(dirname "$0")/.." && pwd)
@@ -75,16 +77,50 @@ build() { cargo build -q --release "$@"; }
 # data, initialised data).
 flash() { "$SIZE" -A "$1" | awk '$1==".vector_table"||$1==".text"||$1==".rodata"||$1==".data"{s+=$2} END{print s}'; }
 
+# -------------------------------------------------------------- budgets --
+# One row per budget: name | probe functions (FORMFACTOR_PROBE_ONLY; "A - B"
+# measures A on top of B) | flash M4F | flash M0 | stack M4F | stack M0
+# (painted and static bound, bytes) | instructions M4F | instructions M0
+# (evaluations of the icount binary, "name=limit;..."). "-" is no budget.
+# A row whose functions the probe does not know (src/probe.rs, FUNCTIONS)
+# is skipped, so rows for functions still to come can stand here.
+BUDGETS='
+point_to_point|point_to_point|1536|2560|128|192|kernel=300|kernel=6000
+point_to_disk|point_to_disk|2048|3072|160|256|disk=400|disk=8000
+point_to_polygon|point_to_polygon|6144|9216|512|768|quad=1200;clipped quad=1800|quad=35000
+kernel + disk + polygon + clip_polygon|point_to_point,point_to_disk,point_to_polygon,clip_polygon|10240|14336|-|-|-|-
+point_to_disk_exact|point_to_disk_exact|3072|5120|-|-|-|-
+polygon_to_polygon (on top of point_to_polygon)|point_to_polygon,polygon_to_polygon - point_to_polygon|4096|6144|-|-|-|-
+'
+known() { # every name of a comma-separated list is in the probe's FUNCTIONS
+  local n
+  for n in ${1//,/ }; do grep -q "^ *\"$n\",\$" src/probe.rs || return 1; done
+}
+MEASURE=$OUT/measurements.txt
+: >"$MEASURE"
+
 # ------------------------------------------------ no panic, and sizes --
 FUNCTIONS="point_to_point point_to_disk point_to_disk_visible point_to_polygon point_to_polygon_disks clip_polygon is_wholly_behind pair_is_culled with_visibility projected_solid_angle vec3"
 FAST_FUNCTIONS="fast::point_to_point fast::point_to_disk fast::point_to_polygon fast::point_to_polygon_disks"
 declare -A BYTES
+probe_bytes() { # target, features, FORMFACTOR_PROBE_ONLY (empty: all); sets B
+  local t=$1 feat=$2 only=$3 key="$1,$2,$3"
+  if [ -z "${BYTES[$key]:-}" ]; then
+    if [ -n "$only" ]; then
+      FORMFACTOR_PROBE_ONLY=$only build --target "$t" ${feat:+--features "$feat"} --bin probe
+    else
+      env -u FORMFACTOR_PROBE_ONLY cargo build -q --release --target "$t" ${feat:+--features "$feat"} --bin probe
+    fi || fail "$t: probe of ${only:-everything}${feat:+ ($feat)} does not link (a panic path?)"
+    BYTES[$key]=$(( $(flash "target/$t/release/probe") - empty ))
+  fi
+  B=${BYTES[$key]}
+}
 for t in "$M4" "$M0"; do
   step "$t: probes (a panic path fails the link)"
   bin=target/$t/release
-  build --target "$t" --bin probe --bin empty || fail "$t: probe does not link (a panic path?)"
+  env -u FORMFACTOR_PROBE_ONLY cargo build -q --release --target "$t" --bin empty || fail "$t: empty probe"
   empty=$(flash $bin/empty)
-  BYTES[$t,all]=$(( $(flash $bin/probe) - empty ))
+  probe_bytes "$t" "" ""
   # The check itself: a probe with a deliberate out-of-bounds index must
   # fail to link on the undefined panic symbol.
   if FORMFACTOR_PROBE_ONLY=self_test_panic build --target "$t" --bin probe >"$OUT/selftest-$t.log" 2>&1; then
@@ -92,21 +128,24 @@ for t in "$M4" "$M0"; do
   fi
   grep -q "undefined symbol: formfactor_has_a_panic_path" "$OUT/selftest-$t.log" ||
     { cat "$OUT/selftest-$t.log"; fail "$t: the panic self-test failed for another reason"; }
-  for f in $FUNCTIONS; do
-    FORMFACTOR_PROBE_ONLY=$f build --target "$t" --bin probe || fail "$t: probe of $f does not link"
-    BYTES[$t,$f]=$(( $(flash $bin/probe) - empty ))
-  done
-  build --target "$t" --features fast --bin probe || fail "$t: fast probe does not link"
-  BYTES[$t,fast]=$(( $(flash $bin/probe) - empty ))
-  for f in $FAST_FUNCTIONS; do
-    FORMFACTOR_PROBE_ONLY=$f build --target "$t" --features fast --bin probe || fail "$t: probe of $f does not link"
-    BYTES[$t,$f]=$(( $(flash $bin/probe) - empty ))
-  done
+  for f in $FUNCTIONS; do probe_bytes "$t" "" "$f"; done
+  probe_bytes "$t" fast ""
+  for f in $FAST_FUNCTIONS; do probe_bytes "$t" fast "$f"; done
+  # The budget rows.
+  while IFS='|' read -r name only _; do
+    [ -n "$name" ] || continue
+    on=${only%% - *}; base=
+    [ "$on" = "$only" ] || base=${only#* - }
+    known "$on" || { echo "budget row '$name': not in the probe yet, skipped"; continue; }
+    probe_bytes "$t" "" "$on"; b=$B
+    [ -z "$base" ] || { probe_bytes "$t" "" "$base"; b=$(( b - B )); }
+    echo "FLASH|$t|$name|$b" >>"$MEASURE"
+  done <<<"$BUDGETS"
   echo "no panic path: every probe links; the self-test probe does not"
 
   step "$t: with the defmt feature"
-  build --target "$t" --features defmt --bin probe --bin empty || fail "$t: defmt build"
-  build --target "$t" --features defmt,fast --bin probe || fail "$t: defmt+fast build"
+  env -u FORMFACTOR_PROBE_ONLY cargo build -q --release --target "$t" --features defmt --bin probe --bin empty || fail "$t: defmt build"
+  env -u FORMFACTOR_PROBE_ONLY cargo build -q --release --target "$t" --features defmt,fast --bin probe || fail "$t: defmt+fast build"
   echo "defmt builds link"
 done
 
@@ -140,28 +179,20 @@ icount() { # machine, cpu, elf, name
   grep -E "^PROFILE (kernel|disk|quad|clipped quad):" "$OUT/profile-$4.txt" | cut -c1-240
 }
 step "instruction counts, one evaluation each (QEMU, one instruction per block)"
-build --target "$M4" --features fast --bin icount
-build --target "$M0" --features fast --bin icount
+# The build users get (no `fast` feature linked in) for the figures and the
+# budgets; a second build with the `fast` module for its own figures.
+for t in "$M4" "$M0"; do
+  build --target "$t" --bin icount
+  cp "target/$t/release/icount" "target/$t/release/icount-default"
+  build --target "$t" --features fast --bin icount
+done
 echo "Cortex-M4F, libm:"
-icount mps2-an386 cortex-m4 "target/$M4/release/icount" m4
-echo "Cortex-M0 (soft float), libm and fast (micromath):"
-icount microbit cortex-m0 "target/$M0/release/icount" m0
-
-step "sqrt experiment: libm's sqrtf replaced by vsqrt.f32 on the Cortex-M4F"
-# The real libm source the stand-in re-exports, from cargo's own metadata.
-LIBM=$(cargo metadata -q --format-version 1 | python3 -c '
-import json, sys
-m = json.load(sys.stdin)
-print([p["manifest_path"] for p in m["packages"] if p["name"] == "libm"][0].rsplit("/", 1)[0])')
-ln -sfn "$LIBM" vsqrt/libm-upstream
-# The parent's target folder: only what depends on libm is built again.
-(cd vsqrt && cargo build -q --release --target "$M4" --features fast --bin icount-vsqrt --bin vectors-vsqrt \
-  --target-dir ../target 2>"$OUT/vsqrt-build.log") || { cat "$OUT/vsqrt-build.log"; fail "vsqrt build"; }
-icount mps2-an386 cortex-m4 "target/$M4/release/icount-vsqrt" m4-vsqrt
-timeout "$QEMU_TIMEOUT" qemu-system-arm -cpu cortex-m4 -machine mps2-an386 -nographic \
-  -semihosting-config enable=on,target=native -kernel "target/$M4/release/vectors-vsqrt" \
-  >"$OUT/vectors-vsqrt.log" </dev/null || { grep -E "FAIL|PANIC" -A4 "$OUT/vectors-vsqrt.log" | head -40; fail "vectors with vsqrt"; }
-grep -E "^RESULT" "$OUT/vectors-vsqrt.log" | sed 's/^/vectors with vsqrt: /'
+icount mps2-an386 cortex-m4 "target/$M4/release/icount-default" m4
+echo "Cortex-M0 (soft float), libm:"
+icount microbit cortex-m0 "target/$M0/release/icount-default" m0
+echo "with the fast module linked in (micromath):"
+icount mps2-an386 cortex-m4 "target/$M4/release/icount" m4-fast
+icount microbit cortex-m0 "target/$M0/release/icount" m0-fast
 
 # --------------------------------------------------- static stack bound --
 step "static stack bound: call graph of the vectors binary (nightly -Z emit-stack-sizes)"
@@ -197,50 +228,110 @@ else
 fi
 
 # --------------------------------------------------------------- report --
-stack() { sed -n "s/^STACK $2 \{1,\}\([0-9]\{1,\}\)$/\1/p" "$1"; }
-bound() { [ -n "$STATIC_OK" ] && sed -n "s/^STATIC $2 \{1,\}\([0-9]\{1,\}[~?]\{0,1\}\) .*/\1/p" "$OUT/static-$1.txt"; }
-V4=$OUT/vectors-$M4.log
-V0=$OUT/vectors-$M0.log
-
 step "REPORT"
 echo "Flash bytes of the crate as the probe uses it (probe - empty probe), opt-level \"s\", fat LTO."
 echo "Per function: that function alone; shared code (libm, validation) counts in each, so the rows do not add up."
 echo "Stack bytes of one call: 'painted' is the high-water mark over the test vectors (stable build);"
-echo "'bound' the worst path of the call graph (nightly build; ~ where a callee's size is read from its prologue)."
+echo "'bound' the worst path of the call graph (nightly build; ~ where a callee's size is read from its prologue,"
+echo "? where recursion or an indirect call leaves it open)."
+bound() { [ -n "$STATIC_OK" ] && sed -n "s/^STATIC $2 \{1,\}\([0-9]\{1,\}[~?]\{0,1\}\) .*/\1/p" "$OUT/static-$1.txt"; }
+stack() { sed -n "s/^STACK $2 \{1,\}\([0-9]\{1,\}\)$/\1/p" "$1"; }
+V4=$OUT/vectors-$M4.log
+V0=$OUT/vectors-$M0.log
 printf '\n%-30s %9s %9s %9s %9s %9s %9s\n' "" "M4F" "M0" "M4F stack" "M4F stack" "M0 stack" "M0 stack"
 printf '%-30s %9s %9s %9s %9s %9s %9s\n' "function" "flash" "flash" "painted" "bound" "painted" "bound"
 for f in $FUNCTIONS; do
   s4=$(stack "$V4" "$f"); s0=$(stack "$V0" "$f"); b4=$(bound "$M4" "$f" || true); b0=$(bound "$M0" "$f" || true)
-  printf '%-30s %9s %9s %9s %9s %9s %9s\n' "$f" "${BYTES[$M4,$f]}" "${BYTES[$M0,$f]}" "${s4:--}" "${b4:--}" "${s0:--}" "${b0:--}"
+  printf '%-30s %9s %9s %9s %9s %9s %9s\n' "$f" "${BYTES[$M4,,$f]}" "${BYTES[$M0,,$f]}" "${s4:--}" "${b4:--}" "${s0:--}" "${b0:--}"
 done
-printf '%-30s %9s %9s\n' "all of the above" "${BYTES[$M4,all]}" "${BYTES[$M0,all]}"
+printf '%-30s %9s %9s\n' "all of the above" "${BYTES[$M4,,]}" "${BYTES[$M0,,]}"
 for f in $FAST_FUNCTIONS; do
-  printf '%-30s %9s %9s\n' "$f" "${BYTES[$M4,$f]}" "${BYTES[$M0,$f]}"
+  printf '%-30s %9s %9s\n' "$f" "${BYTES[$M4,fast,$f]}" "${BYTES[$M0,fast,$f]}"
 done
-printf '%-30s %9s %9s\n' "all, with fast::*" "${BYTES[$M4,fast]}" "${BYTES[$M0,fast]}"
-w4=$(sed -n 's/^STACK [a-z_0-9]* *\([0-9]*\)/\1/p' "$V4" | sort -n | tail -1)
-w0=$(sed -n 's/^STACK [a-z_0-9]* *\([0-9]*\)/\1/p' "$V0" | sort -n | tail -1)
-printf '\nbudgets: flash <= 6144 (M4F) / 10240 (M0) bytes: %s / %s; worst stack <= 512 bytes: %s / %s painted' \
-  "${BYTES[$M4,all]}" "${BYTES[$M0,all]}" "$w4" "$w0"
-if [ -n "$STATIC_OK" ]; then
-  printf ', %s / %s bound' "$(sed -n 's/^STATIC [a-z_0-9]* *\([0-9]*\).*/\1/p' "$OUT/static-$M4.txt" | sort -n | tail -1)" \
-    "$(sed -n 's/^STATIC [a-z_0-9]* *\([0-9]*\).*/\1/p' "$OUT/static-$M0.txt" | sort -n | tail -1)"
-fi
-echo
+printf '%-30s %9s %9s\n' "all, with fast::*" "${BYTES[$M4,fast,]}" "${BYTES[$M0,fast,]}"
 
-printf '\nInstructions per evaluation (calibration subtracted):\n'
-printf '%-44s %10s %10s %10s %10s\n' "evaluation" "M4F libm" "M4F vsqrt" "M0 libm" "M0 fast"
+printf '\nInstructions per evaluation (calibration subtracted; the M4F takes its square roots from vsqrt.f32):\n'
+printf '%-44s %10s %10s %10s %10s\n' "evaluation" "M4F" "M4F fast" "M0" "M0 fast"
 num() { sed -n "s/^ICOUNT $2 \{1,\}\([0-9]\{1,\}\) .*/\1/p" "$OUT/icount-$1.txt" | head -1; }
 for e in "kernel" "disk" "quad" "clipped quad" "quad as disks, 2 subdivisions (8 disks)"; do
-  printf '%-44s %10s %10s %10s %10s\n' "$e" "$(num m4 "$e")" "$(num m4-vsqrt "$e")" "$(num m0 "$e")" "$(num m0 "fast $e")"
+  printf '%-44s %10s %10s %10s %10s\n' "$e" "$(num m4 "$e")" "$(num m4-fast "fast $e")" "$(num m0 "$e")" "$(num m0-fast "fast $e")"
 done
-printf '\nM4F with micromath (fast): '
-sed -n 's/^ICOUNT fast \(kernel\|disk\|quad\|clipped quad\) \{1,\}\([0-9]\{1,\}\) .*/\1 \2/p' "$OUT/icount-m4.txt" | paste -sd ';' -
 printf '\nAccuracy on the vectors (max relative error where F > 1e-3, max absolute error):\n'
 grep -E "^ERROR" "$V4" | sed 's/^ERROR/  M4F libm/'
 grep -E "^FAST" "$V0" | sed 's/^FAST/  M0 fast/'
 grep -E "^RESULT" "$V4" | sed 's/^/  M4F: /'
 grep -E "^RESULT" "$V0" | sed 's/^/  M0:  /'
-grep -E "^RESULT" "$OUT/vectors-vsqrt.log" | sed 's/^/  M4F with vsqrt: /'
+
+# The budgets: every figure beside its limit, as a Markdown table (the
+# README's), and a failure for any figure over its limit.
+step "BUDGETS (each function alone in a probe, fat LTO, opt-level \"s\", minus an empty probe; M4F / M0)"
+python3 - "$MEASURE" "$V4" "$V0" "$OUT/static-$M4.txt" "$OUT/static-$M0.txt" \
+  "$OUT/icount-m4.txt" "$OUT/icount-m0.txt" "${STATIC_OK:-0}" <<PY || fail "a budget is exceeded (table above)"
+import re, sys
+measure, v4, v0, st4, st0, ic4, ic0, static_ok = sys.argv[1:9]
+budgets = [l.split("|") for l in """$BUDGETS""".strip().splitlines()]
+flash = {}
+for l in open(measure):
+    _, t, name, b = l.rstrip("\n").split("|")
+    flash[(t, name)] = int(b)
+def grab(path, pat):
+    try:
+        return dict(re.findall(pat, open(path).read(), re.M))
+    except OSError:
+        return {}
+painted = [grab(v4, r"^STACK (\S+) +(\d+)$"), grab(v0, r"^STACK (\S+) +(\d+)$")]
+bound = [grab(st4, r"^STATIC (\S+) +(\d+[~?]?)"), grab(st0, r"^STATIC (\S+) +(\d+[~?]?)")]
+counts = [grab(ic4, r"^ICOUNT (.+?) +(\d+)  \("), grab(ic0, r"^ICOUNT (.+?) +(\d+)  \(")]
+over = []
+def cell(value, limit, what):
+    """'value / limit', marked when over (or unknown)."""
+    if limit == "-":
+        return None
+    if value is None:
+        over.append(what + ": not measured")
+        return "? / %s **not measured**" % limit
+    v = int(str(value).rstrip("~?"))
+    ok = v <= int(limit) and not str(value).endswith("?")
+    if not ok:
+        over.append("%s: %s > %s" % (what, value, limit))
+    return "%s / %s%s" % (value, limit, "" if ok else " **over**")
+rows = []
+for name, only, f4, f0, s4, s0, i4, i0 in budgets:
+    if ("$M4", name) not in flash:
+        continue
+    cells = []
+    fl = [cell(flash.get(("$M4", name)), f4, name + " flash M4F"), cell(flash.get(("$M0", name)), f0, name + " flash M0")]
+    cells.append(" · ".join(c for c in fl if c))
+    st = []
+    for k, (lim, core) in enumerate(((s4, "M4F"), (s0, "M0"))):
+        if lim == "-":
+            continue
+        p = painted[k].get(name)
+        st.append("%s painted %s" % (core, cell(p, lim, "%s stack painted %s" % (name, core))))
+        if static_ok == "1":
+            st.append("%s bound %s" % (core, cell(bound[k].get(name), lim, "%s stack bound %s" % (name, core))))
+    cells.append(" · ".join(st) or "")
+    ins = []
+    for k, (lims, core) in enumerate(((i4, "M4F"), (i0, "M0"))):
+        if lims == "-":
+            continue
+        for item in lims.split(";"):
+            e, lim = item.split("=")
+            ins.append("%s %s %s" % (core, e, cell(counts[k].get(e), lim, "%s instructions %s %s" % (name, e, core))))
+    cells.append(" · ".join(ins) or "")
+    rows.append("| %s | %s |" % (name, " | ".join(cells)))
+print("| | flash, bytes (measured / budget) | stack, bytes | instructions per call |")
+print("|---|---|---|---|")
+for r in rows:
+    print(r)
+if static_ok != "1":
+    print("(no nightly toolchain: static stack bounds not measured)")
+if over:
+    print("\nover budget:")
+    for o in over:
+        print("  " + o)
+    sys.exit(1)
+print("\nevery figure within its budget")
+PY
 echo
 echo "cortex-m: all checks passed"

@@ -11,12 +11,16 @@ use formfactor::{
 
 use crate::volatile::{input, polygon, sink, sink_bool, sink_result, sink_vec3};
 
-/// What [`exercise`] can call: bit `i` of its mask calls `FUNCTIONS[i]`
-/// (`vec3` is the methods and operators of `Vec3`, `fast::` the `fast`
-/// module, present with the `fast` feature). The last, `self_test_panic`,
-/// is no function of the crate: it indexes out of bounds, so its build must
-/// fail to link, which shows that the no-panic check works.
-pub const FUNCTIONS: [&str; 16] = [
+/// What [`exercise`] can call, by name (`vec3` is the methods and
+/// operators of `Vec3`, `fast::` the `fast` module, present with the `fast`
+/// feature). The last, `self_test_panic`, is no function of the crate: it
+/// indexes out of bounds, so its build must fail to link, which shows that
+/// the no-panic check works.
+///
+/// A new public function gets a name here and an `if on("name")` block in
+/// [`exercise`]; `.ci/cortex-m.sh` measures the rows of its budget table
+/// whose names appear in this list.
+pub const FUNCTIONS: &[&str] = &[
     "point_to_point",
     "point_to_disk",
     "point_to_disk_visible",
@@ -35,33 +39,75 @@ pub const FUNCTIONS: [&str; 16] = [
     "self_test_panic",
 ];
 
-/// The mask of one function by name, every function for `None`. Evaluated
-/// at compile time: an unknown name stops the build.
-pub const fn mask(only: Option<&str>) -> u32 {
-    let Some(only) = only else {
-        return if cfg!(feature = "fast") {
-            (1 << 15) - 1
-        } else {
-            (1 << 11) - 1
-        };
-    };
-    let mut i = 0;
-    while i < FUNCTIONS.len() {
-        if eq(FUNCTIONS[i].as_bytes(), only.as_bytes()) {
-            return 1 << i;
+/// The functions the probe calls: `FORMFACTOR_PROBE_ONLY`, a
+/// comma-separated list of names of [`FUNCTIONS`], or unset for all of
+/// them (the `fast::` ones with the `fast` feature only, never
+/// `self_test_panic`).
+pub const ONLY: Option<&str> = option_env!("FORMFACTOR_PROBE_ONLY");
+
+// An unknown name stops the build.
+const _: () = check(ONLY);
+
+const fn check(only: Option<&str>) {
+    let Some(only) = only else { return };
+    let b = only.as_bytes();
+    let mut start = 0;
+    while start <= b.len() {
+        let mut end = start;
+        while end < b.len() && b[end] != b',' {
+            end += 1;
         }
-        i += 1;
+        let mut i = 0;
+        let mut found = false;
+        while i < FUNCTIONS.len() {
+            if eq_range(FUNCTIONS[i].as_bytes(), b, start, end) {
+                found = true;
+            }
+            i += 1;
+        }
+        if !found {
+            panic!("FORMFACTOR_PROBE_ONLY names no function of probe::FUNCTIONS");
+        }
+        start = end + 1;
     }
-    panic!("FORMFACTOR_PROBE_ONLY names no function of probe::FUNCTIONS")
 }
 
-const fn eq(a: &[u8], b: &[u8]) -> bool {
-    if a.len() != b.len() {
+/// Whether the probe calls `name` (evaluated at compile time).
+pub const fn on(name: &str) -> bool {
+    let Some(only) = ONLY else {
+        let n = name.as_bytes();
+        if eq_range(b"self_test_panic", n, 0, n.len()) {
+            return false;
+        }
+        return cfg!(feature = "fast") || !(n.len() > 6 && starts_fast(n));
+    };
+    let b = only.as_bytes();
+    let mut start = 0;
+    while start <= b.len() {
+        let mut end = start;
+        while end < b.len() && b[end] != b',' {
+            end += 1;
+        }
+        if eq_range(name.as_bytes(), b, start, end) {
+            return true;
+        }
+        start = end + 1;
+    }
+    false
+}
+
+const fn starts_fast(n: &[u8]) -> bool {
+    n[0] == b'f' && n[1] == b'a' && n[2] == b's' && n[3] == b't' && n[4] == b':' && n[5] == b':'
+}
+
+/// `a == b[start..end]`.
+const fn eq_range(a: &[u8], b: &[u8], start: usize, end: usize) -> bool {
+    if a.len() != end - start {
         return false;
     }
     let mut i = 0;
     while i < a.len() {
-        if a[i] != b[i] {
+        if a[i] != b[start + i] {
             return false;
         }
         i += 1;
@@ -99,10 +145,10 @@ static OTHER: [Vec3; 8] = [
     Vec3::ZERO,
 ];
 
-/// Reads the inputs and calls the functions of `MASK`. With `MASK = 0`
-/// only the inputs are read: the empty probe.
+/// Reads the inputs and calls the functions that [`on`] names. With
+/// `EMPTY` only the inputs are read: the empty probe.
 #[inline(always)]
-pub fn exercise<const MASK: u32>() {
+pub fn exercise<const EMPTY: bool>() {
     let (p, n, q, nq) = (input(&P), input(&N), input(&Q), input(&NQ));
     let (area, vis, f, sub) = (input(&AREA), input(&VIS), input(&F), input(&SUB));
     let (poly, len) = polygon(&POLY, &LEN);
@@ -111,24 +157,24 @@ pub fn exercise<const MASK: u32>() {
     let other = other.get(..other_len).unwrap_or(&other[..]);
     let mut hook = |_: Vec3, _: Vec3| input(&VIS);
 
-    if MASK & (1 << 0) != 0 {
+    if !EMPTY && const { on("point_to_point") } {
         sink_result(point_to_point(p, n, q, nq));
     }
-    if MASK & (1 << 1) != 0 {
+    if !EMPTY && const { on("point_to_disk") } {
         sink_result(point_to_disk(p, n, q, nq, area));
     }
-    if MASK & (1 << 2) != 0 {
+    if !EMPTY && const { on("point_to_disk_visible") } {
         sink_result(point_to_disk_visible(p, n, q, nq, area, &mut hook));
         sink_result(point_to_disk_visible(p, n, q, nq, area, &mut Unoccluded));
     }
-    if MASK & (1 << 3) != 0 {
+    if !EMPTY && const { on("point_to_polygon") } {
         sink_result(point_to_polygon(p, n, poly));
     }
-    if MASK & (1 << 4) != 0 {
+    if !EMPTY && const { on("point_to_polygon_disks") } {
         sink_result(point_to_polygon_disks(p, n, poly, sub, &mut hook));
         sink_result(point_to_polygon_disks(p, n, poly, sub, &mut Unoccluded));
     }
-    if MASK & (1 << 5) != 0 {
+    if !EMPTY && const { on("clip_polygon") } {
         match clip_polygon::<8>(poly, p, n) {
             Ok(out) => {
                 sink(out.len() as u32);
@@ -139,19 +185,19 @@ pub fn exercise<const MASK: u32>() {
             Err(e) => sink(crate::cases::error_code(e)),
         }
     }
-    if MASK & (1 << 6) != 0 {
+    if !EMPTY && const { on("is_wholly_behind") } {
         sink_bool(is_wholly_behind(poly, other));
     }
-    if MASK & (1 << 7) != 0 {
+    if !EMPTY && const { on("pair_is_culled") } {
         sink_bool(pair_is_culled(poly, other));
     }
-    if MASK & (1 << 8) != 0 {
+    if !EMPTY && const { on("with_visibility") } {
         sink_result(with_visibility(f, vis));
     }
-    if MASK & (1 << 9) != 0 {
+    if !EMPTY && const { on("projected_solid_angle") } {
         sink(projected_solid_angle(f).to_bits());
     }
-    if MASK & (1 << 10) != 0 {
+    if !EMPTY && const { on("vec3") } {
         sink(p.dot(q).to_bits());
         sink_vec3(p.cross(q));
         sink(p.length_squared().to_bits());
@@ -167,23 +213,23 @@ pub fn exercise<const MASK: u32>() {
         let a: [f32; 3] = q.into();
         sink_vec3(Vec3::from(a));
     }
-    if MASK & (1 << 15) != 0 {
+    if !EMPTY && const { on("self_test_panic") } {
         let i = input(&LEN);
         sink(POLY[i.wrapping_mul(3)].x.to_bits());
     }
     #[cfg(feature = "fast")]
     {
         use formfactor::fast;
-        if MASK & (1 << 11) != 0 {
+        if !EMPTY && const { on("fast::point_to_point") } {
             sink_result(fast::point_to_point(p, n, q, nq));
         }
-        if MASK & (1 << 12) != 0 {
+        if !EMPTY && const { on("fast::point_to_disk") } {
             sink_result(fast::point_to_disk(p, n, q, nq, area));
         }
-        if MASK & (1 << 13) != 0 {
+        if !EMPTY && const { on("fast::point_to_polygon") } {
             sink_result(fast::point_to_polygon(p, n, poly));
         }
-        if MASK & (1 << 14) != 0 {
+        if !EMPTY && const { on("fast::point_to_polygon_disks") } {
             sink_result(fast::point_to_polygon_disks(p, n, poly, sub, &mut hook));
         }
     }

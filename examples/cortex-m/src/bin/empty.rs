@@ -8,7 +8,7 @@ use formfactor_cortex_m::probe::exercise;
 
 #[entry]
 fn main() -> ! {
-    exercise::<0>();
+    exercise::<true>();
     loop {
         core::hint::spin_loop();
     }

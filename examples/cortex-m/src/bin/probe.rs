@@ -4,20 +4,18 @@
 //! Its panic handler calls a function that is declared and never defined,
 //! so the link fails if any panic path survives optimisation.
 //!
-//! Built with `FORMFACTOR_PROBE_ONLY=<name>` (a name of
-//! `probe::FUNCTIONS`) it calls that one function only: the crate's size
+//! Built with `FORMFACTOR_PROBE_ONLY=<name>[,<name>…]` (names of
+//! `probe::FUNCTIONS`) it calls those functions only: the crate's size
 //! as that function uses it is this probe minus the `empty` probe.
 #![no_std]
 #![no_main]
 
 use cortex_m_rt::entry;
-use formfactor_cortex_m::probe::{exercise, mask};
-
-const MASK: u32 = mask(option_env!("FORMFACTOR_PROBE_ONLY"));
+use formfactor_cortex_m::probe::exercise;
 
 #[entry]
 fn main() -> ! {
-    exercise::<MASK>();
+    exercise::<false>();
     loop {
         core::hint::spin_loop();
     }
