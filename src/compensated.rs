@@ -45,53 +45,45 @@ pub(crate) fn difference(a: Vec3, b: Vec3) -> (Vec3, Vec3) {
     (Vec3::new(x, y, z), Vec3::new(ex, ey, ez))
 }
 
-/// `a · (hi + lo)` as accurate as if computed in twice the precision and
-/// then rounded (error about `ε |a · (hi + lo)| + ε² Σ |aᵢ hiᵢ|`, instead
-/// of `ε Σ |aᵢ hiᵢ|` for the plain sum), for the exact difference that
-/// [`difference`] returns.
-#[inline]
+/// `a · (hi + lo)` for the exact difference that [`difference`] returns,
+/// accurate to about `ε |r| + ε³ Σ |aᵢ hiᵢ|` however much the terms cancel
+/// (a direction almost in a surface's plane): the twelve exact partial
+/// products summed after three error-free distillation passes. For scaled
+/// vectors (components below 4), where no product under- or overflows.
+/// Out of line, and compact (one loop over the components): it serves
+/// the ill-conditioned inputs only.
+#[inline(never)]
 pub(crate) fn dot_split(a: Vec3, hi: Vec3, lo: Vec3) -> f32 {
-    let (px, ex) = two_product(a.x, hi.x);
-    let (py, ey) = two_product(a.y, hi.y);
-    let (pz, ez) = two_product(a.z, hi.z);
-    let (s, t1) = two_sum(px, py);
-    let (s, t2) = two_sum(s, pz);
-    let r = s + (t1 + t2 + (ex + ey + ez) + a.dot(lo));
-    // The error is about ε |r| + ε² Σ |aᵢ hiᵢ|: fine unless the terms
-    // cancel by more than 2³⁰. Then (a direction almost in a surface's
-    // plane, to 1e-9) sum the twelve exact partial products with three
-    // error-free distillation passes, accurate to ε |r| + ε³ Σ |aᵢ hiᵢ|.
-    if r.abs() >= (px.abs() + py.abs() + pz.abs()) * (1.0 / 1_073_741_824.0) {
-        return r;
+    let (a, hi, lo): ([f32; 3], [f32; 3], [f32; 3]) = (a.into(), hi.into(), lo.into());
+    let mut t = [[0.0_f32; 4]; 3];
+    for (row, (&x, (&h, &l))) in t.iter_mut().zip(a.iter().zip(hi.iter().zip(lo.iter()))) {
+        let (p, e) = two_product(x, h);
+        let (q, f) = two_product(x, l);
+        *row = [p, e, q, f];
     }
-    let (qx, fx) = two_product(a.x, lo.x);
-    let (qy, fy) = two_product(a.y, lo.y);
-    let (qz, fz) = two_product(a.z, lo.z);
-    let mut t = [px, py, pz, ex, ey, ez, qx, qy, qz, fx, fy, fz];
+    let t = t.as_flattened_mut();
     for _ in 0..3 {
-        t = distill(t);
+        distill(t);
     }
-    let (&first, rest) = t.split_first().unwrap_or((&0.0, &[]));
-    first + rest.iter().sum::<f32>()
+    t.iter().sum::<f32>()
 }
 
-/// One error-free pass over twelve terms (Ogita, Rump and Oishi's VecSum,
-/// in reverse): the running sum goes first, each step's rounding error
-/// takes its term's place. The terms' exact sum is unchanged.
+/// One error-free pass over the terms, in place (Ogita, Rump and Oishi's
+/// VecSum): each step's rounding error takes its term's place and the
+/// running sum goes into the first slot. The terms' exact sum is
+/// unchanged.
 #[inline]
-fn distill(t: [f32; 12]) -> [f32; 12] {
-    let mut out = [0.0_f32; 12];
+fn distill(t: &mut [f32]) {
     let mut s = 0.0_f32;
-    for (o, &x) in out.iter_mut().zip(t.iter()) {
-        let (next, e) = two_sum(s, x);
-        *o = e;
+    for x in t.iter_mut() {
+        let (next, e) = two_sum(s, *x);
+        *x = e;
         s = next;
     }
     // The first error is always 0 (0 + t₀ is exact): its slot takes the sum.
-    if let Some(o) = out.first_mut() {
-        *o = s;
+    if let Some(first) = t.first_mut() {
+        *first = s;
     }
-    out
 }
 
 /// `(ah + al) × (bh + bl)` with the accuracy of a product computed in twice

@@ -3,8 +3,7 @@
 use crate::error::Error;
 use crate::math::{Backend, Libm};
 use crate::plane::{ReceiverFrame, check_vertices, polygon_normal};
-use crate::point_to_disk::disk_term;
-use crate::point_to_point::Separation;
+use crate::point_to_point::{Separation, pair};
 use crate::point_to_polygon::unit_interval;
 use crate::scale::{exponent_of, length, unit};
 use crate::vec3::Vec3;
@@ -135,7 +134,9 @@ pub(crate) fn sampled<M: Backend, V: Visibility + ?Sized>(
                 lo: Vec3::ZERO,
                 k: e,
             };
-            let g = disk_term::<M>((nr, 1.0), (ns, 1.0), &sep, area);
+            let g = pair::<M>(nr, ns, sep.hi, Some(&sep.lo))
+                .at(sep.k)
+                .disk(area);
             if g == 0.0 {
                 return Ok(0.0);
             }

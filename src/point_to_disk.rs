@@ -4,9 +4,9 @@ use core::f32::consts::PI;
 
 use crate::error::Error;
 use crate::math::{Backend, Libm};
-use crate::point_to_point::Separation;
+use crate::point_to_point::{Pair, pair, scaled_pair};
 use crate::point_to_polygon::unit_interval;
-use crate::scale::{direction, mul_pow2};
+use crate::scale::mul_pow2;
 use crate::vec3::Vec3;
 use crate::visibility::{Visibility, checked_fraction};
 
@@ -91,7 +91,9 @@ pub fn point_to_disk_visible<V: Visibility + ?Sized>(
     Ok(f * v)
 }
 
-/// The disk approximation, generic over the math backend.
+/// The disk approximation, generic over the math backend: the plain path
+/// where it applies, the scaled one ([`disk_scaled`]) for everything else.
+#[inline]
 pub(crate) fn disk<M: Backend>(
     receiver: Vec3,
     receiver_normal: Vec3,
@@ -99,59 +101,55 @@ pub(crate) fn disk<M: Backend>(
     disk_normal: Vec3,
     area: f32,
 ) -> Result<f32, Error> {
-    if !(receiver.is_finite()
-        && receiver_normal.is_finite()
-        && center.is_finite()
-        && disk_normal.is_finite()
-        && area.is_finite())
-    {
-        return Err(Error::NonFinite);
+    let p = pair::<M>(receiver_normal, disk_normal, center - receiver, None);
+    if p.m.is_nan() || !(0.0..=f32::MAX).contains(&area) {
+        return disk_scaled(receiver, receiver_normal, center, disk_normal, area);
     }
-    if area < 0.0 {
-        return Err(Error::NegativeArea);
-    }
-    let nr = direction::<M>(receiver_normal).ok_or(Error::ZeroNormal)?;
-    let nd = direction::<M>(disk_normal).ok_or(Error::ZeroNormal)?;
-    let sep = Separation::new(receiver, center)?;
-    Ok(disk_term::<M>(nr, nd, &sep, area))
+    Ok(p.disk(area))
 }
 
-/// The disk approximation for normals given as (exactly scaled direction,
-/// its length) and a separation, `area` measured in the units in which the
-/// separation is `(hi + lo) · 2^k`.
-#[inline]
-pub(crate) fn disk_term<M: Backend>(
-    (nr, lr): (Vec3, f32),
-    (nd, ld): (Vec3, f32),
-    sep: &Separation,
+/// The disk for inputs the plain path leaves: errors, extreme scales,
+/// grazing angles. Out of line and shared by every backend.
+#[cold]
+#[inline(never)]
+fn disk_scaled(
+    receiver: Vec3,
+    receiver_normal: Vec3,
+    center: Vec3,
+    disk_normal: Vec3,
     area: f32,
-) -> f32 {
-    let (d, k) = (sep.hi, sep.k);
-    let d2 = d.length_squared();
-    let len = M::sqrt(d2);
-    // Normals scaled exactly (with their lengths) and compensated dot
-    // products: grazing angles keep their relative accuracy.
-    let cr = sep.dot(nr) / (lr * len);
-    let cs = -sep.dot(nd) / (ld * len);
-    if !(cr > 0.0 && cs > 0.0 && area > 0.0) {
-        return 0.0;
+) -> Result<f32, Error> {
+    let mut p = Pair::UNDECIDED;
+    scaled_pair(receiver, receiver_normal, center, disk_normal, area, &mut p)?;
+    Ok(p.disk(area))
+}
+
+impl Pair {
+    /// The disk approximation `cos θr cos θs · A / (π d² + A)` for `area`
+    /// measured in the caller's units (the separation being `d · 2^k`).
+    #[inline(never)]
+    pub(crate) fn disk(&self, area: f32) -> f32 {
+        let k = self.k;
+        if !(self.m > 0.0 && area > 0.0) {
+            return 0.0;
+        }
+        // A / (π d² + A) with ρ = A / d², the true d² being d2 · 2^(2k):
+        // ρ / (ρ + π) for small ρ (subnormal ρ stays exact), 1 / (1 + π / ρ)
+        // for large ρ (an infinite ρ gives 1).
+        // Scale before dividing when scaling up, after when scaling down, so
+        // that neither step underflows (a subnormal area beside a tiny
+        // separation) before the other restores the range.
+        let up = k.saturating_mul(-2);
+        let rho = if up > 0 {
+            mul_pow2(area, up) / self.d2
+        } else {
+            mul_pow2(area / self.d2, up)
+        };
+        let g = if rho < 1.0 {
+            rho / (rho + PI)
+        } else {
+            1.0 / (1.0 + PI / rho)
+        };
+        unit_interval(mul_pow2(self.m, self.e) * g)
     }
-    // A / (π d² + A) with ρ = A / d², the true d² being d2 · 2^(2k):
-    // ρ / (ρ + π) for small ρ (subnormal ρ stays exact), 1 / (1 + π / ρ)
-    // for large ρ (an infinite ρ gives 1).
-    // Scale before dividing when scaling up, after when scaling down, so
-    // that neither step underflows (a subnormal area beside a tiny
-    // separation) before the other restores the range.
-    let up = k.saturating_mul(-2);
-    let rho = if up > 0 {
-        mul_pow2(area, up) / d2
-    } else {
-        mul_pow2(area / d2, up)
-    };
-    let g = if rho < 1.0 {
-        rho / (rho + PI)
-    } else {
-        1.0 / (1.0 + PI / rho)
-    };
-    unit_interval(cr * cs * g)
 }

@@ -5,7 +5,7 @@ use core::f32::consts::PI;
 use crate::compensated::{difference, dot_split};
 use crate::error::Error;
 use crate::math::{Backend, Libm};
-use crate::scale::{direction, exponent_of, mul_pow2, split_exponent};
+use crate::scale::{ZERO, mul_pow2, normalized, split_exponent};
 use crate::vec3::Vec3;
 
 /// The form-factor kernel between two differential areas, per unit source
@@ -59,91 +59,217 @@ pub fn point_to_point(
     kernel::<Libm>(receiver, receiver_normal, source, source_normal)
 }
 
-/// The separation `source − receiver`, exactly, as `(hi + lo) · 2^k` with
-/// the largest component of `hi` in `[1, 2)`.
+/// A separation `(hi + lo) · 2^k`, exactly, with the largest component of
+/// `hi` in `[1, 2)`.
 pub(crate) struct Separation {
     pub(crate) hi: Vec3,
     pub(crate) lo: Vec3,
     pub(crate) k: i32,
 }
 
-impl Separation {
-    /// The separation of two finite points, or `CoincidentPoints`.
-    #[inline]
-    pub(crate) fn new(receiver: Vec3, source: Vec3) -> Result<Separation, Error> {
-        // Prescale only when the difference overflows: a prescale would
-        // round subnormal components, which may be all there is to a
-        // separation.
-        let (mut hi, mut lo) = difference(source, receiver);
-        let mut pre = 0;
-        if !hi.is_finite() {
-            pre = -2;
-            (hi, lo) = difference(source * 0.25, receiver * 0.25);
-        }
-        let m = hi.max_abs();
-        if !(m > 0.0) {
-            return Err(Error::CoincidentPoints);
-        }
-        let e = exponent_of(m).saturating_neg();
-        Ok(Separation {
-            hi: hi.scaled_by_pow2(e),
-            lo: lo.scaled_by_pow2(e),
-            k: e.saturating_add(pre).saturating_neg(),
-        })
+/// The cosine pair of the kernel's or the disk's inputs, validated and
+/// scaled exactly by powers of two (both normals with their largest
+/// component in `[1, 2)`, the separation as [`Separation`]), compensated
+/// where the plain products cancel. Checks, in order: every input finite
+/// ([`Error::NonFinite`]), `area` not negative ([`Error::NegativeArea`];
+/// the kernel passes 0), both normals non-zero, the points distinct.
+#[inline(never)]
+pub(crate) fn scaled_pair(
+    receiver: Vec3,
+    receiver_normal: Vec3,
+    source: Vec3,
+    source_normal: Vec3,
+    area: f32,
+    out: &mut Pair,
+) -> Result<(), Error> {
+    // Every input finite: `x · 0` is 0 for finite `x`, NaN otherwise.
+    let zero = receiver * 0.0 + receiver_normal * 0.0 + source * 0.0 + source_normal * 0.0;
+    if !(zero.x + zero.y + zero.z + area * 0.0 == 0.0) {
+        return Err(Error::NonFinite);
     }
+    if area < 0.0 {
+        return Err(Error::NegativeArea);
+    }
+    let (nr, er) = normalized(receiver_normal);
+    let (ns, es) = normalized(source_normal);
+    if er == ZERO || es == ZERO {
+        return Err(Error::ZeroNormal);
+    }
+    // The separation `(hi + lo) · 2^k`, exactly, `hi` with its largest
+    // component in [1, 2). Prescale only when the difference overflows: a
+    // prescale would round subnormal components, which may be all there is
+    // to a separation (a factor of 1 is exact).
+    let (f, pre) = if (source - receiver).is_finite() {
+        (1.0, 0)
+    } else {
+        (0.25, -2)
+    };
+    let (hi, lo) = difference(source * f, receiver * f);
+    let (hi, e) = normalized(hi);
+    if e == ZERO {
+        return Err(Error::CoincidentPoints);
+    }
+    let lo = lo.scaled_by_pow2(e.saturating_neg());
+    // Written through `out`: a returned `Result<Pair, _>` is moved by
+    // `memcpy` on 32-bit ARM, which then links 730 bytes of it.
+    *out = pair::<Libm>(nr, ns, hi, Some(&lo)).at(e.saturating_sub(pre));
+    Ok(())
+}
 
-    /// `n · (hi + lo)`, compensated.
-    #[inline]
-    pub(crate) fn dot(&self, n: Vec3) -> f32 {
-        dot_split(n, self.hi, self.lo)
+/// A cosine numerator `n · d` from the plain dot product where the product
+/// is well conditioned: its terms' magnitudes sum to at most
+/// [`CONDITION`] times the result, so the rounding of the products, of the
+/// sum and of `d` itself (about `3 ε` of that sum) stays a few ε of the
+/// result; and the result is far from the subnormal range. Elsewhere the
+/// compensated product with the separation's low part `lo`, or `None`
+/// when there is none (the plain path then gives way to the scaled one).
+#[inline]
+fn numerator(n: Vec3, d: Vec3, lo: Option<&Vec3>) -> Option<f32> {
+    let (x, y, z) = (n.x * d.x, n.y * d.y, n.z * d.z);
+    let s = x + y + z;
+    if s.abs() >= TINY && s.abs() * CONDITION >= x.abs() + y.abs() + z.abs() {
+        return Some(s);
+    }
+    lo.map(|lo| dot_split(n, d, *lo))
+}
+
+/// The largest ratio of `Σ |nᵢ dᵢ|` to `|n · d|` for which the plain dot
+/// product is kept (see [`numerator`]).
+const CONDITION: f32 = 2.0;
+
+/// `2⁻¹⁰⁰`: plain cosine numerators below it go to the scaled path.
+const TINY: f32 = 7.888_609e-31;
+
+/// Whether a squared length lies in `[2^-2b, 2^2b]`, compared on the bits
+/// (non-negative floats order as their bits; NaN and infinity are above).
+#[inline]
+fn in_range(x2: f32, b: u32) -> bool {
+    let bits = x2.to_bits();
+    let lo = (127 - 2 * b) << 23;
+    let hi = (127 + 2 * b) << 23;
+    bits.wrapping_sub(lo) <= hi - lo
+}
+
+/// `cos θr · cos θs = m · 2^e` of two normals and a separation `d`
+/// (`cos θr = nr · d / (|nr| |d|)`, `cos θs = −ns · d / (|ns| |d|)`), and
+/// `d2 = |d|²`. `m = 0` when either side faces away (or is edge-on), NaN
+/// when the plain path (no `lo`) cannot decide: an input out of
+/// range (also NaN, infinity, zero) or a cosine that cancels.
+#[derive(Clone, Copy)]
+pub(crate) struct Pair {
+    pub(crate) m: f32,
+    pub(crate) e: i32,
+    pub(crate) d2: f32,
+    /// The separation was scaled by `2^-k` (0 on the plain path).
+    pub(crate) k: i32,
+}
+
+/// The cosine pair (see [`Pair`]). Without `lo`, the plain path on the
+/// inputs as given, which requires `|nr|, |ns|` in `[2⁻²⁰, 2²⁰]` and `|d|`
+/// in `[2⁻¹⁵, 2¹⁵]`: then no step below under- or overflows, and the
+/// result is bit for bit that of the scaled path (whose inputs differ by
+/// powers of two only). With `lo`, the scaled inputs of [`Scaled`].
+#[inline(never)]
+pub(crate) fn pair<M: Backend>(nr: Vec3, ns: Vec3, d: Vec3, lo: Option<&Vec3>) -> Pair {
+    let (nr2, ns2, d2) = (nr.length_squared(), ns.length_squared(), d.length_squared());
+    let undecided = Pair {
+        d2,
+        ..Pair::UNDECIDED
+    };
+    if lo.is_none() && !(in_range(nr2, 20) && in_range(ns2, 20) && in_range(d2, 15)) {
+        return undecided;
+    }
+    let (Some(cr), Some(cs)) = (numerator(nr, d, lo), numerator(-ns, d, lo)) else {
+        return undecided;
+    };
+    if !(cr > 0.0 && cs > 0.0) {
+        return Pair {
+            m: 0.0,
+            e: 0,
+            d2,
+            k: 0,
+        };
+    }
+    // Mantissas in [1, 2) and exponents apart: the product of two tiny
+    // cosines does not underflow before the caller's scaling.
+    let (mr, er) = split_exponent(cr);
+    let (ms, es) = split_exponent(cs);
+    Pair {
+        m: mr * ms / M::sqrt(nr2 * ns2) / d2,
+        e: er.saturating_add(es),
+        d2,
+        k: 0,
     }
 }
 
-/// The kernel, generic over the math backend.
+impl Pair {
+    /// The plain path's answer when it cannot decide.
+    pub(crate) const UNDECIDED: Pair = Pair {
+        m: f32::NAN,
+        e: 0,
+        d2: 0.0,
+        k: 0,
+    };
+
+    /// The pair of a separation scaled by `2^-k`.
+    #[inline]
+    pub(crate) fn at(self, k: i32) -> Pair {
+        Pair { k, ..self }
+    }
+
+    /// The kernel `m 2^e / (π d2) · 2^(2k)`.
+    #[inline]
+    fn kernel(&self) -> Result<f32, Error> {
+        let k = self.k;
+        if self.m == 0.0 {
+            return Ok(0.0);
+        }
+        let value = mul_pow2(
+            self.m / (PI * self.d2),
+            self.e.saturating_sub(k.saturating_mul(2)),
+        );
+        if value.is_finite() {
+            Ok(value)
+        } else {
+            Err(Error::Overflow)
+        }
+    }
+}
+
+/// The kernel, generic over the math backend: the plain path where it
+/// applies, the scaled one ([`kernel_scaled`]) for everything else.
+#[inline]
 pub(crate) fn kernel<M: Backend>(
     receiver: Vec3,
     receiver_normal: Vec3,
     source: Vec3,
     source_normal: Vec3,
 ) -> Result<f32, Error> {
-    if !(receiver.is_finite()
-        && receiver_normal.is_finite()
-        && source.is_finite()
-        && source_normal.is_finite())
-    {
-        return Err(Error::NonFinite);
+    let p = pair::<M>(receiver_normal, source_normal, source - receiver, None);
+    if p.m.is_nan() {
+        return kernel_scaled(receiver, receiver_normal, source, source_normal);
     }
-    let (nr, lr) = direction::<M>(receiver_normal).ok_or(Error::ZeroNormal)?;
-    let (ns, ls) = direction::<M>(source_normal).ok_or(Error::ZeroNormal)?;
-    let sep = Separation::new(receiver, source)?;
-    let (d, k) = (sep.hi, sep.k);
-    // With d scaled, |d|² ∈ [1, 12): cos θr · cos θs / (π r²)
-    // = (nr·d)(−ns·d) / (π |nr| |ns| |d|⁴) · 2^(−2k). The normals are
-    // scaled exactly (not rounded to unit length) and the two dot products
-    // are compensated, so grazing angles keep their relative accuracy.
-    let cr = sep.dot(nr);
-    let cs = -sep.dot(ns);
-    if !(cr > 0.0 && cs > 0.0) {
-        return Ok(0.0);
-    }
-    // Every factor split into a mantissa in [1, 2) and an exponent, and the
-    // exponents added before the one final scaling: a cosine below the f32
-    // range times a tiny distance's huge 1/r² is still a finite kernel.
-    let d2 = d.length_squared();
-    let (mr, er) = split_exponent(cr);
-    let (ms, es) = split_exponent(cs);
-    let (mlr, elr) = split_exponent(lr);
-    let (mls, els) = split_exponent(ls);
-    let mantissa = (mr * ms) / (mlr * mls * PI * d2 * d2);
-    let exponent = er
-        .saturating_add(es)
-        .saturating_sub(elr)
-        .saturating_sub(els)
-        .saturating_sub(k.saturating_mul(2));
-    let value = mul_pow2(mantissa, exponent);
-    if value.is_finite() {
-        Ok(value)
-    } else {
-        Err(Error::Overflow)
-    }
+    p.kernel()
+}
+
+/// The kernel for inputs the plain path leaves: errors, extreme scales,
+/// grazing angles. Out of line and shared by every backend.
+#[cold]
+#[inline(never)]
+fn kernel_scaled(
+    receiver: Vec3,
+    receiver_normal: Vec3,
+    source: Vec3,
+    source_normal: Vec3,
+) -> Result<f32, Error> {
+    let mut p = Pair::UNDECIDED;
+    scaled_pair(
+        receiver,
+        receiver_normal,
+        source,
+        source_normal,
+        0.0,
+        &mut p,
+    )?;
+    p.kernel()
 }

@@ -41,6 +41,18 @@ pub(crate) fn normal_pow2(e: i32) -> Option<f32> {
 /// `x · 2^e`, exact unless the result overflows or is subnormal.
 #[inline]
 pub(crate) fn mul_pow2(x: f32, e: i32) -> f32 {
+    if (-126..=127).contains(&e) {
+        // One step: the common case, inline.
+        x * pow2(e)
+    } else {
+        mul_pow2_steps(x, e)
+    }
+}
+
+/// [`mul_pow2`] for `e` beyond one normal power of two. Out of line: one
+/// copy serves every caller.
+#[inline(never)]
+fn mul_pow2_steps(x: f32, e: i32) -> f32 {
     // Beyond ±300 every finite non-zero f32 overflows or flushes anyway.
     let mut e = e.clamp(-300, 300);
     let mut x = x;
@@ -56,32 +68,35 @@ pub(crate) fn mul_pow2(x: f32, e: i32) -> f32 {
     x * pow2(e)
 }
 
-/// `v` scaled exactly by a power of two so that its largest component lies
-/// in `[2¹⁰⁰, 2¹⁰¹)`, and the length of the scaled vector; `None` for a zero
-/// or non-finite `v`. Unlike [`unit`] the direction carries no rounding, so
-/// a dot product with it stays accurate at grazing angles; and the headroom
-/// keeps components up to 2²²⁶ times smaller than the largest at full
-/// precision, where a scale to `[1, 2)` would flush them (and with them the
-/// cosine of a direction they alone decide). 2¹⁰⁰ leaves room for
-/// Dekker's split (`4097 · x`) and for dot products with vectors of
-/// components below 4; the length is taken without overflow.
-#[inline]
-pub(crate) fn direction<M: Backend>(v: Vec3) -> Option<(Vec3, f32)> {
-    if !v.is_finite() {
-        return None;
+/// `v · 2^-e`, with `e` the exponent of its largest component (which then
+/// lies in `[1, 2)`), and `e`, for a finite `v`; `e` is [`ZERO`] for the
+/// zero vector. Out of line: one copy serves every caller.
+#[inline(never)]
+pub(crate) fn normalized(v: Vec3) -> (Vec3, i32) {
+    let (x, y, z) = (v.x.abs(), v.y.abs(), v.z.abs());
+    let m = if x > y { x } else { y };
+    let m = if z > m { z } else { m };
+    if m == 0.0 {
+        return (v, ZERO);
     }
-    let m = v.max_abs();
-    if !(m > 0.0) {
-        return None;
-    }
-    let s = v.scaled_by_pow2(100_i32.saturating_sub(exponent_of(m)));
-    Some((s, length::<M>(s)))
+    let e = exponent_of(m);
+    (v.scaled_by_pow2(e.saturating_neg()), e)
 }
+
+/// The exponent [`normalized`] gives the zero vector.
+pub(crate) const ZERO: i32 = i32::MIN;
 
 /// `x = m · 2^e` with `m ∈ [1, 2)`, for finite `x > 0` (subnormals
 /// included; scaling them up is exact).
 #[inline]
 pub(crate) fn split_exponent(x: f32) -> (f32, i32) {
+    let bits = x.to_bits();
+    let biased = (bits >> 23) & 0xff;
+    if x > 0.0 && biased != 0 && biased != 0xff {
+        // Normal: the mantissa's bits with the exponent of 1.
+        let m = f32::from_bits((bits & 0x007f_ffff) | 0x3f80_0000);
+        return (m, (biased as i32).saturating_sub(127));
+    }
     let e = exponent_of(x);
     (mul_pow2(x, e.saturating_neg()), e)
 }

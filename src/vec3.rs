@@ -104,8 +104,9 @@ impl Vec3 {
     }
 
     /// Multiplies every component by `2^e`, exactly unless the result
-    /// overflows or falls into the subnormal range.
-    #[inline]
+    /// overflows or falls into the subnormal range. Out of line: one copy
+    /// serves every caller.
+    #[inline(never)]
     #[must_use]
     pub(crate) fn scaled_by_pow2(self, e: i32) -> Vec3 {
         Vec3::new(
