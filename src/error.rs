@@ -25,6 +25,15 @@ pub enum Error {
     TooFewVertices,
     /// A polygon's vertices enclose no area (they are coincident or
     /// collinear, or the signed areas of its loops cancel).
+    ///
+    /// The criterion is the rounding of the crate's own computation, not
+    /// an aspect ratio: in a frame scaled by a power of two so that the
+    /// polygon's extent (its largest coordinate difference from the first
+    /// vertex) lies in `[1, 2)`, the length of the Newell vector area
+    /// `Σ qᵢ × qᵢ₊₁` (`qᵢ = vᵢ − v₀`) must exceed both `(n + 3) ε` times the
+    /// sum of its products' magnitudes `Σ (|q_y q'_z| + |q_z q'_y| + …)` and
+    /// `2⁻¹⁰⁰`. Long strips (a 2·10⁷ × 1 rectangle, or 2⁴⁰ × 2⁻²⁰) are
+    /// accepted; so is any polygon whose area the `f32` sum resolves.
     ZeroArea,
     /// A polygon's vertices are farther from their common plane than the
     /// documented tolerance ([`PLANARITY_TOLERANCE`](crate::PLANARITY_TOLERANCE)).

@@ -169,12 +169,19 @@ impl Scan {
             Some(f) => newell(rest, |v| (v * pre_factor - origin) * f),
             None => newell(rest, |v| plane.q(v)),
         };
-        // With the extent in [1, 2), |area2| ≤ 8 n: no overflow, and the
-        // zero-area threshold keeps it far above the subnormals.
+        // With the extent in [1, 2), |area2| ≤ 8 n: no overflow. A vector
+        // area above `8 n ε` is far above the rounding of its own sum; below
+        // it (slivers, long strips) the rounding bound decides.
         let n = vertices.len() as f32;
         let len = M::sqrt(area2.length_squared());
         if !(len > 8.0 * n * f32::EPSILON) {
-            return Err(Error::ZeroArea);
+            let magnitude = match k_factor {
+                Some(f) => newell_magnitude(rest, |v| (v * pre_factor - origin) * f),
+                None => newell_magnitude(rest, |v| plane.q(v)),
+            };
+            if !has_area(len, magnitude, n) {
+                return Err(Error::ZeroArea);
+            }
         }
         plane.normal = area2 / len;
         // The planarity allowance, in the scaled frame where the extent is
@@ -198,6 +205,39 @@ fn newell(rest: &[Vec3], q: impl Fn(Vec3) -> Vec3) -> Vec3 {
         prev = cur;
     }
     area2
+}
+
+/// The magnitudes of the Newell sum's products: the vector whose
+/// components are `Σ (|a_y b_z| + |a_z b_y|)`, … over the same terms as
+/// [`newell`]. The rounding error of that sum (and of the differences
+/// `qᵢ` it is made of) is below `(n + 3) ε` times its length.
+#[cold]
+#[inline(never)]
+fn newell_magnitude(rest: &[Vec3], q: impl Fn(Vec3) -> Vec3) -> f32 {
+    let mut sum = Vec3::ZERO;
+    let mut prev = Vec3::ZERO;
+    for &v in rest {
+        let cur = q(v);
+        let (a, b) = (prev.abs(), cur.abs());
+        sum += Vec3::new(
+            a.y * b.z + a.z * b.y,
+            a.z * b.x + a.x * b.z,
+            a.x * b.y + a.y * b.x,
+        );
+        prev = cur;
+    }
+    sum.x + sum.y + sum.z
+}
+
+/// The zero-area criterion: a polygon has an area when the length of its
+/// computed vector area `len` exceeds the rounding bound of its own
+/// computation, `(n + 3) ε · magnitude` (n vertices, `magnitude` from
+/// [`newell_magnitude`], in the frame where the extent is in [1, 2)), and
+/// `2⁻¹⁰⁰`, which keeps the products that follow clear of the subnormals.
+#[inline]
+fn has_area(len: f32, magnitude: f32, n: f32) -> bool {
+    const TINY: f32 = 7.888_609e-31; // 2^-100
+    len > (n + 3.0) * f32::EPSILON * magnitude && len > TINY
 }
 
 impl Plane {

@@ -57,6 +57,13 @@ impl Vec3 {
         )
     }
 
+    /// The component-wise absolute value.
+    #[inline]
+    #[must_use]
+    pub(crate) fn abs(self) -> Vec3 {
+        Vec3::new(self.x.abs(), self.y.abs(), self.z.abs())
+    }
+
     /// The squared Euclidean length `self · self`.
     ///
     /// Overflows to infinity for components above about `1.8e19` and
