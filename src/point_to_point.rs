@@ -123,7 +123,8 @@ pub(crate) fn scaled_pair(
 /// result; and the result is far from the subnormal range. Elsewhere the
 /// compensated product with the separation's low part `lo`, or `None`
 /// when there is none (the plain path then gives way to the scaled one).
-#[inline]
+/// Out of line: one copy for both cosines.
+#[inline(never)]
 fn numerator(n: Vec3, d: Vec3, lo: Option<&Vec3>) -> Option<f32> {
     let (x, y, z) = (n.x * d.x, n.y * d.y, n.z * d.z);
     let s = x + y + z;

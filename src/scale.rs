@@ -97,6 +97,13 @@ pub(crate) fn split_exponent(x: f32) -> (f32, i32) {
         let m = f32::from_bits((bits & 0x007f_ffff) | 0x3f80_0000);
         return (m, (biased as i32).saturating_sub(127));
     }
+    split_subnormal(x)
+}
+
+/// [`split_exponent`] for subnormal (or invalid) `x`, out of line.
+#[cold]
+#[inline(never)]
+fn split_subnormal(x: f32) -> (f32, i32) {
     let e = exponent_of(x);
     (mul_pow2(x, e.saturating_neg()), e)
 }
