@@ -56,13 +56,25 @@ pub fn point_to_polygon_disks<V: Visibility + ?Sized>(
     subdivisions: u16,
     visibility: &mut V,
 ) -> Result<f32, Error> {
-    sampled::<Libm, V>(
+    sampled::<Libm>(
         receiver,
         receiver_normal,
         vertices,
         subdivisions,
-        visibility,
+        &mut Hook(visibility),
     )
+}
+
+/// The caller's hook behind a `dyn Visibility`: the sampling is compiled
+/// once, not once per hook type (a second instance cost 4.3 KB on a
+/// Cortex-M4F); the price is one indirect call per queried disk.
+pub(crate) struct Hook<'a, V: Visibility + ?Sized>(pub(crate) &'a mut V);
+
+impl<V: Visibility + ?Sized> Visibility for Hook<'_, V> {
+    #[inline]
+    fn visible_fraction(&mut self, receiver: Vec3, source: Vec3) -> f32 {
+        self.0.visible_fraction(receiver, source)
+    }
 }
 
 /// The world-space point `w0 + a (w1 − w0) + b (w2 − w0)` of a triangle,
@@ -86,12 +98,13 @@ fn barycentric(w0: Vec3, w1: Vec3, w2: Vec3, a: f32, b: f32) -> Vec3 {
 }
 
 /// The disk sampling, generic over the math backend.
-pub(crate) fn sampled<M: Backend, V: Visibility + ?Sized>(
+#[inline(never)]
+pub(crate) fn sampled<M: Backend>(
     receiver: Vec3,
     receiver_normal: Vec3,
     vertices: &[Vec3],
     subdivisions: u16,
-    visibility: &mut V,
+    visibility: &mut dyn Visibility,
 ) -> Result<f32, Error> {
     check_vertices(vertices)?;
     if !receiver.is_finite() || !receiver_normal.is_finite() {

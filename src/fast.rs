@@ -18,6 +18,18 @@
 //! culling and errors behave as in the accurate functions. On a Cortex-M0
 //! the saving is small, since soft-float arithmetic, not the transcendental
 //! functions, dominates there: `examples/cortex-m` measures it.
+//!
+//! **Code size.** `point_to_point` and `point_to_disk` here share the
+//! accurate functions' out-of-line path for errors, extreme scales and
+//! grazing angles (which always uses the accurate square root); only their
+//! plain path is their own, about 0.6 KB each on a Cortex-M4F beside the
+//! accurate function. `point_to_polygon` and `point_to_polygon_disks` are
+//! the accurate functions' code instantiated on the other backend: linking
+//! all four beside the accurate ones adds 13.8 KB on a Cortex-M4F and
+//! 11.7 KB on a Cortex-M0 (opt-level "s", fat LTO; from `examples/cortex-m`
+//! run `FORMFACTOR_PROBE_ONLY=point_to_point,fast::point_to_point cargo build
+//! --release --features fast --bin probe` and the like, minus the `empty`
+//! probe, or read the `fast::` rows of `bash .ci/cortex-m.sh`).
 
 use crate::error::Error;
 use crate::math::Micromath;
@@ -90,11 +102,11 @@ pub fn point_to_polygon_disks<V: Visibility + ?Sized>(
     subdivisions: u16,
     visibility: &mut V,
 ) -> Result<f32, Error> {
-    crate::disk_sampling::sampled::<Micromath, V>(
+    crate::disk_sampling::sampled::<Micromath>(
         receiver,
         receiver_normal,
         vertices,
         subdivisions,
-        visibility,
+        &mut crate::disk_sampling::Hook(visibility),
     )
 }

@@ -93,6 +93,11 @@ impl Backend for Micromath {
         // micromath's estimate is off by up to a few percent, and the
         // contour sum's fan terms scale with it directly; one Newton step
         // (one division) brings it to about 1e-3 of that.
+        // sqrt(0) must be 0 exactly (a zero vector area is an error):
+        // micromath's estimate of it is not.
+        if !(x > 0.0) {
+            return x;
+        }
         let s = micromath::F32(x).sqrt().0;
         if s > 0.0 { 0.5 * (s + x / s) } else { s }
     }

@@ -44,10 +44,13 @@ use crate::visibility::{Visibility, checked_fraction};
 ///
 /// In `[0, 1]` for every valid input and free of overflow at any scale;
 /// against the same formula evaluated exactly on the same inputs, within
-/// `16 ulp + 2⁻²⁴` (measured worst 7.8 ulp). The separation is formed
-/// exactly (two-sum) and the cosines by compensated dot products with the
-/// normals scaled exactly rather than rounded to unit length, so grazing
-/// angles (cosines down to 1e-6) keep the bound. Checked on 10 000 random
+/// `16 ulp + 2⁻²⁴` (measured worst 9.0 ulp over the accuracy report's
+/// 100 000 cases, and 9.3 ulp at grazing angles, cosines down to 1e-6). As
+/// for [`point_to_point`](crate::point_to_point), whose cosine pair it
+/// shares: plain `f32` products on inputs of ordinary size with well
+/// conditioned cosines; elsewhere the inputs scaled exactly, the separation
+/// formed exactly (two-sum) and the cosines by compensated dot products, so
+/// grazing angles keep the bound. Checked on 10 000 random
 /// and grazing poses by `tests/point_to_disk.rs`.
 #[inline]
 pub fn point_to_disk(

@@ -38,12 +38,19 @@ use crate::vec3::Vec3;
 ///
 /// # Accuracy
 ///
-/// Computed on the power-of-two-scaled separation, so no intermediate
-/// overflows or underflows. Against the formula evaluated exactly on the
-/// same inputs, within 16 ulp (measured worst 7.5 ulp): the separation is
-/// formed exactly (two-sum) and the cosines by compensated dot products
-/// with the normals scaled exactly rather than rounded to unit length, so
-/// grazing angles (cosines down to 1e-6) keep the bound. The bound holds
+/// No intermediate overflows or underflows at any scale. Inputs of
+/// ordinary size (normals of length `2⁻²⁰…2²⁰`, points `2⁻¹⁵…2¹⁵` apart)
+/// whose cosines are well conditioned (each cosine's three products
+/// summing in magnitude to at most twice it) are evaluated as given, with
+/// plain `f32` products; all others (extreme scales, grazing angles where
+/// the products cancel, errors) are scaled exactly by powers of two, the
+/// separation formed exactly (two-sum) and the cosines by compensated dot
+/// products, which gives bit for bit the plain result wherever both apply
+/// (so scaling a scene by `2^k` scales the kernel by `2^-2k` exactly).
+/// Against the formula evaluated exactly on the same inputs, within 16 ulp
+/// (measured worst 9.4 ulp over the accuracy report's 100 000 cases,
+/// `examples/accuracy`, and 7.6 ulp at grazing angles, cosines down to
+/// 1e-6). The bound holds
 /// for cosines of at least `2⁻¹⁰⁰` (directions farther than 1e-30 rad from
 /// either surface's plane); below that the products forming a cosine reach
 /// the subnormal range and lose precision, and the kernel, still finite and

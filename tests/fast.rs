@@ -82,6 +82,17 @@ fn same_errors() {
         fast::point_to_disk(Vec3::ZERO, Vec3::Z, Vec3::Z, -Vec3::Z, -1.0),
         Err(Error::NegativeArea)
     );
+    // Collinear vertices: a zero vector area, whose square root must be 0
+    // with micromath too (its estimate of sqrt(0) is not).
+    let line = [
+        Vec3::new(0.0, 0.0, 1.0),
+        Vec3::new(1.0, 0.0, 1.0),
+        Vec3::new(2.0, 0.0, 1.0),
+    ];
+    assert_eq!(
+        fast::point_to_polygon(Vec3::ZERO, Vec3::Z, &line),
+        Err(Error::ZeroArea)
+    );
     let sq = [
         Vec3::new(0.0, 0.0, 1.0),
         Vec3::new(0.0, 1.0, 1.0),
