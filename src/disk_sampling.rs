@@ -3,7 +3,7 @@
 use crate::error::Error;
 use crate::math::{Backend, Libm};
 use crate::plane::{ReceiverFrame, check_vertices, polygon_normal};
-use crate::point_to_point::{Separation, pair};
+use crate::point_to_point::{HEADROOM, Separation, pair};
 use crate::point_to_polygon::unit_interval;
 use crate::scale::{exponent_of, length, unit};
 use crate::vec3::Vec3;
@@ -147,7 +147,8 @@ pub(crate) fn sampled<M: Backend>(
                 lo: Vec3::ZERO,
                 k: e,
             };
-            let g = pair::<M>(nr, ns, sep.hi, Some(&sep.lo))
+            // The unit normals with the scaled path's headroom (exact).
+            let g = pair::<M>(nr * HEADROOM, ns * HEADROOM, sep.hi, Some(&sep.lo))
                 .at(sep.k)
                 .disk(area);
             if g == 0.0 {

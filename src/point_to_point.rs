@@ -97,11 +97,14 @@ pub(crate) fn scaled_pair(
     if area < 0.0 {
         return Err(Error::NegativeArea);
     }
-    let (nr, er) = normalized(receiver_normal);
-    let (ns, es) = normalized(source_normal);
+    let (_, er) = normalized(receiver_normal);
+    let (_, es) = normalized(source_normal);
     if er == ZERO || es == ZERO {
         return Err(Error::ZeroNormal);
     }
+    // Both normals with their largest component in [2¹⁰⁰, 2¹⁰¹).
+    let nr = receiver_normal.scaled_by_pow2(100_i32.saturating_sub(er));
+    let ns = source_normal.scaled_by_pow2(100_i32.saturating_sub(es));
     // The separation `(hi + lo) · 2^k`, exactly, `hi` with its largest
     // component in [1, 2). Prescale only when the difference overflows: a
     // prescale would round subnormal components, which may be all there is
@@ -141,6 +144,9 @@ fn numerator(n: Vec3, d: Vec3, lo: Option<&Vec3>) -> Option<f32> {
     lo.map(|lo| dot_split(n, d, *lo))
 }
 
+/// `2¹⁰⁰`, the headroom of the scaled path's normals.
+pub(crate) const HEADROOM: f32 = 1.267_650_6e30;
+
 /// The largest ratio of `Σ |nᵢ dᵢ|` to `|n · d|` for which the plain dot
 /// product is kept (see [`numerator`]).
 const CONDITION: f32 = 2.0;
@@ -179,7 +185,19 @@ pub(crate) struct Pair {
 /// powers of two only). With `lo`, the scaled inputs of [`Scaled`].
 #[inline(never)]
 pub(crate) fn pair<M: Backend>(nr: Vec3, ns: Vec3, d: Vec3, lo: Option<&Vec3>) -> Pair {
-    let (nr2, ns2, d2) = (nr.length_squared(), ns.length_squared(), d.length_squared());
+    // The scaled path's normals carry 2¹⁰⁰ of headroom (so that a component
+    // 2²²⁶ times smaller than the largest, which may be all that meets the
+    // separation, stays normal); their lengths are taken without it.
+    let (f, headroom) = if lo.is_some() {
+        (1.0 / HEADROOM, 200)
+    } else {
+        (1.0, 0)
+    };
+    let (nr2, ns2, d2) = (
+        (nr * f).length_squared(),
+        (ns * f).length_squared(),
+        d.length_squared(),
+    );
     let undecided = Pair {
         d2,
         ..Pair::UNDECIDED
@@ -204,7 +222,7 @@ pub(crate) fn pair<M: Backend>(nr: Vec3, ns: Vec3, d: Vec3, lo: Option<&Vec3>) -
     let (ms, es) = split_exponent(cs);
     Pair {
         m: mr * ms / M::sqrt(nr2 * ns2) / d2,
-        e: er.saturating_add(es),
+        e: er.saturating_add(es).saturating_sub(headroom),
         d2,
         k: 0,
     }
