@@ -75,6 +75,19 @@ pub(crate) fn dot_split(a: Vec3, hi: Vec3, lo: Vec3) -> f32 {
     first + rest.iter().sum::<f32>()
 }
 
+/// `a · b` as accurate as if computed in twice the precision and then
+/// rounded (error about `ε |a · b| + ε² Σ |aᵢ bᵢ|`), for components well
+/// inside the range (below 4 at the call sites).
+#[inline]
+pub(crate) fn dot_accurate(a: Vec3, b: Vec3) -> f32 {
+    let (px, ex) = two_product(a.x, b.x);
+    let (py, ey) = two_product(a.y, b.y);
+    let (pz, ez) = two_product(a.z, b.z);
+    let (s, t1) = two_sum(px, py);
+    let (s, t2) = two_sum(s, pz);
+    s + (t1 + t2 + (ex + ey + ez))
+}
+
 /// One error-free pass over twelve terms (Ogita, Rump and Oishi's VecSum,
 /// in reverse): the running sum goes first, each step's rounding error
 /// takes its term's place. The terms' exact sum is unchanged.

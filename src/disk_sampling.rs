@@ -47,9 +47,17 @@ use crate::visibility::{Visibility, checked_fraction};
 /// # Errors
 ///
 /// Those of [`point_to_polygon`](crate::point_to_polygon), plus
-/// [`Error::ZeroSubdivisions`] for `subdivisions == 0` and
+/// [`Error::ZeroSubdivisions`] for `subdivisions == 0`,
+/// [`Error::TooManySubdivisions`] above [`MAX_SUBDIVISIONS`], and
 /// [`Error::InvalidVisibility`] when the hook returns NaN or a value outside
-/// `[0, 1]`. The cost is `(n − 2) · subdivisions²` disk evaluations.
+/// `[0, 1]`.
+///
+/// # Cost
+///
+/// `(n − 2) · subdivisions²` disk evaluations and as many visibility
+/// queries, each disk about one [`point_to_disk`](crate::point_to_disk)
+/// (the README's Cortex-M table gives its instruction count). At the cap,
+/// a quad is 131 072 disks: bound `subdivisions` by what a watchdog allows.
 pub fn point_to_polygon_disks<V: Visibility + ?Sized>(
     receiver: Vec3,
     receiver_normal: Vec3,
@@ -65,6 +73,13 @@ pub fn point_to_polygon_disks<V: Visibility + ?Sized>(
         visibility,
     )
 }
+
+/// The largest `subdivisions` that [`point_to_polygon_disks`] accepts:
+/// `256² = 65 536` disks per triangle of the fan. The disk sum's error
+/// falls as `1 / subdivisions²`, so beyond this the visibility hook, not
+/// the sampling, limits the accuracy, and the time per call (tens of
+/// milliseconds on a host) becomes a watchdog risk on firmware.
+pub const MAX_SUBDIVISIONS: u16 = 256;
 
 /// The world-space point `w0 + a (w1 − w0) + b (w2 − w0)` of a triangle,
 /// finite for any finite corners: formed from halved coordinates as
@@ -102,6 +117,9 @@ pub(crate) fn sampled<M: Backend, V: Visibility + ?Sized>(
     let ns = polygon_normal::<M>(vertices)?;
     if subdivisions == 0 {
         return Err(Error::ZeroSubdivisions);
+    }
+    if subdivisions > MAX_SUBDIVISIONS {
+        return Err(Error::TooManySubdivisions);
     }
     let frame = ReceiverFrame::new(receiver, vertices);
     let rel = |v: Vec3| frame.rel(v);

@@ -16,8 +16,10 @@ pub enum Error {
     NonFinite,
     /// A normal vector is zero, so it has no direction.
     ZeroNormal,
-    /// The receiving point coincides with the source point or the disk
-    /// centre, where the kernel is singular.
+    /// The receiving point coincides with the source point
+    /// ([`point_to_point`](crate::point_to_point)) or with the disk's
+    /// centre ([`point_to_disk`](crate::point_to_disk)), where the kernel
+    /// is singular.
     CoincidentPoints,
     /// A disk area is negative.
     NegativeArea,
@@ -46,6 +48,13 @@ pub enum Error {
     OutOfRange,
     /// A sampling density of zero was asked for.
     ZeroSubdivisions,
+    /// Two edges of a polygon that are not neighbours cross or touch, or
+    /// two neighbours fold back onto each other
+    /// ([`polygon_normal`](crate::polygon_normal), the checked way in).
+    SelfIntersecting,
+    /// More subdivisions were asked for than
+    /// [`MAX_SUBDIVISIONS`](crate::MAX_SUBDIVISIONS).
+    TooManySubdivisions,
     /// The point kernel is larger than `f32::MAX` (the two points are
     /// closer than about `1e-19` in the caller's units).
     Overflow,
@@ -56,7 +65,9 @@ impl fmt::Display for Error {
         f.write_str(match self {
             Error::NonFinite => "input is NaN or infinite",
             Error::ZeroNormal => "normal vector is zero",
-            Error::CoincidentPoints => "receiving point coincides with the source point",
+            Error::CoincidentPoints => {
+                "receiving point coincides with the source point or the disk centre"
+            }
             Error::NegativeArea => "area is negative",
             Error::TooFewVertices => "polygon has fewer than three vertices",
             Error::ZeroArea => "polygon has zero area",
@@ -65,6 +76,8 @@ impl fmt::Display for Error {
             Error::InvalidVisibility => "visible fraction is outside [0, 1]",
             Error::OutOfRange => "form factor is outside [0, 1]",
             Error::ZeroSubdivisions => "zero subdivisions asked for",
+            Error::SelfIntersecting => "polygon edges cross or touch (not a simple polygon)",
+            Error::TooManySubdivisions => "more subdivisions asked for than MAX_SUBDIVISIONS",
             Error::Overflow => "kernel value exceeds f32::MAX",
         })
     }

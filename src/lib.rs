@@ -15,6 +15,7 @@
 //! | [`clip_polygon`] | a polygon clipped to a half-space, into a fixed-capacity buffer |
 //! | [`is_wholly_behind`], [`pair_is_culled`] | whether a pair of one-sided polygons can be skipped |
 //! | [`with_visibility`] | an unoccluded form factor scaled by a coarse visibility estimate |
+//! | [`polygon_normal`] | a polygon's front normal, after every check including simplicity (the checked way in) |
 //!
 //! # Conventions
 //!
@@ -36,6 +37,46 @@
 //!   the receiver's tangent plane, a receiver behind a source: `Ok(0.0)`,
 //!   exactly. NaN or infinite input, zero normals, fewer than three
 //!   vertices, zero area: `Err`.
+//!
+//! - **Simple polygons.** The polygon functions do not test every call for
+//!   self-intersection (it costs `n (n − 3) / 2` edge pairs). For a
+//!   polygon whose edges cross, [`point_to_polygon`] returns Lambert's
+//!   contour sum itself: each region of the plane counted with its winding
+//!   number about the Newell normal (the vector area's direction, which
+//!   also decides the front), clipped to the tangent plane, the total
+//!   clamped to `[0, 1]`. A bow-tie whose larger loop faces the receiver
+//!   gives `F(larger loop) − F(smaller loop)`. Validate polygons once with
+//!   [`polygon_normal`], which refuses them with
+//!   [`Error::SelfIntersecting`].
+//!
+//! # My result is zero
+//!
+//! `Ok(0.0)` is the exact answer for a dark configuration, and the most
+//! common cause in practice is a source listed the wrong way round: a
+//! ceiling panel listed counter-clockwise *in plan view* (seen from above)
+//! faces up, away from the room below it. Check with [`polygon_normal`]:
+//! the receiver must be on the side the normal points to,
+//! `m · (p − v₀) > 0`. Reverse the vertex list to turn the source over.
+//! The other causes: the source wholly behind the receiver's tangent plane
+//! (the receiver normal points away from it), or the receiver in the
+//! source's plane.
+//!
+//! ```
+//! use formfactor::{point_to_polygon, polygon_normal, Vec3};
+//! let mut panel = [
+//!     Vec3::new(-0.3, -0.3, 2.0),
+//!     Vec3::new(0.3, -0.3, 2.0),
+//!     Vec3::new(0.3, 0.3, 2.0),
+//!     Vec3::new(-0.3, 0.3, 2.0),
+//! ];
+//! let desk = Vec3::ZERO;
+//! // Counter-clockwise seen from above: it faces up, the desk is behind it.
+//! assert!(polygon_normal(&panel)?.dot(desk - panel[0]) < 0.0);
+//! assert_eq!(point_to_polygon(desk, Vec3::Z, &panel)?, 0.0);
+//! panel.reverse();
+//! assert!(point_to_polygon(desk, Vec3::Z, &panel)? > 0.02);
+//! # Ok::<(), formfactor::Error>(())
+//! ```
 //!
 //! # Example
 //!
@@ -59,11 +100,20 @@
 //! # Features
 //!
 //! - `micromath`: adds the `fast` module, the same functions on
-//!   micromath's approximations (a few percent error). The default
-//!   functions are unaffected.
+//!   micromath's approximations, measured against the accurate functions
+//!   at up to 0.3 % of the contour terms' magnitudes for polygons, 0.52 %
+//!   for the disk and 0.17 % for the kernel (the `fast` module's docs).
+//!   The default functions are unaffected.
 //! - `defmt`: derives `defmt::Format` on the public types.
+//! - `mint`: conversions between [`Vec3`] and `mint::Vector3<f32>` /
+//!   `mint::Point3<f32>`, the interoperability types that glam, nalgebra
+//!   and cgmath convert to and from.
+//!
+//! The crate re-exports [`heapless`], so that the output type of
+//! [`clip_polygon`] can be named without a dependency of one's own.
 
 #![no_std]
+#![cfg_attr(docsrs, feature(doc_cfg))]
 // One `unsafe` block in the whole crate: the FPU square root on hard-float
 // ARM (`math::hardware_sqrt`), measured to save 10–21 % per evaluation on a
 // Cortex-M4F. Everything else is checked safe by this lint.
@@ -88,28 +138,36 @@
 
 mod clip;
 mod compensated;
+mod crescent;
 mod cull;
 mod disk_sampling;
 mod error;
 #[cfg(feature = "micromath")]
+#[cfg_attr(docsrs, doc(cfg(feature = "micromath")))]
 pub mod fast;
 mod math;
 mod plane;
 mod point_to_disk;
 mod point_to_point;
 mod point_to_polygon;
+mod polygon_normal;
 mod scale;
 mod vec3;
 mod visibility;
 
 pub use clip::clip_polygon;
 pub use cull::{is_wholly_behind, pair_is_culled};
+pub use disk_sampling::MAX_SUBDIVISIONS;
 pub use disk_sampling::point_to_polygon_disks;
 pub use error::Error;
+/// The fixed-capacity collections of [`clip_polygon`]'s output, re-exported
+/// so that `heapless::Vec<Vec3, N>` can be named without a dependency.
+pub use heapless;
 pub use plane::PLANARITY_TOLERANCE;
 pub use point_to_disk::{point_to_disk, point_to_disk_visible};
 pub use point_to_point::point_to_point;
 pub use point_to_polygon::point_to_polygon;
+pub use polygon_normal::polygon_normal;
 pub use vec3::Vec3;
 pub use visibility::{Unoccluded, Visibility, with_visibility};
 

@@ -42,10 +42,11 @@
 use core::f32::consts::PI;
 
 use crate::compensated::cross_split;
+use crate::crescent::crescent_sum;
 use crate::error::Error;
 use crate::math::{Backend, Libm};
 use crate::plane::{ReceiverFrame, Scan};
-use crate::scale::{frame_length, frame_length_of, unit};
+use crate::scale::{exponent_of, frame_length, frame_length_of, unit};
 use crate::vec3::Vec3;
 
 /// The form factor from a differential area at `receiver` to a planar
@@ -199,6 +200,15 @@ pub(crate) fn form_factor<M: Backend>(
         && let Some(f) = plain_sum::<M>(&frame, n, vertices)
     {
         return Ok(f);
+    }
+    // A source across the horizon: the crescent sum where it applies.
+    if M::RELATIVE_ATAN2 && low < 0.0 {
+        let scaled =
+            receiver_normal.scaled_by_pow2(exponent_of(receiver_normal.max_abs()).saturating_neg());
+        let len = M::sqrt(scaled.length_squared());
+        if let Some(s) = crescent_sum::<M>(&frame, scaled, len, n, vertices, start) {
+            return Ok(unit_interval(s * (0.5 / PI)));
+        }
     }
     let Some((head, tail)) = vertices.split_at_checked(start) else {
         return Ok(0.0);

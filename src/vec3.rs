@@ -199,3 +199,47 @@ impl From<Vec3> for [f32; 3] {
         [v.x, v.y, v.z]
     }
 }
+
+#[cfg(feature = "mint")]
+#[cfg_attr(docsrs, doc(cfg(feature = "mint")))]
+impl From<mint::Vector3<f32>> for Vec3 {
+    #[inline]
+    fn from(v: mint::Vector3<f32>) -> Vec3 {
+        Vec3::new(v.x, v.y, v.z)
+    }
+}
+
+#[cfg(feature = "mint")]
+#[cfg_attr(docsrs, doc(cfg(feature = "mint")))]
+impl From<Vec3> for mint::Vector3<f32> {
+    #[inline]
+    fn from(v: Vec3) -> mint::Vector3<f32> {
+        mint::Vector3 {
+            x: v.x,
+            y: v.y,
+            z: v.z,
+        }
+    }
+}
+
+#[cfg(feature = "mint")]
+#[cfg_attr(docsrs, doc(cfg(feature = "mint")))]
+impl From<mint::Point3<f32>> for Vec3 {
+    #[inline]
+    fn from(v: mint::Point3<f32>) -> Vec3 {
+        Vec3::new(v.x, v.y, v.z)
+    }
+}
+
+#[cfg(feature = "mint")]
+#[cfg_attr(docsrs, doc(cfg(feature = "mint")))]
+impl From<Vec3> for mint::Point3<f32> {
+    #[inline]
+    fn from(v: Vec3) -> mint::Point3<f32> {
+        mint::Point3 {
+            x: v.x,
+            y: v.y,
+            z: v.z,
+        }
+    }
+}

@@ -228,6 +228,8 @@ pub enum Goal {
     WellConditioned,
     /// Median ≤ 2 ulp, p99.9 ≤ 32 ulp, max ≤ 256 ulp.
     TinyFar,
+    /// Median ≤ 4 ulp, every case within 8 · floor + 64 (ulp + 2⁻²⁴).
+    Straddling,
     /// Every case within 8 · floor + 64 (ulp + 2⁻²⁴).
     IllConditioned,
     /// Every case within 16 ulp + 2⁻²⁴.
@@ -419,22 +421,59 @@ fn huge_close(rng: &mut Rng) -> Case {
     polygon(p, n, &v)
 }
 
+/// Sources across or just above the receiver's horizon, in four equal
+/// kinds: a convex source forced across the tangent plane near the
+/// horizon direction (the original family); a thin sliver of a source
+/// left above the plane (twice as often: the commonest clipped case in
+/// practice); and a source wholly above the plane but within a sliver of
+/// it. Triangles, octagons and 3-8 vertices, receivers near and far
+/// (distance 0.05-20), slivers 1e-4-0.3 of the source's height range.
 fn straddling(rng: &mut Rng) -> Case {
     loop {
         let p = cube(rng, 1.0);
         let n = sphere(rng);
-        let d = rng.range(0.5, 3.0);
+        let kind = rng.int(0, 3);
+        let d = if kind == 0 {
+            rng.range(0.5, 3.0)
+        } else {
+            rng.log_range(0.05, 20.0)
+        };
         let (u, _) = frame(rng, n);
         let beta = rng.range(-0.5, 0.5);
         let s = n * beta.sin() + u * beta.cos();
         let c = p + s * d;
         let m = hemisphere(rng, -s);
-        let k = rng.int(3, 8);
+        let k = match rng.int(0, 2) {
+            0 => 3,
+            1 => 8,
+            _ => rng.int(3, 8),
+        };
         let outline = convex_outline(rng, k);
         let radius = d * rng.range(0.3, 1.2);
-        let v = place(rng, &outline, c, m, radius);
+        let mut v = place(rng, &outline, c, m, radius);
         let h: Vec<f64> = v.iter().map(|&x| n.dot(x - p)).collect();
-        if h.iter().any(|&x| x > 0.0) && h.iter().any(|&x| x < 0.0) {
+        let (lo, hi) = h
+            .iter()
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &x| {
+                (a.min(x), b.max(x))
+            });
+        let span = hi - lo;
+        // Move the source along the receiver's normal so that the part
+        // above the plane is the asked-for sliver.
+        let shift = match kind {
+            0 => 0.0,
+            1 | 2 => -hi + span * rng.log_range(1e-4, 0.3),
+            _ => -lo + span * rng.log_range(1e-4, 0.1),
+        };
+        for x in &mut v {
+            *x = *x + n * shift;
+        }
+        let h: Vec<f64> = v.iter().map(|&x| n.dot(x - p)).collect();
+        let above = h.iter().any(|&x| x > 0.0);
+        let across = above && h.iter().any(|&x| x < 0.0);
+        // The receiver in front of the source's plane (m faces it).
+        let front = m.dot(p - v[0]) > 0.0;
+        if front && (if kind == 3 { above } else { across }) {
             return polygon(p, n, &v);
         }
     }
@@ -528,8 +567,8 @@ pub const FAMILIES: &[Family] = &[
     },
     Family {
         name: "straddling",
-        about: "sources forced across the tangent plane",
-        goal: Goal::WellConditioned,
+        about: "across or just above the horizon, slivers, near and far",
+        goal: Goal::Straddling,
         full: 50_000,
         short: 10_000,
         make: straddling,

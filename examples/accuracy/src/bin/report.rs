@@ -142,6 +142,9 @@ struct Summary {
     zero_violations: usize,
     zero_ties: usize,
     median: f64,
+    /// The median of the floor, in ulps: what exact maths on the rounded
+    /// differences would reach.
+    floor_median: f64,
     p99: f64,
     p999: f64,
     max_ulps: f64,
@@ -170,6 +173,8 @@ fn summarise(family: &Family, out: &[Outcome]) -> Summary {
         .collect();
     let mut ulps: Vec<f64> = valued.iter().map(|o| o.ulps()).collect();
     ulps.sort_by(f64::total_cmp);
+    let mut floors: Vec<f64> = valued.iter().map(|o| o.floor / o.ulp).collect();
+    floors.sort_by(f64::total_cmp);
     let arg_max = |set: &[&Outcome], key: &dyn Fn(&Outcome) -> f64| {
         set.iter()
             .max_by(|a, b| key(a).total_cmp(&key(b)))
@@ -185,6 +190,7 @@ fn summarise(family: &Family, out: &[Outcome]) -> Summary {
         zero_violations: out.iter().filter(|o| o.hard_zero_violation()).count(),
         zero_ties: out.iter().filter(|o| o.decided_by_rounding()).count(),
         median: quantile(&ulps, 0.5),
+        floor_median: quantile(&floors, 0.5),
         p99: quantile(&ulps, 0.99),
         p999: quantile(&ulps, 0.999),
         max_ulps: ulps.last().copied().unwrap_or(f64::NAN),
@@ -227,6 +233,14 @@ fn goal_missed(family: &Family, s: &Summary) -> Option<String> {
             }
             if !(s.max_ulps <= 256.0) {
                 why.push(format!("max {:.1} ulp > 256", s.max_ulps));
+            }
+        }
+        Goal::Straddling => {
+            if !(s.median <= 4.0) {
+                why.push(format!("median {:.3} ulp > 4", s.median));
+            }
+            if !(s.max_ratio <= 1.0) {
+                why.push(format!("allowance ratio {:.3} > 1", s.max_ratio));
             }
         }
         Goal::IllConditioned => {
@@ -366,7 +380,7 @@ fn main() -> ExitCode {
     );
     println!(
         "allowance ratio = max err / (8 floor + 64 (ulp + 2^-24)); floor = |ref(fl32(v-p)) - \
-         ref(v-p)|; <=64 = share of cases with err <= 64 (ulp + 2^-24)."
+         ref(v-p)|; <=64 = share of cases with err <= 64 (ulp + 2^-24); floor (column) = the floor's median in ulps."
     );
     println!(
         "zero/≠0/tie: cases whose reference is 0 by construction (receiver behind, source wholly \
@@ -379,7 +393,7 @@ fn main() -> ExitCode {
     );
     println!();
     println!(
-        "{:<12} {:>6} {:>4} {:>7} {:>6} {:>11} {:>7} {:>9} {:>9} {:>9} {:>9} {:>9} {:>9}",
+        "{:<12} {:>6} {:>4} {:>7} {:>6} {:>11} {:>7} {:>7} {:>9} {:>9} {:>9} {:>9} {:>9} {:>9}",
         "family",
         "cases",
         "Err",
@@ -387,6 +401,7 @@ fn main() -> ExitCode {
         "out01",
         "zero/≠0/tie",
         "median",
+        "floor",
         "p99",
         "p99.9",
         "max ulp",
@@ -398,7 +413,7 @@ fn main() -> ExitCode {
     for &(f, _) in &jobs {
         let s = summarise(&FAMILIES[f], &by[f]);
         println!(
-            "{:<12} {:>6} {:>4} {:>7} {:>6} {:>11} {:>7} {:>9} {:>9} {:>9} {:>9.2e} {:>9} {:>8.4}%",
+            "{:<12} {:>6} {:>4} {:>7} {:>6} {:>11} {:>7} {:>7} {:>9} {:>9} {:>9} {:>9.2e} {:>9} {:>8.4}%",
             FAMILIES[f].name,
             s.count,
             s.errs,
@@ -406,6 +421,7 @@ fn main() -> ExitCode {
             s.out_of_range,
             format!("{}/{}/{}", s.ref_zeros, s.zero_violations, s.zero_ties),
             num(s.median),
+            num(s.floor_median),
             num(s.p99),
             num(s.p999),
             num(s.max_ulps),
@@ -438,6 +454,7 @@ fn main() -> ExitCode {
         let goal = match fam.goal {
             Goal::WellConditioned => "median <= 4 ulp, all <= 64 (ulp + 2^-24)",
             Goal::TinyFar => "median <= 2, p99.9 <= 32, max <= 256 ulp",
+            Goal::Straddling => "median <= 4 ulp, all <= 8 floor + 64 (ulp + 2^-24)",
             Goal::IllConditioned => "all <= 8 floor + 64 (ulp + 2^-24)",
             Goal::Formula => "all <= 16 ulp + 2^-24",
         };
