@@ -56,6 +56,7 @@ const MAX_ELEVATION: f32 = 0.5;
 /// subnormal scale). `normal` is the receiver normal scaled exactly by a
 /// power of two (components below 2), `normal_len` its length, `unit` the
 /// unit normal; `start` is the index of a vertex strictly above the plane.
+#[inline(never)]
 pub(crate) fn crescent_sum<M: Backend>(
     frame: &ReceiverFrame,
     normal: Vec3,
@@ -77,18 +78,17 @@ pub(crate) fn crescent_sum<M: Backend>(
         let (a_in, b_in) = (ha >= 0.0, hb >= 0.0);
         if a_in || b_in {
             // The edge vector from the input coordinates, and the part of
-            // it above the plane: from the crossing's exact parameter, so
-            // that a small piece keeps its relative accuracy.
+            // it above the plane, from the crossing's parameter.
             let e = frame.edge(a, b);
+            // Each crossing is interpolated from the kept end: a short
+            // piece beside the receiver keeps its position to ε of itself.
             let (r1, h1, e, h2) = if a_in && b_in {
                 (ra, ha, e, hb)
+            } else if a_in {
+                (ra, ha, e * (ha / (ha - hb)), 0.0)
             } else {
-                let t = ha / (ha - hb);
-                if a_in {
-                    (ra, ha, e * t, 0.0)
-                } else {
-                    (ra + e * t, 0.0, e * (1.0 - t), hb)
-                }
+                let piece = e * (hb / (hb - ha));
+                (rb - piece, 0.0, piece, hb)
             };
             let d = arc::<M>(unit, r1, h1, e, h2)?;
             sum += d;

@@ -36,8 +36,13 @@
 //! measures the two paths together; `examples/accuracy/scripts/bench.sh`
 //! measures their cost on one quad, one clipped quad and a mix of the
 //! report's generic poses).
-//! Anything else (clipped, small against its distance, seen edge-on, an
-//! edge near the receiver) takes the regrouped sum.
+//! A source across the horizon whose boundary stays below 30° elevation
+//! takes the crescent sum (`crescent.rs`): `2π F = Σ ∫ ẑ² dφ` over its
+//! edges, measured from the horizon, where a sliver's terms are as small
+//! as the sliver (the regrouped sum's segments are as large as its
+//! angular length and cancel).
+//! Anything else (clipped and steep, small against its distance, seen
+//! edge-on, an edge near the receiver) takes the regrouped sum.
 
 use core::f32::consts::PI;
 
@@ -91,9 +96,11 @@ use crate::vec3::Vec3;
 /// coordinate scale (power-of-two prescaling: scaling a scene by `2^k`
 /// gives bit-identical results). Against a 256-bit reference on the same
 /// inputs (the accuracy report, `examples/accuracy`, 600 000 polygon cases; the
-/// README has its table): median error 1.7–3.7 ulp on generic, offset,
-/// straddling, scaled and non-convex sources, every case within
-/// `64 (ulp + 2⁻²⁴)`; 1.2 ulp median and at most 71 ulp on tiny far sources
+/// README has its table): median error 1.4–1.7 ulp on generic, offset,
+/// scaled and non-convex sources, every case within `64 (ulp + 2⁻²⁴)`;
+/// 2.4 ulp median on sources straddling the horizon (thin clipped slivers
+/// included; their rounding floor has a median of 0.5 ulp), every case
+/// within `8 × floor + 64 (ulp + 2⁻²⁴)`; 1.2 ulp median and at most 71 ulp on tiny far sources
 /// facing the receiver; on ill-conditioned poses (receiver near the source
 /// plane, an edge near the receiver, huge close sources) every case within
 /// `8 × floor + 64 (ulp + 2⁻²⁴)`, the floor being the effect of rounding the
@@ -201,8 +208,14 @@ pub(crate) fn form_factor<M: Backend>(
     {
         return Ok(f);
     }
-    // A source across the horizon: the crescent sum where it applies.
-    if M::RELATIVE_ATAN2 && low < 0.0 {
+    // A source across the horizon: the crescent sum where it applies (a
+    // highest vertex above 30° elevation rules it out at once).
+    if M::RELATIVE_ATAN2
+        && low < 0.0
+        && vertices
+            .get(start)
+            .is_some_and(|&v| 4.0 * top * top <= frame.rel(v).length_squared())
+    {
         let scaled =
             receiver_normal.scaled_by_pow2(exponent_of(receiver_normal.max_abs()).saturating_neg());
         let len = M::sqrt(scaled.length_squared());

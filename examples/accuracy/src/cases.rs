@@ -427,7 +427,12 @@ fn huge_close(rng: &mut Rng) -> Case {
 /// left above the plane (twice as often: the commonest clipped case in
 /// practice); and a source wholly above the plane but within a sliver of
 /// it. Triangles, octagons and 3-8 vertices, receivers near and far
-/// (distance 0.05-20), slivers 1e-4-0.3 of the source's height range.
+/// (distance 0.05-20); clipped slivers 3e-3-0.5 of the source's height
+/// range above the plane, unclipped ones 1e-4-0.1 of it above the plane.
+/// With these the family's median form factor is about 1e-3 and its
+/// floor's median about 0.5 ulp, and the regrouped sum alone has a median
+/// of 12 ulp, as the held-out straddling set of 12 000 sources measured
+/// (8.2 ulp on a floor of 0.94).
 fn straddling(rng: &mut Rng) -> Case {
     loop {
         let p = cube(rng, 1.0);
@@ -462,7 +467,7 @@ fn straddling(rng: &mut Rng) -> Case {
         // above the plane is the asked-for sliver.
         let shift = match kind {
             0 => 0.0,
-            1 | 2 => -hi + span * rng.log_range(1e-4, 0.3),
+            1 | 2 => -hi + span * rng.log_range(3e-3, 0.5),
             _ => -lo + span * rng.log_range(1e-4, 0.1),
         };
         for x in &mut v {

@@ -145,6 +145,8 @@ struct Summary {
     /// The median of the floor, in ulps: what exact maths on the rounded
     /// differences would reach.
     floor_median: f64,
+    /// The median reference value.
+    value_median: f64,
     p99: f64,
     p999: f64,
     max_ulps: f64,
@@ -175,6 +177,8 @@ fn summarise(family: &Family, out: &[Outcome]) -> Summary {
     ulps.sort_by(f64::total_cmp);
     let mut floors: Vec<f64> = valued.iter().map(|o| o.floor / o.ulp).collect();
     floors.sort_by(f64::total_cmp);
+    let mut values: Vec<f64> = valued.iter().map(|o| o.reference).collect();
+    values.sort_by(f64::total_cmp);
     let arg_max = |set: &[&Outcome], key: &dyn Fn(&Outcome) -> f64| {
         set.iter()
             .max_by(|a, b| key(a).total_cmp(&key(b)))
@@ -191,6 +195,7 @@ fn summarise(family: &Family, out: &[Outcome]) -> Summary {
         zero_ties: out.iter().filter(|o| o.decided_by_rounding()).count(),
         median: quantile(&ulps, 0.5),
         floor_median: quantile(&floors, 0.5),
+        value_median: quantile(&values, 0.5),
         p99: quantile(&ulps, 0.99),
         p999: quantile(&ulps, 0.999),
         max_ulps: ulps.last().copied().unwrap_or(f64::NAN),
@@ -380,7 +385,7 @@ fn main() -> ExitCode {
     );
     println!(
         "allowance ratio = max err / (8 floor + 64 (ulp + 2^-24)); floor = |ref(fl32(v-p)) - \
-         ref(v-p)|; <=64 = share of cases with err <= 64 (ulp + 2^-24); floor (column) = the floor's median in ulps."
+         ref(v-p)|; <=64 = share of cases with err <= 64 (ulp + 2^-24); F med = the median reference value; floor (column) = the floor's median in ulps."
     );
     println!(
         "zero/≠0/tie: cases whose reference is 0 by construction (receiver behind, source wholly \
@@ -393,13 +398,14 @@ fn main() -> ExitCode {
     );
     println!();
     println!(
-        "{:<12} {:>6} {:>4} {:>7} {:>6} {:>11} {:>7} {:>7} {:>9} {:>9} {:>9} {:>9} {:>9} {:>9}",
+        "{:<12} {:>6} {:>4} {:>7} {:>6} {:>11} {:>8} {:>7} {:>7} {:>9} {:>9} {:>9} {:>9} {:>9} {:>9}",
         "family",
         "cases",
         "Err",
         "NaN/Inf",
         "out01",
         "zero/≠0/tie",
+        "F med",
         "median",
         "floor",
         "p99",
@@ -413,13 +419,14 @@ fn main() -> ExitCode {
     for &(f, _) in &jobs {
         let s = summarise(&FAMILIES[f], &by[f]);
         println!(
-            "{:<12} {:>6} {:>4} {:>7} {:>6} {:>11} {:>7} {:>7} {:>9} {:>9} {:>9} {:>9.2e} {:>9} {:>8.4}%",
+            "{:<12} {:>6} {:>4} {:>7} {:>6} {:>11} {:>8.1e} {:>7} {:>7} {:>9} {:>9} {:>9} {:>9.2e} {:>9} {:>8.4}%",
             FAMILIES[f].name,
             s.count,
             s.errs,
             s.non_finite,
             s.out_of_range,
             format!("{}/{}/{}", s.ref_zeros, s.zero_violations, s.zero_ties),
+            s.value_median,
             num(s.median),
             num(s.floor_median),
             num(s.p99),
