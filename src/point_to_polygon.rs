@@ -550,7 +550,7 @@ impl Sum {
             self.fan += self.n.dot(a.u.cross(b.u));
             return;
         }
-        self.arc::<M>(-self.n.dot(c) / cl, c, M::atan2(s, d), a, b, 0);
+        self.arc::<M>(-self.n.dot(c) / cl, c, M::atan2(s, d), a, b);
     }
 
     /// A horizon edge from `x` to `y`, in the tangent plane: its great
@@ -560,54 +560,88 @@ impl Sum {
         let n = self.n;
         let s = n.dot(x.r.cross(y.r));
         let (w, axis) = if s < 0.0 { (1.0, -n) } else { (-1.0, n) };
-        self.arc::<M>(w, axis, M::atan2(s.abs(), x.r.dot(y.r)), x, y, 0);
+        self.arc::<M>(w, axis, M::atan2(s.abs(), x.r.dot(y.r)), x, y);
     }
 
     /// The arc of angle `theta` from `a` to `b` about `axis` (any length), with weight
     /// `w`: its segment and its chord's fan triangle, halved while longer
-    /// than [`SERIES_LIMIT`].
-    #[inline(always)]
-    fn arc<M: Backend>(
-        &mut self,
-        w: f32,
-        axis: Vec3,
-        theta: f32,
-        a: &Point,
-        b: &Point,
-        depth: u32,
-    ) {
-        if theta <= SERIES_LIMIT || depth >= 3 {
-            self.segments += w * theta_minus_sin(theta);
-            self.fan += self.n.dot(a.u.cross(b.u));
+    /// than [`SERIES_LIMIT`] (at most three times). Out of line: one copy
+    /// for every kind of edge.
+    #[inline(never)]
+    fn arc<M: Backend>(&mut self, w: f32, axis: Vec3, theta: f32, a: &Point, b: &Point) {
+        let (mut piece, mut levels) = (theta, 0_u32);
+        while !(piece <= SERIES_LIMIT) && levels < 3 {
+            piece *= 0.5;
+            levels += 1;
+        }
+        if levels == 0 {
+            self.piece(w, theta, a, b);
         } else {
-            self.halve::<M>(w, axis, theta, a, b, depth);
+            self.halves::<M>(w, axis, piece, levels, a, b);
         }
     }
 
-    /// [`arc`](Self::arc) for an arc longer than [`SERIES_LIMIT`]: its two
-    /// halves.
+    /// One piece of an arc: its segment and its chord's fan triangle.
+    #[inline(always)]
+    fn piece(&mut self, w: f32, theta: f32, a: &Point, b: &Point) {
+        self.segments += w * theta_minus_sin(theta);
+        self.fan += self.n.dot(a.u.cross(b.u));
+    }
+
+    /// [`arc`](Self::arc) for an arc halved `levels` times: its
+    /// `2^levels` pieces of angle `piece`, in order along the arc, each
+    /// split at the midpoint of its parent (the same points and the same
+    /// order of additions as halving it recursively, without recursion:
+    /// the right ends still to visit wait in a fixed array, one per level).
     #[inline(never)]
-    fn halve<M: Backend>(
+    fn halves<M: Backend>(
         &mut self,
         w: f32,
         axis: Vec3,
-        theta: f32,
+        piece: f32,
+        levels: u32,
         a: &Point,
         b: &Point,
-        depth: u32,
     ) {
-        // The arc's midpoint: along the bisector axis × (â − b̂), well
-        // conditioned for long arcs (|â − b̂| > 1.3), also near θ = π.
+        let mut pending = [(*b, 0_u32); 3];
+        let mut waiting = 0_usize;
+        let (mut left, mut right, mut depth) = (*a, *b, 0_u32);
+        loop {
+            if depth < levels {
+                // Down to the left half; its right half waits.
+                let mid = self.midpoint::<M>(axis, &left, &right);
+                depth += 1;
+                if let Some(slot) = pending.get_mut(waiting) {
+                    *slot = (right, depth);
+                    waiting += 1;
+                }
+                right = mid;
+                continue;
+            }
+            self.piece(w, piece, &left, &right);
+            let Some(k) = waiting.checked_sub(1) else {
+                break;
+            };
+            let Some(&(next, d)) = pending.get(k) else {
+                break;
+            };
+            waiting = k;
+            (left, right, depth) = (right, next, d);
+        }
+    }
+
+    /// The midpoint of the arc from `a` to `b` about `axis`: along the
+    /// bisector `axis × (â − b̂)`, well conditioned for long arcs
+    /// (`|â − b̂| > 1.3`), also near `θ = π`.
+    #[inline(always)]
+    fn midpoint<M: Backend>(&self, axis: Vec3, a: &Point, b: &Point) -> Point {
         let m = axis.cross(a.r / a.len - b.r / b.len);
         let r = m / frame_length::<M>(m);
-        let mid = Point {
+        Point {
             r,
             len: 1.0,
             u: r - self.q,
-        };
-        let half = 0.5 * theta;
-        self.arc::<M>(w, axis, half, a, &mid, depth.saturating_add(1));
-        self.arc::<M>(w, axis, half, &mid, b, depth.saturating_add(1));
+        }
     }
 
     #[inline]
