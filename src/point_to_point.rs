@@ -5,7 +5,7 @@ use core::f32::consts::PI;
 use crate::compensated::{difference, dot_split};
 use crate::error::Error;
 use crate::math::{Backend, Libm};
-use crate::scale::{ZERO, mul_pow2, normalized, split_exponent};
+use crate::scale::{ZERO, max_exponent, mul_pow2, split_exponent};
 use crate::vec3::Vec3;
 
 /// The form-factor kernel between two differential areas, per unit source
@@ -97,8 +97,7 @@ pub(crate) fn scaled_pair(
     if area < 0.0 {
         return Err(Error::NegativeArea);
     }
-    let (_, er) = normalized(receiver_normal);
-    let (_, es) = normalized(source_normal);
+    let (er, es) = (max_exponent(receiver_normal), max_exponent(source_normal));
     if er == ZERO || es == ZERO {
         return Err(Error::ZeroNormal);
     }
@@ -115,11 +114,14 @@ pub(crate) fn scaled_pair(
         (0.25, -2)
     };
     let (hi, lo) = difference(source * f, receiver * f);
-    let (hi, e) = normalized(hi);
+    let e = max_exponent(hi);
     if e == ZERO {
         return Err(Error::CoincidentPoints);
     }
-    let lo = lo.scaled_by_pow2(e.saturating_neg());
+    let (hi, lo) = (
+        hi.scaled_by_pow2(e.saturating_neg()),
+        lo.scaled_by_pow2(e.saturating_neg()),
+    );
     // Written through `out`: a returned `Result<Pair, _>` is moved by
     // `memcpy` on 32-bit ARM, which then links 730 bytes of it.
     *out = pair::<Libm>(nr, ns, hi, Some(&lo)).at(e.saturating_sub(pre));
@@ -243,8 +245,9 @@ impl Pair {
         Pair { k, ..self }
     }
 
-    /// The kernel `m 2^e / (π d2) · 2^(2k)`.
-    #[inline]
+    /// The kernel `m 2^e / (π d2) · 2^(2k)`. Out of line: one copy for
+    /// both paths.
+    #[inline(never)]
     fn kernel(&self) -> Result<f32, Error> {
         let k = self.k;
         if self.m == 0.0 {

@@ -68,44 +68,35 @@ fn mul_pow2_steps(x: f32, e: i32) -> f32 {
     x * pow2(e)
 }
 
-/// `v · 2^-e`, with `e` the exponent of its largest component (which then
-/// lies in `[1, 2)`), and `e`, for a finite `v`; `e` is [`ZERO`] for the
-/// zero vector. Out of line: one copy serves every caller.
+/// The exponent `e` of the largest component of a finite `v` (the one
+/// that `v · 2^-e` brings into `[1, 2)`), or [`ZERO`] for the zero vector.
+/// Out of line: one copy serves every caller.
 #[inline(never)]
-pub(crate) fn normalized(v: Vec3) -> (Vec3, i32) {
+pub(crate) fn max_exponent(v: Vec3) -> i32 {
     let (x, y, z) = (v.x.abs(), v.y.abs(), v.z.abs());
     let m = if x > y { x } else { y };
     let m = if z > m { z } else { m };
-    if m == 0.0 {
-        return (v, ZERO);
-    }
-    let e = exponent_of(m);
-    (v.scaled_by_pow2(e.saturating_neg()), e)
+    if m == 0.0 { ZERO } else { split_exponent(m).1 }
 }
 
-/// The exponent [`normalized`] gives the zero vector.
+/// The exponent [`max_exponent`] gives the zero vector.
 pub(crate) const ZERO: i32 = i32::MIN;
 
 /// `x = m · 2^e` with `m ∈ [1, 2)`, for finite `x > 0` (subnormals
-/// included; scaling them up is exact).
+/// included: scaled up by `2⁶⁴` first, exactly).
 #[inline]
 pub(crate) fn split_exponent(x: f32) -> (f32, i32) {
-    let bits = x.to_bits();
-    let biased = (bits >> 23) & 0xff;
-    if x > 0.0 && biased != 0 && biased != 0xff {
-        // Normal: the mantissa's bits with the exponent of 1.
-        let m = f32::from_bits((bits & 0x007f_ffff) | 0x3f80_0000);
-        return (m, (biased as i32).saturating_sub(127));
-    }
-    split_subnormal(x)
-}
-
-/// [`split_exponent`] for subnormal (or invalid) `x`, out of line.
-#[cold]
-#[inline(never)]
-fn split_subnormal(x: f32) -> (f32, i32) {
-    let e = exponent_of(x);
-    (mul_pow2(x, e.saturating_neg()), e)
+    // 2⁶⁴, and 2⁻¹²⁶ (the smallest normal f32).
+    const UP: f32 = 18_446_744_073_709_551_616.0;
+    let (y, shift) = if x < f32::MIN_POSITIVE {
+        (x * UP, 64)
+    } else {
+        (x, 0)
+    };
+    let bits = y.to_bits();
+    let m = f32::from_bits((bits & 0x007f_ffff) | 0x3f80_0000);
+    let biased = ((bits >> 23) & 0xff) as i32;
+    (m, biased.saturating_sub(127).saturating_sub(shift))
 }
 
 /// The unit vector along `v`, or `None` for a zero or non-finite `v`.
