@@ -22,14 +22,16 @@
 //! **Code size.** `point_to_point` and `point_to_disk` here share the
 //! accurate functions' out-of-line path for errors, extreme scales and
 //! grazing angles (which always uses the accurate square root); only their
-//! plain path is their own, about 0.6 KB each on a Cortex-M4F beside the
-//! accurate function. `point_to_polygon` and `point_to_polygon_disks` are
-//! the accurate functions' code instantiated on the other backend: linking
-//! all four beside the accurate ones adds 13.8 KB on a Cortex-M4F and
-//! 11.7 KB on a Cortex-M0 (opt-level "s", fat LTO; from `examples/cortex-m`
-//! run `FORMFACTOR_PROBE_ONLY=point_to_point,fast::point_to_point cargo build
-//! --release --features fast --bin probe` and the like, minus the `empty`
-//! probe, or read the `fast::` rows of `bash .ci/cortex-m.sh`).
+//! plain path is their own: beside the accurate function each adds about
+//! 0.6 KB on a Cortex-M4F and 0.7 to 0.8 KB on a Cortex-M0 (from
+//! `examples/cortex-m`, `FORMFACTOR_PROBE_ONLY=point_to_point,fast::point_to_point
+//! cargo build --release --features fast --bin probe` against
+//! `FORMFACTOR_PROBE_ONLY=point_to_point`, each minus the `empty` probe).
+//! `point_to_polygon` and `point_to_polygon_disks` are the accurate
+//! functions' code instantiated on the other backend: the whole module
+//! beside the accurate functions adds 12.6 KB on a Cortex-M4F and 12.9 KB
+//! on a Cortex-M0 (opt-level "s", fat LTO: the rows "all, with fast::*"
+//! and "all of the above" of `bash .ci/cortex-m.sh`).
 
 use crate::error::Error;
 use crate::math::Micromath;
