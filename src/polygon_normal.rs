@@ -36,10 +36,13 @@ use crate::vec3::Vec3;
 ///
 /// # Cost
 ///
-/// The form factors do not run this check on every call: it is
-/// `n (n − 3) / 2` pairs of edges, which
-/// `examples/accuracy/scripts/bench.sh` measures against one
-/// `point_to_polygon` call. Validate a polygon once, where it is built.
+/// The form factors do not run this check on every call: with the
+/// validation it repeats it costs 0.71 of a
+/// [`point_to_polygon`](crate::point_to_polygon) call on a quad (1196
+/// x86-64 instructions) and 0.80 on the report's generic mix of 3–8
+/// vertices, as `examples/accuracy/scripts/bench.sh` measures; the
+/// simplicity test alone grows as the `n (n − 3) / 2` pairs of edges.
+/// Validate a polygon once, where it is built.
 ///
 /// # Example
 ///

@@ -30,4 +30,15 @@ for case in quad clipped generic; do
   unset per
 done
 echo
+echo "polygon_normal, the checked way in (validation and the simplicity test), per call"
+printf '%-8s %12s %22s\n' case check "share of point_to_polygon"
+for case in quad generic; do
+  a=$(count "$case" check "$lo"); b=$(count "$case" check "$hi")
+  c=$(( (b - a) / (hi - lo) ))
+  a=$(count "$case" crate "$lo"); b=$(count "$case" crate "$hi")
+  f=$(( (b - a) / (hi - lo) ))
+  printf '%-8s %12d %22s\n' "$case" "$c" "$(awk -v c="$c" -v f="$f" 'BEGIN { printf "%.2f", c / f }')"
+done
+
+echo
 "$bin"

@@ -155,10 +155,17 @@ const CASES: [Setup; 2] = [
 
 type Impl = fn(Vec3, Vec3, &[Vec3]) -> Result<f32, Error>;
 
+/// The checked way in, `polygon_normal` (every validation and the
+/// simplicity test), for its cost against one `point_to_polygon` call.
+fn check(_p: Vec3, _n: Vec3, v: &[Vec3]) -> Result<f32, Error> {
+    formfactor::polygon_normal(v).map(|m| m.x)
+}
+
 fn implementation(name: &str) -> Option<Impl> {
     match name {
         "crate" => Some(formfactor::point_to_polygon),
         "baseline" => Some(baseline),
+        "check" => Some(check),
         _ => None,
     }
 }
@@ -217,7 +224,7 @@ fn calls(f: Impl, s: &Inputs, count: u64) -> f32 {
 }
 
 fn usage() -> ExitCode {
-    eprintln!("usage: bench | bench count (quad|clipped|generic) (crate|baseline) N");
+    eprintln!("usage: bench | bench count (quad|clipped|generic) (crate|baseline|check) N");
     ExitCode::from(2)
 }
 
