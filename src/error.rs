@@ -40,6 +40,14 @@ pub enum Error {
     /// The point kernel is larger than `f32::MAX` (the two points are
     /// closer than about `1e-19` in the caller's units).
     Overflow,
+    /// A quadrature tolerance is zero, negative, NaN or infinite, or its
+    /// evaluation budget is zero.
+    InvalidTolerance,
+    /// A view-factor matrix buffer is not `N × N` for `N` polygons.
+    MatrixSize,
+    /// A range of matrix rows is empty-ended, reversed or reaches past the
+    /// last polygon.
+    RowRange,
 }
 
 impl fmt::Display for Error {
@@ -57,6 +65,9 @@ impl fmt::Display for Error {
             Error::OutOfRange => "form factor is outside [0, 1]",
             Error::ZeroSubdivisions => "zero subdivisions asked for",
             Error::Overflow => "kernel value exceeds f32::MAX",
+            Error::InvalidTolerance => "tolerance is not positive and finite, or the budget is zero",
+            Error::MatrixSize => "matrix buffer is not N x N for N polygons",
+            Error::RowRange => "row range is reversed or out of bounds",
         })
     }
 }

@@ -12,6 +12,7 @@
 //! | [`point_to_disk_visible`] | the same times the caller's visibility `vis(r, s)` |
 //! | [`point_to_polygon`] | the exact point-to-polygon form factor (Lambert's contour sum), clipped to the receiver's tangent plane |
 //! | [`point_to_polygon_disks`] | a polygon as disks sampled over its area, one visibility query each |
+//! | [`polygon_to_polygon`], [`polygon_to_polygon_with`] | the form factor between two polygons (adaptive quadrature of the exact point factor over the receiver), with an error estimate |
 //! | [`clip_polygon`] | a polygon clipped to a half-space, into a fixed-capacity buffer |
 //! | [`is_wholly_behind`], [`pair_is_culled`] | whether a pair of one-sided polygons can be skipped |
 //! | [`with_visibility`] | an unoccluded form factor scaled by a coarse visibility estimate |
@@ -98,7 +99,9 @@ mod plane;
 mod point_to_disk;
 mod point_to_point;
 mod point_to_polygon;
+mod polygon_to_polygon;
 mod scale;
+mod triangle_rule;
 mod vec3;
 mod visibility;
 
@@ -110,6 +113,9 @@ pub use plane::PLANARITY_TOLERANCE;
 pub use point_to_disk::{point_to_disk, point_to_disk_visible};
 pub use point_to_point::point_to_point;
 pub use point_to_polygon::point_to_polygon;
+pub use polygon_to_polygon::{
+    Estimate, LEAF_CAPACITY, Tolerance, polygon_to_polygon, polygon_to_polygon_with,
+};
 pub use vec3::Vec3;
 pub use visibility::{Unoccluded, Visibility, with_visibility};
 

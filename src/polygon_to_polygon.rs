@@ -1,0 +1,662 @@
+//! The form factor between two finite polygons: the exact point-to-polygon
+//! factor integrated over the receiver by adaptive triangle quadrature.
+//!
+//! Method: `F(r → s) = (1/A_r) ∫ F_point(x) dA` (Cohen & Wallace,
+//! *Radiosity and Realistic Image Synthesis*, 1993, §4.9; the inner factor
+//! exact by Lambert's contour sum, [`point_to_polygon`]). The receiver is
+//! clipped to the source's front half-space (the integrand has a kink
+//! along that line), cut into triangles fanned from the centroid of its
+//! front part, and each triangle integrated by the 7-point degree-5 rule
+//! (Radon; Stroud T2:5-1), whose nodes are strictly inside. A triangle's
+//! error is estimated by comparing its rule with the sum of the rule on its
+//! four midpoint children, the better value. Refinement is global (Piessens
+//! et al., QUADPACK, 1983, in two dimensions): the leaf with the largest
+//! estimate is split until the sum of the estimates meets the tolerance. A
+//! purely local tolerance could never be met near the two ends of an edge
+//! shared with the source, where the integrand is singular; global
+//! refinement spends its evaluations there only as far as they pay.
+//!
+//! Memory: the leaves live in a fixed array on the stack
+//! ([`LEAF_CAPACITY`] of 40 bytes each, 2.5 KiB). When it is full, the
+//! leaves with the smallest estimates are retired (their values and
+//! estimates summed, no longer refinable) to make room, so the capacity
+//! bounds the stack, not the accuracy; what was retired stays counted in
+//! the returned estimate.
+
+use crate::clip::clip_polygon;
+use crate::cull::pair_is_culled;
+use crate::error::Error;
+use crate::math::Libm;
+use crate::plane::polygon_normal;
+use crate::point_to_polygon::point_to_polygon;
+use crate::scale::exponent_of;
+use crate::triangle_rule::{NODES, POINTS};
+use crate::vec3::Vec3;
+
+/// How accurately [`polygon_to_polygon_with`] should integrate, and how
+/// much it may spend.
+///
+/// ```text
+/// stop when  Σ error estimates ≤ relative · F   (converged)
+///       or   the next split would pass max_evaluations   (not converged)
+/// ```
+///
+/// `relative` must be a positive finite number; below about `1e-7` (the
+/// `f32` resolution of `F`) it can only end by the budget.
+/// `max_evaluations` counts [`point_to_polygon`] calls and must be
+/// positive. The first pass always runs in full: 35 evaluations per
+/// triangle of the receiver's fan (one or two per receiver edge), so a
+/// budget below that is exceeded once, by that pass.
+#[derive(Clone, Copy, Debug, PartialEq)]
+#[cfg_attr(feature = "defmt", derive(defmt::Format))]
+pub struct Tolerance {
+    /// The relative error sought, as a fraction of `F`.
+    pub relative: f32,
+    /// The most `point_to_polygon` evaluations to spend (beyond the
+    /// first pass).
+    pub max_evaluations: u32,
+}
+
+impl Tolerance {
+    /// The tolerance of [`polygon_to_polygon`]: `1e-6` relative, at most
+    /// 40 000 evaluations.
+    pub const DEFAULT: Tolerance = Tolerance {
+        relative: 1e-6,
+        max_evaluations: 40_000,
+    };
+
+    /// A tolerance from its two fields.
+    #[inline]
+    #[must_use]
+    pub const fn new(relative: f32, max_evaluations: u32) -> Tolerance {
+        Tolerance {
+            relative,
+            max_evaluations,
+        }
+    }
+
+    /// Checks the fields ([`Error::InvalidTolerance`]).
+    fn check(&self) -> Result<(), Error> {
+        if self.relative > 0.0 && self.relative.is_finite() && self.max_evaluations > 0 {
+            Ok(())
+        } else {
+            Err(Error::InvalidTolerance)
+        }
+    }
+}
+
+impl Default for Tolerance {
+    #[inline]
+    fn default() -> Tolerance {
+        Tolerance::DEFAULT
+    }
+}
+
+/// A form factor with its error estimate and its cost.
+#[derive(Clone, Copy, Debug, PartialEq)]
+#[cfg_attr(feature = "defmt", derive(defmt::Format))]
+pub struct Estimate {
+    /// The form factor, in `[0, 1]`.
+    pub value: f32,
+    /// The estimated absolute error of `value`: the sum over the leaves of
+    /// `|Q(T) − Σ Q(children)|` plus `f32` rounding (`2⁻²² · value`).
+    /// Finite and non-negative; 0 for an exact 0.
+    pub error: f32,
+    /// The number of [`point_to_polygon`] evaluations spent.
+    pub evaluations: u32,
+    /// Whether `error ≤ relative · value` was reached (`false` when the
+    /// budget ended the refinement first).
+    pub converged: bool,
+}
+
+impl Estimate {
+    /// An exact zero.
+    const ZERO: Estimate = Estimate {
+        value: 0.0,
+        error: 0.0,
+        evaluations: 0,
+        converged: true,
+    };
+}
+
+/// How many leaves the refinement keeps on the stack (40 bytes each);
+/// beyond it the leaves with the smallest error estimates are retired.
+pub const LEAF_CAPACITY: usize = 64;
+
+/// Leaves are not split below `2⁻¹⁶` of their root triangle's side: below
+/// that the `f32` nodes no longer resolve the triangle.
+const MIN_SIDE: f32 = 1.0 / 65_536.0;
+
+/// The evaluations of one split: four children, each with its four
+/// children.
+const SPLIT_COST: u32 = 16 * POINTS;
+
+/// The rounding allowance of the estimate, relative to the value: the
+/// point factors' own error and the sums' (a few ulp of `F`).
+const ROUNDING: f32 = 1.0 / 4_194_304.0;
+
+/// The form factor from one polygon to another.
+///
+/// ```text
+/// F(r → s) = (1 / A_r) ∫_{A_r} point_to_polygon(x, n_r, s) dA(x)
+/// ```
+///
+/// the fraction of the energy leaving the receiver's front diffusely that
+/// arrives at the source's front: [`polygon_to_polygon_with`] at
+/// [`Tolerance::DEFAULT`], its value only. Reciprocity holds:
+/// `A_r F(r → s) = A_s F(s → r)`.
+///
+/// # Conventions
+///
+/// Both polygons are one-sided, with the crate's convention: the front is
+/// the side from which the vertices run counter-clockwise (the
+/// right-hand-rule normal points out of it). The receiver's normal is its
+/// own (Newell) normal. The result is exactly `0.0` when either polygon is
+/// wholly on or behind the other's plane ([`pair_is_culled`]), which
+/// includes a polygon paired with itself or with any coplanar polygon.
+/// Any simple planar polygons work, convex or not.
+///
+/// # Errors
+///
+/// For the receiver, then for the source, those of [`point_to_polygon`]
+/// for a source: [`Error::TooFewVertices`], [`Error::NonFinite`],
+/// [`Error::ZeroArea`], [`Error::NonPlanar`].
+///
+/// # Accuracy
+///
+/// Within `1e-6` relative on the published cases and `3e-6` relative
+/// (median below `3e-7`) on random pairs against an independent `f64`
+/// reference (`cargo test --release --test polygon_to_polygon --
+/// --nocapture` prints the figures; the README has the table).
+///
+/// # Example
+///
+/// ```
+/// use formfactor::{polygon_to_polygon, Vec3};
+/// // Two unit squares one unit apart, facing each other.
+/// let floor = [
+///     Vec3::new(0.0, 0.0, 0.0),
+///     Vec3::new(1.0, 0.0, 0.0),
+///     Vec3::new(1.0, 1.0, 0.0),
+///     Vec3::new(0.0, 1.0, 0.0),
+/// ];
+/// let ceiling = [
+///     Vec3::new(0.0, 0.0, 1.0),
+///     Vec3::new(0.0, 1.0, 1.0),
+///     Vec3::new(1.0, 1.0, 1.0),
+///     Vec3::new(1.0, 0.0, 1.0),
+/// ];
+/// let f = polygon_to_polygon(&floor, &ceiling)?;
+/// assert!((f - 0.199_824_9).abs() < 1e-6); // Howell C-11
+/// # Ok::<(), formfactor::Error>(())
+/// ```
+pub fn polygon_to_polygon(receiver: &[Vec3], source: &[Vec3]) -> Result<f32, Error> {
+    polygon_to_polygon_with(receiver, source, &Tolerance::DEFAULT).map(|e| e.value)
+}
+
+/// The form factor from one polygon to another, to a tolerance, with its
+/// error estimate and cost.
+///
+/// ```text
+/// F(r → s) = (1 / A_r) ∫_{A_r} point_to_polygon(x, n_r, s) dA(x)
+///          ≈ Σ_leaves (A_T / A_r) Σₖ wₖ point_to_polygon(xₖ, n_r, s)
+/// ```
+///
+/// Conventions as for [`polygon_to_polygon`]. The refinement stops when
+/// the summed estimate is at most `tolerance.relative · F` (`converged`),
+/// or when the next split (112 evaluations) would pass
+/// `tolerance.max_evaluations`; the estimate is then what was reached,
+/// never a silent claim.
+///
+/// # Errors
+///
+/// Those of [`polygon_to_polygon`], then [`Error::InvalidTolerance`] for a
+/// relative tolerance that is zero, negative, NaN or infinite, or a budget
+/// of zero evaluations.
+///
+/// # Accuracy
+///
+/// The estimate bounded the true error on every case of the tests
+/// (`tests/polygon_to_polygon.rs`, which print how conservative it is).
+/// Stack: about 3 KiB (the [`LEAF_CAPACITY`] leaves and the evaluation's).
+///
+/// # Example
+///
+/// ```
+/// use formfactor::{polygon_to_polygon_with, Tolerance, Vec3};
+/// let floor = [
+///     Vec3::new(0.0, 0.0, 0.0),
+///     Vec3::new(1.0, 0.0, 0.0),
+///     Vec3::new(1.0, 1.0, 0.0),
+///     Vec3::new(0.0, 1.0, 0.0),
+/// ];
+/// // A wall standing on the floor's edge y = 1, facing it.
+/// let wall = [
+///     Vec3::new(0.0, 1.0, 0.0),
+///     Vec3::new(1.0, 1.0, 0.0),
+///     Vec3::new(1.0, 1.0, 1.0),
+///     Vec3::new(0.0, 1.0, 1.0),
+/// ];
+/// let e = polygon_to_polygon_with(&floor, &wall, &Tolerance::new(1e-4, 10_000))?;
+/// assert!(e.converged && e.error <= 1e-4 * e.value);
+/// assert!((e.value - 0.200_043_8).abs() < 1e-4); // Howell C-14
+/// # Ok::<(), formfactor::Error>(())
+/// ```
+pub fn polygon_to_polygon_with(
+    receiver: &[Vec3],
+    source: &[Vec3],
+    tolerance: &Tolerance,
+) -> Result<Estimate, Error> {
+    let receiver_normal = polygon_normal::<Libm>(receiver)?;
+    let source_normal = polygon_normal::<Libm>(source)?;
+    tolerance.check()?;
+    if pair_is_culled(receiver, source)? {
+        return Ok(Estimate::ZERO);
+    }
+    let Some(&source_point) = source.first() else {
+        return Err(Error::TooFewVertices);
+    };
+    let Some(fan) = Fan::new(receiver, receiver_normal, source_point, source_normal) else {
+        return Ok(Estimate::ZERO);
+    };
+    let mut run = Refinement {
+        fan,
+        source,
+        leaves: [Leaf::EMPTY; LEAF_CAPACITY],
+        len: 0,
+        retired: Sum::ZERO,
+        retired_error: 0.0,
+        evaluations: 0,
+    };
+    run.integrate(tolerance)
+}
+
+/// Receiver coordinates relative to its first vertex, scaled by a power of
+/// two (exactly) so that the extent lies in `[1, 2)`: areas in this frame
+/// neither overflow nor underflow.
+struct AreaFrame {
+    origin: Vec3,
+    pre: f32,
+    post: i32,
+}
+
+impl AreaFrame {
+    fn new(vertices: &[Vec3]) -> AreaFrame {
+        let first = vertices.first().copied().unwrap_or(Vec3::ZERO);
+        let extent = |pre: f32| {
+            vertices
+                .iter()
+                .fold(0.0_f32, |m, &v| m.max((v * pre - first * pre).max_abs()))
+        };
+        let mut pre = 1.0;
+        let mut e = extent(pre);
+        if !e.is_finite() {
+            pre = 0.25;
+            e = extent(pre);
+        }
+        AreaFrame {
+            origin: first * pre,
+            pre,
+            post: exponent_of(e).saturating_neg(),
+        }
+    }
+
+    #[inline]
+    fn q(&self, v: Vec3) -> Vec3 {
+        (v * self.pre - self.origin).scaled_by_pow2(self.post)
+    }
+
+    /// The world point of a frame point (rounded: used for the fan's apex).
+    #[inline]
+    fn world(&self, q: Vec3) -> Vec3 {
+        (q.scaled_by_pow2(self.post.saturating_neg()) + self.origin) / self.pre
+    }
+}
+
+/// The receiver's front part as a fan of triangles from an apex inside
+/// it: triangle `i` is `(apex, vᵢ, vᵢ₊₁)` clipped to the source's front
+/// half-space (one or two pieces). The signed pieces add up to the clipped
+/// receiver exactly, convex or not.
+struct Fan<'a> {
+    receiver: &'a [Vec3],
+    normal: Vec3,
+    apex: Vec3,
+    plane_point: Vec3,
+    plane_normal: Vec3,
+    frame: AreaFrame,
+    /// `n_r · 2 A_r` in the frame.
+    area2: f32,
+}
+
+/// One root triangle of the fan: a corner, its two edges, and its signed
+/// share of the receiver's area.
+#[derive(Clone, Copy)]
+struct Root {
+    a: Vec3,
+    e1: Vec3,
+    e2: Vec3,
+    weight: f32,
+}
+
+impl<'a> Fan<'a> {
+    fn new(
+        receiver: &'a [Vec3],
+        normal: Vec3,
+        plane_point: Vec3,
+        plane_normal: Vec3,
+    ) -> Option<Fan<'a>> {
+        let frame = AreaFrame::new(receiver);
+        let next = receiver.iter().skip(1).chain(receiver.iter().take(1));
+        let mut area2 = 0.0_f32;
+        // The apex: the mean of the clipped polygon's vertices, in the frame.
+        let p = frame.q(plane_point);
+        let (mut sum, mut count) = (Vec3::ZERO, 0.0_f32);
+        for (&a, &b) in receiver.iter().zip(next) {
+            let (qa, qb) = (frame.q(a), frame.q(b));
+            area2 += normal.dot(qa.cross(qb));
+            let (ha, hb) = (plane_normal.dot(qa - p), plane_normal.dot(qb - p));
+            if ha >= 0.0 {
+                sum += qa;
+                count += 1.0;
+            }
+            if (ha >= 0.0) != (hb >= 0.0) && (ha - hb).is_finite() {
+                sum += qa + (qb - qa) * (ha / (ha - hb));
+                count += 1.0;
+            }
+        }
+        if !(count > 0.0 && area2 > 0.0) {
+            return None;
+        }
+        let apex = frame.world(sum / count);
+        if !apex.is_finite() {
+            return None;
+        }
+        Some(Fan {
+            receiver,
+            normal,
+            apex,
+            plane_point,
+            plane_normal,
+            frame,
+            area2,
+        })
+    }
+
+    /// The number of root indices (two per receiver edge).
+    fn roots(&self) -> u32 {
+        u32::try_from(self.receiver.len())
+            .unwrap_or(u32::MAX / 2)
+            .saturating_mul(2)
+    }
+
+    /// Root triangle `index` (piece `index % 2` of fan triangle
+    /// `index / 2`), or `None` where that piece is empty or has no area.
+    fn root(&self, index: u32) -> Option<Root> {
+        let i = usize::try_from(index / 2).ok()?;
+        let a = *self.receiver.get(i)?;
+        let b = *self
+            .receiver
+            .get(i.saturating_add(1))
+            .or(self.receiver.first())?;
+        let clipped =
+            clip_polygon::<4>(&[self.apex, a, b], self.plane_point, self.plane_normal).ok()?;
+        let (p0, p1, p2) = if index % 2 == 0 {
+            (*clipped.first()?, *clipped.get(1)?, *clipped.get(2)?)
+        } else {
+            (*clipped.first()?, *clipped.get(2)?, *clipped.get(3)?)
+        };
+        let (q0, q1, q2) = (self.frame.q(p0), self.frame.q(p1), self.frame.q(p2));
+        let weight = self.normal.dot((q1 - q0).cross(q2 - q0)) / self.area2;
+        (weight != 0.0 && weight.is_finite()).then_some(Root {
+            a: p0,
+            e1: p1 - p0,
+            e2: p2 - p0,
+            weight,
+        })
+    }
+}
+
+/// A sub-triangle of root `root`, in the root's coordinates: corners
+/// `(u, v)`, `(u + s, v)`, `(u, v + s)` (`s < 0`: the inverted centre
+/// child), with its refined value `fine` (the sum of its four children's
+/// rules), its estimate `|coarse − fine|`, and its children's rules.
+#[derive(Clone, Copy)]
+struct Leaf {
+    root: u32,
+    u: f32,
+    v: f32,
+    s: f32,
+    fine: f32,
+    error: f32,
+    children: [f32; 4],
+}
+
+impl Leaf {
+    const EMPTY: Leaf = Leaf {
+        root: 0,
+        u: 0.0,
+        v: 0.0,
+        s: 0.0,
+        fine: 0.0,
+        error: 0.0,
+        children: [0.0; 4],
+    };
+}
+
+/// The four midpoint children of the sub-triangle `(u, v, s)`.
+#[inline]
+fn children(u: f32, v: f32, s: f32) -> [(f32, f32, f32); 4] {
+    let h = 0.5 * s;
+    [
+        (u, v, h),
+        (u + h, v, h),
+        (u, v + h, h),
+        (u + h, v + h, -h),
+    ]
+}
+
+/// A compensated (Neumaier) sum.
+#[derive(Clone, Copy)]
+struct Sum {
+    s: f32,
+    c: f32,
+}
+
+impl Sum {
+    const ZERO: Sum = Sum { s: 0.0, c: 0.0 };
+
+    #[inline]
+    fn add(&mut self, x: f32) {
+        let t = self.s + x;
+        if self.s.abs() >= x.abs() {
+            self.c += (self.s - t) + x;
+        } else {
+            self.c += (x - t) + self.s;
+        }
+        self.s = t;
+    }
+
+    #[inline]
+    fn total(&self) -> f32 {
+        self.s + self.c
+    }
+}
+
+struct Refinement<'a> {
+    fan: Fan<'a>,
+    source: &'a [Vec3],
+    leaves: [Leaf; LEAF_CAPACITY],
+    len: usize,
+    retired: Sum,
+    retired_error: f32,
+    evaluations: u32,
+}
+
+impl Refinement<'_> {
+    fn integrate(&mut self, tolerance: &Tolerance) -> Result<Estimate, Error> {
+        for index in 0..self.fan.roots() {
+            if let Some(root) = self.fan.root(index) {
+                let coarse = self.rule(&root, 0.0, 0.0, 1.0)?;
+                let leaf = self.leaf(index, &root, (0.0, 0.0, 1.0), coarse)?;
+                self.push(leaf);
+            }
+        }
+        loop {
+            let (value, error) = self.totals();
+            if error <= tolerance.relative * value.abs() {
+                return Ok(self.estimate(value, error, true));
+            }
+            if self.evaluations.saturating_add(SPLIT_COST) > tolerance.max_evaluations
+                || self.retired_error > tolerance.relative * value.abs()
+            {
+                return Ok(self.estimate(value, error, false));
+            }
+            let Some(worst) = self.worst() else {
+                return Ok(self.estimate(value, error, false));
+            };
+            let Some(&leaf) = self.leaves.get(worst) else {
+                return Ok(self.estimate(value, error, false));
+            };
+            self.remove(worst);
+            if !(leaf.s.abs() > MIN_SIDE) {
+                self.retire(&leaf);
+                continue;
+            }
+            let Some(root) = self.fan.root(leaf.root) else {
+                self.retire(&leaf);
+                continue;
+            };
+            for (&child, &coarse) in children(leaf.u, leaf.v, leaf.s)
+                .iter()
+                .zip(leaf.children.iter())
+            {
+                let next = self.leaf(leaf.root, &root, child, coarse)?;
+                self.push(next);
+            }
+        }
+    }
+
+    /// The value and the summed estimate (without the rounding term).
+    fn totals(&self) -> (f32, f32) {
+        let mut value = self.retired;
+        let mut error = self.retired_error;
+        for leaf in self.leaves.iter().take(self.len) {
+            value.add(leaf.fine);
+            error += leaf.error;
+        }
+        let value = value.total();
+        (value, error + ROUNDING * value.abs())
+    }
+
+    fn estimate(&self, value: f32, error: f32, converged: bool) -> Estimate {
+        Estimate {
+            value: value.clamp(0.0, 1.0),
+            error: if error.is_finite() { error } else { f32::MAX },
+            evaluations: self.evaluations,
+            converged,
+        }
+    }
+
+    /// The rule on sub-triangle `(u, v, s)` of `root`, weighted by its
+    /// share of the receiver's area.
+    fn rule(&mut self, root: &Root, u: f32, v: f32, s: f32) -> Result<f32, Error> {
+        let mut sum = 0.0_f32;
+        for &(b, c, w) in NODES.iter() {
+            let x = root.a + root.e1 * (u + s * b) + root.e2 * (v + s * c);
+            sum += w * point_to_polygon(x, self.fan.normal, self.source)?;
+        }
+        self.evaluations = self.evaluations.saturating_add(POINTS);
+        Ok(sum * (root.weight * (s * s)))
+    }
+
+    /// A leaf for sub-triangle `t` whose own rule gave `coarse`: its four
+    /// children's rules, their sum and the difference.
+    fn leaf(
+        &mut self,
+        index: u32,
+        root: &Root,
+        (u, v, s): (f32, f32, f32),
+        coarse: f32,
+    ) -> Result<Leaf, Error> {
+        let mut kids = [0.0_f32; 4];
+        for (k, &(cu, cv, cs)) in kids.iter_mut().zip(children(u, v, s).iter()) {
+            *k = self.rule(root, cu, cv, cs)?;
+        }
+        let [k0, k1, k2, k3] = kids;
+        let fine = (k0 + k1) + (k2 + k3);
+        Ok(Leaf {
+            root: index,
+            u,
+            v,
+            s,
+            fine,
+            error: (coarse - fine).abs(),
+            children: kids,
+        })
+    }
+
+    /// Stores a leaf, first retiring the one with the smallest estimate
+    /// when the array is full.
+    fn push(&mut self, leaf: Leaf) {
+        if self.len >= LEAF_CAPACITY {
+            let best = self.best();
+            match best.and_then(|i| self.leaves.get(i).copied()) {
+                Some(b) if b.error < leaf.error => {
+                    if let Some(i) = best {
+                        self.remove(i);
+                    }
+                    self.retire(&b);
+                }
+                _ => {
+                    self.retire(&leaf);
+                    return;
+                }
+            }
+        }
+        if let Some(slot) = self.leaves.get_mut(self.len) {
+            *slot = leaf;
+            self.len = self.len.saturating_add(1);
+        } else {
+            self.retire(&leaf);
+        }
+    }
+
+    fn retire(&mut self, leaf: &Leaf) {
+        self.retired.add(leaf.fine);
+        self.retired_error += leaf.error;
+    }
+
+    /// Removes leaf `i` (the last one takes its place).
+    fn remove(&mut self, i: usize) {
+        let Some(last) = self.len.checked_sub(1) else {
+            return;
+        };
+        if let Some(&l) = self.leaves.get(last)
+            && let Some(slot) = self.leaves.get_mut(i)
+        {
+            *slot = l;
+        }
+        self.len = last;
+    }
+
+    /// The index of the leaf with the largest estimate.
+    fn worst(&self) -> Option<usize> {
+        self.extreme(|a, b| a > b)
+    }
+
+    /// The index of the leaf with the smallest estimate.
+    fn best(&self) -> Option<usize> {
+        self.extreme(|a, b| a < b)
+    }
+
+    fn extreme(&self, better: impl Fn(f32, f32) -> bool) -> Option<usize> {
+        let mut found: Option<(usize, f32)> = None;
+        for (i, leaf) in self.leaves.iter().take(self.len).enumerate() {
+            match found {
+                Some((_, e)) if !better(leaf.error, e) => {}
+                _ => found = Some((i, leaf.error)),
+            }
+        }
+        found.map(|(i, _)| i)
+    }
+}
