@@ -65,7 +65,9 @@ impl fmt::Display for Error {
             Error::OutOfRange => "form factor is outside [0, 1]",
             Error::ZeroSubdivisions => "zero subdivisions asked for",
             Error::Overflow => "kernel value exceeds f32::MAX",
-            Error::InvalidTolerance => "tolerance is not positive and finite, or the budget is zero",
+            Error::InvalidTolerance => {
+                "tolerance is not positive and finite, or the budget is zero"
+            }
             Error::MatrixSize => "matrix buffer is not N x N for N polygons",
             Error::RowRange => "row range is reversed or out of bounds",
         })

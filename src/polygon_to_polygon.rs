@@ -59,10 +59,11 @@ pub struct Tolerance {
 
 impl Tolerance {
     /// The tolerance of [`polygon_to_polygon`]: `1e-6` relative, at most
-    /// 40 000 evaluations.
+    /// 200 000 evaluations (most pairs need a few hundred to a few
+    /// thousand; pairs nearly touching, or crossing each other, need more).
     pub const DEFAULT: Tolerance = Tolerance {
         relative: 1e-6,
-        max_evaluations: 40_000,
+        max_evaluations: 200_000,
     };
 
     /// A tolerance from its two fields.
@@ -99,7 +100,7 @@ pub struct Estimate {
     /// The form factor, in `[0, 1]`.
     pub value: f32,
     /// The estimated absolute error of `value`: the sum over the leaves of
-    /// `|Q(T) − Σ Q(children)|` plus `f32` rounding (`2⁻²² · value`).
+    /// `|Q(T) − Σ Q(children)|` plus an allowance for `f32` rounding, `2⁻¹⁹ · value`.
     /// Finite and non-negative; 0 for an exact 0.
     pub error: f32,
     /// The number of [`point_to_polygon`] evaluations spent.
@@ -127,13 +128,26 @@ pub const LEAF_CAPACITY: usize = 64;
 /// that the `f32` nodes no longer resolve the triangle.
 const MIN_SIDE: f32 = 1.0 / 65_536.0;
 
+/// A retired leaf is refined locally at most this many levels.
+const LOCAL_DEPTH: usize = 6;
+
+/// `2⁻⁶`: the side below which local refinement stops, relative to the
+/// retired leaf's.
+const LOCAL_MIN: f32 = 1.0 / 64.0;
+
+/// The share of the whole's tolerance that a retired leaf may keep:
+/// `1 / (4 · LEAF_CAPACITY)`.
+const RETIRED_SHARE: f32 = 1.0 / (4.0 * LEAF_CAPACITY as f32);
+
 /// The evaluations of one split: four children, each with its four
 /// children.
 const SPLIT_COST: u32 = 16 * POINTS;
 
 /// The rounding allowance of the estimate, relative to the value: the
-/// point factors' own error and the sums' (a few ulp of `F`).
-const ROUNDING: f32 = 1.0 / 4_194_304.0;
+/// point factors' own error and the sums' (`2⁻¹⁹ = 16 ε`; the point factors
+/// of nodes near the source's plane, seen nearly edge-on, carry more than
+/// a few ulp each).
+const ROUNDING: f32 = 1.0 / 524_288.0;
 
 /// The form factor from one polygon to another.
 ///
@@ -267,6 +281,8 @@ pub fn polygon_to_polygon_with(
         retired: Sum::ZERO,
         retired_error: 0.0,
         evaluations: 0,
+        relative: tolerance.relative,
+        budget: tolerance.max_evaluations,
     };
     run.integrate(tolerance)
 }
@@ -447,12 +463,7 @@ impl Leaf {
 #[inline]
 fn children(u: f32, v: f32, s: f32) -> [(f32, f32, f32); 4] {
     let h = 0.5 * s;
-    [
-        (u, v, h),
-        (u + h, v, h),
-        (u, v + h, h),
-        (u + h, v + h, -h),
-    ]
+    [(u, v, h), (u + h, v, h), (u, v + h, h), (u + h, v + h, -h)]
 }
 
 /// A compensated (Neumaier) sum.
@@ -490,6 +501,8 @@ struct Refinement<'a> {
     retired: Sum,
     retired_error: f32,
     evaluations: u32,
+    relative: f32,
+    budget: u32,
 }
 
 impl Refinement<'_> {
@@ -498,12 +511,12 @@ impl Refinement<'_> {
             if let Some(root) = self.fan.root(index) {
                 let coarse = self.rule(&root, 0.0, 0.0, 1.0)?;
                 let leaf = self.leaf(index, &root, (0.0, 0.0, 1.0), coarse)?;
-                self.push(leaf);
+                self.push(leaf)?;
             }
         }
         loop {
             let (value, error) = self.totals();
-            if error <= tolerance.relative * value.abs() {
+            if error - ROUNDING * value.abs() <= tolerance.relative * value.abs() {
                 return Ok(self.estimate(value, error, true));
             }
             if self.evaluations.saturating_add(SPLIT_COST) > tolerance.max_evaluations
@@ -518,12 +531,9 @@ impl Refinement<'_> {
                 return Ok(self.estimate(value, error, false));
             };
             self.remove(worst);
-            if !(leaf.s.abs() > MIN_SIDE) {
-                self.retire(&leaf);
-                continue;
-            }
-            let Some(root) = self.fan.root(leaf.root) else {
-                self.retire(&leaf);
+            let Some(root) = self.fan.root(leaf.root).filter(|_| leaf.s.abs() > MIN_SIDE) else {
+                self.retired.add(leaf.fine);
+                self.retired_error += leaf.error;
                 continue;
             };
             for (&child, &coarse) in children(leaf.u, leaf.v, leaf.s)
@@ -531,7 +541,7 @@ impl Refinement<'_> {
                 .zip(leaf.children.iter())
             {
                 let next = self.leaf(leaf.root, &root, child, coarse)?;
-                self.push(next);
+                self.push(next)?;
             }
         }
     }
@@ -597,7 +607,7 @@ impl Refinement<'_> {
 
     /// Stores a leaf, first retiring the one with the smallest estimate
     /// when the array is full.
-    fn push(&mut self, leaf: Leaf) {
+    fn push(&mut self, leaf: Leaf) -> Result<(), Error> {
         if self.len >= LEAF_CAPACITY {
             let best = self.best();
             match best.and_then(|i| self.leaves.get(i).copied()) {
@@ -605,25 +615,71 @@ impl Refinement<'_> {
                     if let Some(i) = best {
                         self.remove(i);
                     }
-                    self.retire(&b);
+                    self.retire(&b)?;
                 }
-                _ => {
-                    self.retire(&leaf);
-                    return;
-                }
+                _ => return self.retire(&leaf),
             }
         }
         if let Some(slot) = self.leaves.get_mut(self.len) {
             *slot = leaf;
             self.len = self.len.saturating_add(1);
+            Ok(())
         } else {
-            self.retire(&leaf);
+            self.retire(&leaf)
         }
     }
 
-    fn retire(&mut self, leaf: &Leaf) {
-        self.retired.add(leaf.fine);
-        self.retired_error += leaf.error;
+    /// Adds a leaf to the retired sum, first refining it locally (depth
+    /// first, at most [`LOCAL_DEPTH`] levels, within the budget) until
+    /// each part's estimate is at most half the relative tolerance of its
+    /// own value or [`RETIRED_SHARE`] of the tolerance of the whole.
+    fn retire(&mut self, leaf: &Leaf) -> Result<(), Error> {
+        let share = self.relative * (self.totals().0 + leaf.fine).abs() * RETIRED_SHARE;
+        let mut stack = [Leaf::EMPTY; 3 * LOCAL_DEPTH + 1];
+        let mut top = 0_usize;
+        let floor = leaf.s.abs() * LOCAL_MIN;
+        let mut pending = Some(*leaf);
+        loop {
+            let current = match pending.take() {
+                Some(l) => l,
+                None => {
+                    let Some(t) = top.checked_sub(1) else {
+                        return Ok(());
+                    };
+                    top = t;
+                    match stack.get(t) {
+                        Some(&l) => l,
+                        None => return Ok(()),
+                    }
+                }
+            };
+            let target = (0.5 * self.relative * current.fine.abs()).max(share);
+            let split = current.error > target
+                && current.s.abs() > floor
+                && current.s.abs() > MIN_SIDE
+                && self.evaluations.saturating_add(SPLIT_COST) <= self.budget
+                && top.saturating_add(4) <= stack.len();
+            let root = if split {
+                self.fan.root(current.root)
+            } else {
+                None
+            };
+            let Some(root) = root else {
+                self.retired.add(current.fine);
+                self.retired_error += current.error;
+                continue;
+            };
+            for (&child, &coarse) in children(current.u, current.v, current.s)
+                .iter()
+                .zip(current.children.iter())
+            {
+                let next = self.leaf(current.root, &root, child, coarse)?;
+                if let Some(slot) = stack.get_mut(top) {
+                    *slot = next;
+                    top = top.saturating_add(1);
+                }
+            }
+        }
     }
 
     /// Removes leaf `i` (the last one takes its place).

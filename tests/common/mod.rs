@@ -4,6 +4,7 @@
 #![allow(dead_code)]
 
 pub mod oracle;
+pub mod surface;
 
 use formfactor::Vec3;
 pub use oracle::V3;

@@ -1,0 +1,570 @@
+//! `polygon_to_polygon` against Howell's closed forms and against an
+//! independent `f64` nested quadrature (`tests/common/surface.rs`, itself
+//! checked against C-11, C-14 and C-41 here), on the published cases and
+//! on seeded random pairs: accuracy, the error estimate's honesty,
+//! reciprocity, exact zeros and the errors.
+//!
+//! `cargo test --release --test polygon_to_polygon -- --nocapture` prints
+//! the figures the README quotes.
+
+mod common;
+use common::oracle::{V3, area2};
+use common::surface::{self, c11, c14, c41};
+use common::{Rng, frame, poly64, v32};
+use formfactor::{Error, Tolerance, Vec3, polygon_to_polygon, polygon_to_polygon_with};
+
+fn v(x: f32, y: f32, z: f32) -> Vec3 {
+    Vec3::new(x, y, z)
+}
+
+/// A `w × l` rectangle in the plane `z = h`, facing down (`down`) or up.
+fn rect(w: f32, l: f32, h: f32, down: bool) -> Vec<Vec3> {
+    let mut p = vec![v(0.0, 0.0, h), v(w, 0.0, h), v(w, l, h), v(0.0, l, h)];
+    if down {
+        p.reverse();
+    }
+    p
+}
+
+/// A regular `n`-gon of radius `r` in the plane `z = h`.
+fn ngon(n: usize, r: f64, h: f32, down: bool) -> Vec<Vec3> {
+    let mut p: Vec<Vec3> = (0..n)
+        .map(|i| {
+            let a = 2.0 * core::f64::consts::PI * i as f64 / n as f64;
+            v((r * a.cos()) as f32, (r * a.sin()) as f32, h)
+        })
+        .collect();
+    if down {
+        p.reverse();
+    }
+    p
+}
+
+fn rel_err(got: f64, want: f64) -> f64 {
+    ((got - want) / want).abs()
+}
+
+fn reference(r: &[Vec3], s: &[Vec3]) -> f64 {
+    surface::polygon_to_polygon(&poly64(r), &poly64(s), 1e-11)
+}
+
+/// The reference itself against the closed forms (on exactly
+/// representable rectangles, so the inputs are the closed forms' own).
+#[test]
+fn reference_matches_howell() {
+    for &(c, want) in &[
+        (1.0, 0.1998248957),
+        (0.1, 0.8269945201),
+        (10.0, 0.003162056839),
+    ] {
+        let got = reference(&rect(1.0, 1.0, 0.0, false), &rect(1.0, 1.0, c as f32, true));
+        let exact = c11(1.0, 1.0, c as f32 as f64);
+        assert!(
+            rel_err(exact, want) < 1e-9,
+            "C-11 formula at c = {c}: {exact} vs {want}"
+        );
+        assert!(
+            rel_err(got, exact) < 1e-9,
+            "reference C-11 c = {c}: {got} vs {exact}"
+        );
+    }
+    let got = reference(&rect(2.0, 0.5, 0.0, false), &rect(2.0, 0.5, 0.25, true));
+    assert!(
+        rel_err(got, c11(2.0, 0.5, 0.25)) < 1e-9,
+        "C-11 2 x 0.5 at 0.25: {got}"
+    );
+    // C-14: receiver in z = 0 (y ∈ [0, w]), source in y = 0 (z ∈ [0, h]),
+    // common edge along x of length l.
+    for &(w, h, l) in &[
+        (1.0_f32, 1.0_f32, 1.0_f32),
+        (1.0, 0.25, 2.0),
+        (0.5, 3.0, 1.0),
+    ] {
+        let (r, s) = perpendicular(w, h, l);
+        let got = reference(&r, &s);
+        let exact = c14(w as f64, h as f64, l as f64);
+        assert!(
+            rel_err(got, exact) < 1e-8,
+            "reference C-14 {w} {h} {l}: {got} vs {exact}"
+        );
+    }
+    assert!(rel_err(c14(1.0, 1.0, 1.0), 0.2000437761) < 1e-9);
+    // C-41 from regular n-gons: the n-gon undershoots the disk as 1/n²;
+    // Richardson extrapolation over n = 64, 128, 256 removes 1/n² and 1/n⁴.
+    let f: Vec<f64> = [64, 128, 256]
+        .iter()
+        .map(|&n| {
+            let r = poly64(&ngon(n, 1.0, 0.0, false));
+            let s = poly64(&ngon(n, 1.0, 1.0, true));
+            surface::polygon_to_polygon(&r, &s, 1e-11)
+        })
+        .collect();
+    let (a, b) = (f[1] + (f[1] - f[0]) / 3.0, f[2] + (f[2] - f[1]) / 3.0);
+    let disk = b + (b - a) / 15.0;
+    let want = c41(1.0, 1.0, 1.0);
+    assert!(rel_err(want, 0.3819660113) < 1e-9);
+    println!("reference n-gons {f:?}, extrapolated {disk:.10} vs C-41 {want:.10}");
+    assert!(
+        rel_err(disk, want) < 1e-8,
+        "reference C-41 extrapolated {disk} vs {want}"
+    );
+}
+
+/// Receiver in `z = 0` (`y ∈ [0, w]`, facing +z), source in `y = 0`
+/// (`z ∈ [0, h]`, facing +y), sharing the edge `x ∈ [0, l]`.
+fn perpendicular(w: f32, h: f32, l: f32) -> (Vec<Vec3>, Vec<Vec3>) {
+    let r = vec![
+        v(0.0, 0.0, 0.0),
+        v(l, 0.0, 0.0),
+        v(l, w, 0.0),
+        v(0.0, w, 0.0),
+    ];
+    let s = vec![
+        v(0.0, 0.0, 0.0),
+        v(0.0, 0.0, h),
+        v(l, 0.0, h),
+        v(l, 0.0, 0.0),
+    ];
+    (r, s)
+}
+
+/// Every case of the surface-to-surface verification table within 1e-6
+/// relative, with an honest estimate.
+#[test]
+fn published_cases() {
+    let check = |name: &str, r: &[Vec3], s: &[Vec3], want: f64| {
+        let e = polygon_to_polygon_with(r, s, &Tolerance::DEFAULT).unwrap();
+        let err = (e.value as f64 - want).abs();
+        println!(
+            "{name:40} F {:.10} want {want:.10} rel err {:.1e} estimate {:.1e} ({} evaluations)",
+            e.value,
+            err / want,
+            e.error as f64 / want,
+            e.evaluations
+        );
+        assert!(err <= 1e-6 * want, "{name}: {} vs {want}", e.value);
+        assert!(
+            err <= e.error as f64,
+            "{name}: estimate {} below the error {err}",
+            e.error
+        );
+        assert_eq!(polygon_to_polygon(r, s).unwrap(), e.value);
+        e.value as f64
+    };
+    check(
+        "C-11 unit squares, distance 1",
+        &rect(1.0, 1.0, 0.0, false),
+        &rect(1.0, 1.0, 1.0, true),
+        0.1998248957,
+    );
+    check(
+        "C-11 unit squares, distance 0.1",
+        &rect(1.0, 1.0, 0.0, false),
+        &rect(1.0, 1.0, 0.1, true),
+        c11(1.0, 1.0, 0.1_f32 as f64),
+    );
+    check(
+        "C-11 unit squares, distance 10",
+        &rect(1.0, 1.0, 0.0, false),
+        &rect(1.0, 1.0, 10.0, true),
+        0.003162056839,
+    );
+    let (r, s) = perpendicular(1.0, 1.0, 1.0);
+    check("C-14 perpendicular unit squares", &r, &s, 0.2000437761);
+    let (r, s) = perpendicular(1.0, 0.25, 2.0);
+    check(
+        "C-14 receiver 2 x 1, source 0.25 high",
+        &r,
+        &s,
+        c14(1.0, 0.25, 2.0),
+    );
+    // C-41 through n-gons: each n-gon against the reference, then the
+    // extrapolation to the disk.
+    let mut f = Vec::new();
+    for n in [64, 128, 256] {
+        let (r, s) = (ngon(n, 1.0, 0.0, false), ngon(n, 1.0, 1.0, true));
+        let want = reference(&r, &s);
+        f.push(check(
+            &format!("coaxial unit disks as {n}-gons"),
+            &r,
+            &s,
+            want,
+        ));
+    }
+    let (a, b) = (f[1] + (f[1] - f[0]) / 3.0, f[2] + (f[2] - f[1]) / 3.0);
+    let disk = b + (b - a) / 15.0;
+    let want = c41(1.0, 1.0, 1.0);
+    println!(
+        "C-41 extrapolated from the crate's n-gons: {disk:.10} vs {want:.10}, rel err {:.1e}",
+        rel_err(disk, want)
+    );
+    assert!(
+        rel_err(disk, want) < 1e-6,
+        "C-41 extrapolated {disk} vs {want}"
+    );
+}
+
+/// A random rotation and a translation, applied in `f64` before rounding.
+struct Motion {
+    u: V3,
+    w: V3,
+    n: V3,
+    t: V3,
+}
+
+impl Motion {
+    fn random(rng: &mut Rng, scale: f64) -> Motion {
+        let n = rng.direction();
+        let (u, w) = frame(n);
+        let t = V3::new(
+            rng.range(-1.0, 1.0),
+            rng.range(-1.0, 1.0),
+            rng.range(-1.0, 1.0),
+        )
+        .scale(scale);
+        Motion { u, w, n, t }
+    }
+    fn apply(&self, p: V3) -> V3 {
+        self.u
+            .scale(p.x)
+            .add(self.w.scale(p.y))
+            .add(self.n.scale(p.z))
+            .add(self.t)
+    }
+}
+
+/// A convex polygon of `k` vertices on an ellipse, centre `c`, normal `m`.
+fn ellipse(rng: &mut Rng, c: V3, m: V3, size: f64, k: usize) -> Vec<V3> {
+    common::convex_polygon(rng, c, m, size, k)
+}
+
+fn round(p: &[V3]) -> Vec<Vec3> {
+    p.iter().map(|&x| v32(x)).collect()
+}
+
+#[derive(Clone, Copy, Debug)]
+enum Family {
+    Generic,
+    Clipped,
+    Touching,
+    Far,
+    Tiny,
+    Large,
+}
+
+/// A random pair of the family, in `f32`.
+fn pair(rng: &mut Rng, family: Family) -> (Vec<Vec3>, Vec<Vec3>) {
+    let k1 = 3 + (rng.next_u64() % 4) as usize;
+    let k2 = 3 + (rng.next_u64() % 4) as usize;
+    let z = V3::new(0.0, 0.0, 1.0);
+    let tilt =
+        |rng: &mut Rng, towards: V3, amount: f64| towards.add(rng.direction().scale(amount)).unit();
+    let (r, s): (Vec<V3>, Vec<V3>) = match family {
+        Family::Generic | Family::Far | Family::Tiny | Family::Large => {
+            let (dist, size) = match family {
+                Family::Far => (rng.range(10.0, 300.0), rng.range(0.3, 1.0)),
+                Family::Large => (rng.range(0.3, 1.0), rng.range(2.0, 6.0)),
+                _ => (rng.range(0.5, 3.0), rng.range(0.3, 1.5)),
+            };
+            let dir = tilt(rng, z, 0.8);
+            let nr = tilt(rng, dir, 0.5);
+            let r = ellipse(rng, V3::default(), nr, size, k1);
+            let c = dir.scale(dist);
+            let ns = tilt(rng, dir.scale(-1.0), 0.5);
+            let size2 = size * rng.range(0.5, 1.5);
+            let s = ellipse(rng, c, ns, size2, k2);
+            (r, s)
+        }
+        Family::Clipped => {
+            // The source's centre near the receiver's plane, both tilted:
+            // each straddles the other's plane.
+            let along = V3::new(
+                rng.range(-1.0, 1.0),
+                rng.range(0.8, 1.5),
+                rng.range(-0.3, 0.3),
+            );
+            let size = rng.range(0.5, 1.2);
+            let r = ellipse(rng, V3::default(), z, size, k1);
+            let m = tilt(rng, along.scale(-1.0).add(z.scale(0.3)), 0.4);
+            let size = rng.range(0.5, 1.5);
+            let s = ellipse(rng, along, m, size, k2);
+            (r, s)
+        }
+        Family::Touching => {
+            // A shared edge from (0,0,0) to (l,0,0); the receiver in z = 0
+            // on y > 0, the source on the half-plane at a dihedral angle φ.
+            let l = rng.range(0.5, 2.0);
+            let phi = rng.range(0.3, 2.8);
+            let d = V3::new(0.0, phi.cos(), phi.sin());
+            let (w, h) = (rng.range(0.3, 2.0), rng.range(0.3, 2.0));
+            let (a, b) = (V3::new(0.0, 0.0, 0.0), V3::new(l, 0.0, 0.0));
+            let (s1, s2) = (rng.range(-0.4, 0.4), rng.range(-0.4, 0.4));
+            let r = vec![a, b, V3::new(l + s1, w, 0.0), V3::new(s2, w, 0.0)];
+            let (t1, t2) = (rng.range(-0.4, 0.4), rng.range(-0.4, 0.4));
+            let s = vec![
+                b,
+                a,
+                d.scale(h).add(V3::new(t2, 0.0, 0.0)),
+                d.scale(h).add(V3::new(l + t1, 0.0, 0.0)),
+            ];
+            (r, s)
+        }
+    };
+    let scale = match family {
+        Family::Tiny => 1e-4,
+        Family::Large => 1e3,
+        _ => 1.0,
+    };
+    let motion = Motion::random(rng, 2.0);
+    let place = |p: &[V3]| -> Vec<V3> { p.iter().map(|&x| motion.apply(x).scale(scale)).collect() };
+    (round(&place(&r)), round(&place(&s)))
+}
+
+/// Whether an edge of `a` passes through the inside of the convex `b`.
+fn edge_pierces(a: &[V3], b: &[V3]) -> bool {
+    let m = area2(b).unit();
+    (0..a.len()).any(|i| {
+        let (p, q) = (a[i], a[(i + 1) % a.len()]);
+        let (hp, hq) = (m.dot(p.sub(b[0])), m.dot(q.sub(b[0])));
+        if (hp > 0.0) == (hq > 0.0) || hp == hq {
+            return false;
+        }
+        let x = p.add(q.sub(p).scale(hp / (hp - hq)));
+        (0..b.len()).all(|j| {
+            let (u, w) = (b[j], b[(j + 1) % b.len()]);
+            w.sub(u).cross(x.sub(u)).dot(m) > 0.0
+        })
+    })
+}
+
+/// Whether two convex polygons cross each other (interpenetrate): then
+/// the integrand is singular along their line of intersection.
+fn crossing(r: &[Vec3], s: &[Vec3]) -> bool {
+    let (r, s) = (poly64(r), poly64(s));
+    edge_pierces(&r, &s) || edge_pierces(&s, &r)
+}
+
+fn median(mut x: Vec<f64>) -> f64 {
+    x.sort_by(|a, b| a.partial_cmp(b).unwrap());
+    x.get(x.len() / 2).copied().unwrap_or(0.0)
+}
+
+fn area32(p: &[Vec3]) -> f64 {
+    0.5 * area2(&poly64(p)).norm()
+}
+
+/// Random pairs: within 3e-6 relative of the reference (median near the
+/// f32 floor), the estimate at least the true error, and reciprocity
+/// within 3e-6.
+#[test]
+fn random_pairs_against_the_reference() {
+    let per_family = if cfg!(debug_assertions) { 6 } else { 60 };
+    let mut all_errs = Vec::new();
+    let mut worst_recip = 0.0_f64;
+    for (fi, family) in [
+        Family::Generic,
+        Family::Clipped,
+        Family::Touching,
+        Family::Far,
+        Family::Tiny,
+        Family::Large,
+    ]
+    .into_iter()
+    .enumerate()
+    {
+        let seed = 0x5EED_0000 + fi as u64;
+        let mut rng = Rng(seed);
+        let (mut errs, mut ratios, mut evals, mut recips) =
+            (Vec::new(), Vec::new(), Vec::new(), Vec::new());
+        let mut tried = 0;
+        while errs.len() < per_family && tried < 20 * per_family {
+            tried += 1;
+            let (r, s) = pair(&mut rng, family);
+            if crossing(&r, &s) {
+                continue;
+            }
+            let want = reference(&r, &s);
+            let e = polygon_to_polygon_with(&r, &s, &Tolerance::DEFAULT).unwrap();
+            if want < 1e-12 {
+                continue;
+            }
+            let err = (e.value as f64 - want).abs();
+            let ctx = format!("{family:?} seed {seed:#x} case {tried}: r {r:?} s {s:?}");
+            assert!(
+                err <= 3e-6 * want,
+                "{ctx}: {} vs {want} ({:.1e} rel)",
+                e.value,
+                err / want
+            );
+            assert!(
+                err <= e.error as f64,
+                "{ctx}: estimate {:e} below the error {err:e}",
+                e.error
+            );
+            let back = polygon_to_polygon_with(&s, &r, &Tolerance::DEFAULT).unwrap();
+            let want_back = reference(&s, &r);
+            let err_back = (back.value as f64 - want_back).abs();
+            assert!(
+                err_back <= 3e-6 * want_back,
+                "{ctx} (back): {} vs {want_back}",
+                back.value
+            );
+            assert!(
+                err_back <= back.error as f64,
+                "{ctx} (back): estimate {:e} below {err_back:e}",
+                back.error
+            );
+            let (ab, ba) = (area32(&r) * e.value as f64, area32(&s) * back.value as f64);
+            let recip = (ab - ba).abs() / ab.max(ba);
+            assert!(
+                recip <= 3e-6,
+                "{ctx}: reciprocity {ab} vs {ba} ({recip:.1e})"
+            );
+            errs.push(err / want);
+            ratios.push(e.error as f64 / err.max(1e-300));
+            evals.push(e.evaluations as f64);
+            recips.push(recip);
+            worst_recip = worst_recip.max(recip);
+        }
+        assert_eq!(
+            errs.len(),
+            per_family,
+            "{family:?}: too few pairs not culled"
+        );
+        println!(
+            "{:10} {} pairs: rel err median {:.1e} max {:.1e}; estimate / error min {:.1} median {:.0}; evaluations median {:.0} max {:.0}; reciprocity max {:.1e}",
+            format!("{family:?}"),
+            errs.len(),
+            median(errs.clone()),
+            errs.iter().cloned().fold(0.0, f64::max),
+            ratios.iter().cloned().fold(f64::INFINITY, f64::min),
+            median(ratios.clone()),
+            median(evals.clone()),
+            evals.iter().cloned().fold(0.0, f64::max),
+            recips.iter().cloned().fold(0.0, f64::max),
+        );
+        all_errs.extend(errs);
+    }
+    let med = median(all_errs.clone());
+    println!(
+        "all {} pairs: median rel err {med:.1e}, worst reciprocity {worst_recip:.1e}",
+        all_errs.len()
+    );
+    assert!(med <= 3e-7, "median relative error {med:e}");
+}
+
+/// Exact zeros: back to back, wholly behind, coplanar, a polygon with
+/// itself.
+#[test]
+fn dark_pairs_are_exactly_zero() {
+    let floor = rect(1.0, 1.0, 0.0, false);
+    let cases: Vec<(&str, Vec<Vec3>, Vec<Vec3>)> = vec![
+        ("with itself", floor.clone(), floor.clone()),
+        (
+            "coplanar neighbour",
+            floor.clone(),
+            rect(1.0, 1.0, 0.0, false)
+                .iter()
+                .map(|&p| p + v(2.0, 0.0, 0.0))
+                .collect(),
+        ),
+        (
+            "coplanar, facing down",
+            floor.clone(),
+            rect(1.0, 1.0, 0.0, true),
+        ),
+        (
+            "source facing away",
+            floor.clone(),
+            rect(1.0, 1.0, 1.0, false),
+        ),
+        ("source below", floor.clone(), rect(1.0, 1.0, -1.0, false)),
+        (
+            "receiver facing away",
+            rect(1.0, 1.0, 0.0, true),
+            rect(1.0, 1.0, 1.0, true),
+        ),
+    ];
+    for (name, r, s) in cases {
+        let e = polygon_to_polygon_with(&r, &s, &Tolerance::DEFAULT).unwrap();
+        assert_eq!((e.value, e.error, e.evaluations), (0.0, 0.0, 0), "{name}");
+        assert_eq!(polygon_to_polygon(&r, &s).unwrap(), 0.0, "{name}");
+    }
+}
+
+/// Each meaningless input gives its own error, receiver first, then
+/// source, then tolerance.
+#[test]
+fn errors() {
+    let good = rect(1.0, 1.0, 0.0, false);
+    let up = rect(1.0, 1.0, 1.0, true);
+    let two = vec![v(0.0, 0.0, 0.0), v(1.0, 0.0, 0.0)];
+    let nan = vec![v(0.0, 0.0, 0.0), v(1.0, 0.0, 0.0), v(f32::NAN, 1.0, 0.0)];
+    let inf = vec![
+        v(0.0, 0.0, 0.0),
+        v(1.0, 0.0, 0.0),
+        v(1.0, f32::INFINITY, 0.0),
+    ];
+    let line = vec![v(0.0, 0.0, 1.0), v(1.0, 0.0, 1.0), v(2.0, 0.0, 1.0)];
+    let bent = vec![
+        v(0.0, 0.0, 1.0),
+        v(0.0, 1.0, 1.0),
+        v(1.0, 1.0, 1.5),
+        v(1.0, 0.0, 1.0),
+    ];
+    for (bad, want) in [
+        (&two, Error::TooFewVertices),
+        (&nan, Error::NonFinite),
+        (&inf, Error::NonFinite),
+        (&line, Error::ZeroArea),
+        (&bent, Error::NonPlanar),
+    ] {
+        assert_eq!(polygon_to_polygon(bad, &up), Err(want), "receiver {bad:?}");
+        assert_eq!(polygon_to_polygon(&good, bad), Err(want), "source {bad:?}");
+        // The receiver is checked first.
+        assert_eq!(
+            polygon_to_polygon(bad, &two),
+            Err(want),
+            "receiver first {bad:?}"
+        );
+    }
+    for t in [
+        Tolerance::new(0.0, 1000),
+        Tolerance::new(-1e-6, 1000),
+        Tolerance::new(f32::NAN, 1000),
+        Tolerance::new(f32::INFINITY, 1000),
+        Tolerance::new(1e-6, 0),
+    ] {
+        assert_eq!(
+            polygon_to_polygon_with(&good, &up, &t),
+            Err(Error::InvalidTolerance),
+            "{t:?}"
+        );
+    }
+    assert_eq!(
+        Error::InvalidTolerance.to_string(),
+        "tolerance is not positive and finite, or the budget is zero"
+    );
+}
+
+/// A small budget ends the refinement with an honest, unconverged
+/// estimate.
+#[test]
+fn budget_ends_refinement_honestly() {
+    let (r, s) = perpendicular(1.0, 1.0, 1.0);
+    let want = 0.2000437761;
+    let e = polygon_to_polygon_with(&r, &s, &Tolerance::new(1e-7, 500)).unwrap();
+    assert!(!e.converged);
+    assert!(e.evaluations <= 500, "{e:?}");
+    let err = (e.value as f64 - want).abs();
+    assert!(
+        err <= e.error as f64 && e.error as f64 > 1e-7 * want,
+        "{e:?} err {err:e}"
+    );
+    let loose = polygon_to_polygon_with(&r, &s, &Tolerance::new(1e-3, 200_000)).unwrap();
+    assert!(
+        loose.converged && loose.error <= 1e-3 * loose.value,
+        "{loose:?}"
+    );
+    assert!((loose.value as f64 - want).abs() <= loose.error as f64);
+}
