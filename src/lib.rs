@@ -13,6 +13,7 @@
 //! | [`point_to_polygon`] | the exact point-to-polygon form factor (Lambert's contour sum), clipped to the receiver's tangent plane |
 //! | [`point_to_polygon_disks`] | a polygon as disks sampled over its area, one visibility query each |
 //! | [`polygon_to_polygon`], [`polygon_to_polygon_with`] | the form factor between two polygons (adaptive quadrature of the exact point factor over the receiver), with an error estimate |
+//! | [`view_factor_matrix`], [`view_factor_rows`] | the view-factor matrix of a set of polygons (all rows or a range, with a per-pair visibility hook); [`matrix_report`] checks row sums and reciprocity |
 //! | [`clip_polygon`] | a polygon clipped to a half-space, into a fixed-capacity buffer |
 //! | [`is_wholly_behind`], [`pair_is_culled`] | whether a pair of one-sided polygons can be skipped |
 //! | [`with_visibility`] | an unoccluded form factor scaled by a coarse visibility estimate |
@@ -63,6 +64,8 @@
 //!   micromath's approximations (a few percent error). The default
 //!   functions are unaffected.
 //! - `defmt`: derives `defmt::Format` on the public types.
+//! - `rayon`: adds `view_factor_matrix_par`, the matrix rows on all cores
+//!   (brings in `std` through rayon; host builds only).
 
 #![no_std]
 // One `unsafe` block in the whole crate: the FPU square root on hard-float
@@ -103,6 +106,7 @@ mod polygon_to_polygon;
 mod scale;
 mod triangle_rule;
 mod vec3;
+mod view_factor_matrix;
 mod visibility;
 
 pub use clip::clip_polygon;
@@ -117,6 +121,11 @@ pub use polygon_to_polygon::{
     Estimate, LEAF_CAPACITY, Tolerance, polygon_to_polygon, polygon_to_polygon_with,
 };
 pub use vec3::Vec3;
+#[cfg(feature = "rayon")]
+pub use view_factor_matrix::view_factor_matrix_par;
+pub use view_factor_matrix::{
+    MatrixReport, MatrixSummary, matrix_report, view_factor_matrix, view_factor_rows,
+};
 pub use visibility::{Unoccluded, Visibility, with_visibility};
 
 /// The projected solid angle of a source, `π · F`: the quantity some texts
