@@ -416,7 +416,7 @@ impl<'a> Fan<'a> {
             .or(self.receiver.first())?;
         let clipped =
             clip_polygon::<4>(&[self.apex, a, b], self.plane_point, self.plane_normal).ok()?;
-        let (p0, p1, p2) = if index % 2 == 0 {
+        let (p0, p1, p2) = if index.is_multiple_of(2) {
             (*clipped.first()?, *clipped.get(1)?, *clipped.get(2)?)
         } else {
             (*clipped.first()?, *clipped.get(2)?, *clipped.get(3)?)
