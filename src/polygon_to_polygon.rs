@@ -58,11 +58,14 @@ pub struct Tolerance {
 }
 
 impl Tolerance {
-    /// The tolerance of [`polygon_to_polygon`]: `1e-6` relative, at most
+    /// The tolerance of [`polygon_to_polygon`]: `3e-6` relative, at most
     /// 200 000 evaluations (most pairs need a few hundred to a few
     /// thousand; pairs nearly touching, or crossing each other, need more).
+    /// The estimate is conservative: at this tolerance the measured errors
+    /// are about `1e-7` relative (median), at most `2e-6` (the README's
+    /// table).
     pub const DEFAULT: Tolerance = Tolerance {
-        relative: 1e-6,
+        relative: 3e-6,
         max_evaluations: 200_000,
     };
 

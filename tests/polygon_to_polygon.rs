@@ -357,7 +357,11 @@ fn area32(p: &[Vec3]) -> f64 {
 /// within 3e-6.
 #[test]
 fn random_pairs_against_the_reference() {
-    let per_family = if cfg!(debug_assertions) { 6 } else { 60 };
+    // P2P_PAIRS overrides the count per family for longer runs.
+    let per_family = std::env::var("P2P_PAIRS")
+        .ok()
+        .and_then(|n| n.parse().ok())
+        .unwrap_or(if cfg!(debug_assertions) { 6 } else { 60 });
     let mut all_errs = Vec::new();
     let mut worst_recip = 0.0_f64;
     for (fi, family) in [
