@@ -343,6 +343,23 @@ fn crossing(r: &[Vec3], s: &[Vec3]) -> bool {
     edge_pierces(&r, &s) || edge_pierces(&s, &r)
 }
 
+/// Whether either polygon has less than 1 % of its area in front of the
+/// other's plane: a sliver, where the form factor is a small remainder of
+/// cancelling contour terms and only absolute accuracy is possible (the
+/// ill-conditioned class of `point_to_polygon`).
+fn sliver(r: &[Vec3], s: &[Vec3]) -> bool {
+    let (r, s) = (poly64(r), poly64(s));
+    let front = |a: &[V3], b: &[V3]| {
+        let f = common::oracle::clip(a, b[0], area2(b).unit());
+        if f.len() < 3 {
+            0.0
+        } else {
+            surface::area(&f) / surface::area(a)
+        }
+    };
+    front(&r, &s) < 1e-2 || front(&s, &r) < 1e-2
+}
+
 fn median(mut x: Vec<f64>) -> f64 {
     x.sort_by(|a, b| a.partial_cmp(b).unwrap());
     x.get(x.len() / 2).copied().unwrap_or(0.0)
@@ -393,6 +410,16 @@ fn random_pairs_against_the_reference() {
             }
             let err = (e.value as f64 - want).abs();
             let ctx = format!("{family:?} seed {seed:#x} case {tried}: r {r:?} s {s:?}");
+            if sliver(&r, &s) {
+                // Ill-conditioned: the estimate must still hold.
+                assert!(
+                    err <= e.error as f64,
+                    "{ctx}: sliver estimate {:e} below {err:e}",
+                    e.error
+                );
+                slivers.push(err / want);
+                continue;
+            }
             assert!(
                 err <= 3e-6 * want,
                 "{ctx}: {} vs {want} ({:.1e} rel)",
@@ -446,6 +473,14 @@ fn random_pairs_against_the_reference() {
             evals.iter().cloned().fold(0.0, f64::max),
             recips.iter().cloned().fold(0.0, f64::max),
         );
+        if !slivers.is_empty() {
+            println!(
+                "{:10} {} sliver pairs (estimate checked only): rel err max {:.1e}",
+                "",
+                slivers.len(),
+                slivers.iter().cloned().fold(0.0, f64::max)
+            );
+        }
         all_errs.extend(errs);
     }
     let med = median(all_errs.clone());
