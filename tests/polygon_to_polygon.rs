@@ -396,6 +396,7 @@ fn random_pairs_against_the_reference() {
         let mut rng = Rng(seed);
         let (mut errs, mut ratios, mut evals, mut recips) =
             (Vec::new(), Vec::new(), Vec::new(), Vec::new());
+        let mut slivers = Vec::new();
         let mut tried = 0;
         while errs.len() < per_family && tried < 20 * per_family {
             tried += 1;
