@@ -125,7 +125,7 @@ impl Estimate {
 
 /// How many leaves the refinement keeps on the stack (40 bytes each);
 /// beyond it the leaves with the smallest error estimates are retired.
-pub const LEAF_CAPACITY: usize = 64;
+pub const LEAF_CAPACITY: usize = 48;
 
 /// Leaves are not split below `2⁻¹⁶` of their root triangle's side: below
 /// that the `f32` nodes no longer resolve the triangle.
@@ -141,6 +141,13 @@ const LOCAL_MIN: f32 = 1.0 / 64.0;
 /// The share of the whole's tolerance that a retired leaf may keep:
 /// `1 / (4 · LEAF_CAPACITY)`.
 const RETIRED_SHARE: f32 = 1.0 / (4.0 * LEAF_CAPACITY as f32);
+
+/// The factor on the estimate of a root triangle, not yet checked by a
+/// split.
+const UNVERIFIED: f32 = 4.0;
+
+/// The largest factor a split puts on its children's estimates.
+const MAX_TRUST: f32 = 1024.0;
 
 /// The evaluations of one split: four children, each with its four
 /// children.
@@ -446,6 +453,10 @@ struct Leaf {
     v: f32,
     s: f32,
     fine: f32,
+    /// `|coarse − fine|`.
+    raw: f32,
+    /// The estimate: `raw` times the leaf's trust factor (see
+    /// [`Refinement::split`]).
     error: f32,
     children: [f32; 4],
 }
@@ -457,6 +468,7 @@ impl Leaf {
         v: 0.0,
         s: 0.0,
         fine: 0.0,
+        raw: 0.0,
         error: 0.0,
         children: [0.0; 4],
     };
@@ -539,11 +551,7 @@ impl Refinement<'_> {
                 self.retired_error += leaf.error;
                 continue;
             };
-            for (&child, &coarse) in children(leaf.u, leaf.v, leaf.s)
-                .iter()
-                .zip(leaf.children.iter())
-            {
-                let next = self.leaf(leaf.root, &root, child, coarse)?;
+            for next in self.split(&leaf, &root)? {
                 self.push(next)?;
             }
         }
@@ -597,15 +605,51 @@ impl Refinement<'_> {
         }
         let [k0, k1, k2, k3] = kids;
         let fine = (k0 + k1) + (k2 + k3);
+        let raw = (coarse - fine).abs();
         Ok(Leaf {
             root: index,
             u,
             v,
             s,
             fine,
-            error: (coarse - fine).abs(),
+            raw,
+            error: raw * UNVERIFIED,
             children: kids,
         })
+    }
+
+    /// The four children of `leaf`, each with its own children evaluated.
+    ///
+    /// The split also checks the parent's estimate: the children's sum
+    /// moves the parent's value by `Δ`, which its estimate `raw` predicted
+    /// (asymptotically `Δ ≈ raw / 64` for a smooth integrand, `raw / 4`
+    /// at a singular corner). Where `Δ` exceeds `raw` the rule is not yet
+    /// in its asymptotic range there, and the children's estimates are
+    /// multiplied by `Δ / raw` (at most [`MAX_TRUST`]); elsewhere by 1.
+    /// Root triangles, whose estimates nothing has checked yet, count
+    /// [`UNVERIFIED`] times theirs.
+    fn split(&mut self, leaf: &Leaf, root: &Root) -> Result<[Leaf; 4], Error> {
+        let mut out = [Leaf::EMPTY; 4];
+        for ((slot, &child), &coarse) in out
+            .iter_mut()
+            .zip(children(leaf.u, leaf.v, leaf.s).iter())
+            .zip(leaf.children.iter())
+        {
+            *slot = self.leaf(leaf.root, root, child, coarse)?;
+        }
+        let [a, b, c, d] = out.map(|l| l.fine);
+        let moved = ((a + b) + (c + d) - leaf.fine).abs();
+        let trust = if moved <= leaf.raw {
+            1.0
+        } else if leaf.raw > 0.0 {
+            (moved / leaf.raw).min(MAX_TRUST)
+        } else {
+            MAX_TRUST
+        };
+        for l in out.iter_mut() {
+            l.error = l.raw * trust;
+        }
+        Ok(out)
     }
 
     /// Stores a leaf, first retiring the one with the smallest estimate
@@ -672,11 +716,7 @@ impl Refinement<'_> {
                 self.retired_error += current.error;
                 continue;
             };
-            for (&child, &coarse) in children(current.u, current.v, current.s)
-                .iter()
-                .zip(current.children.iter())
-            {
-                let next = self.leaf(current.root, &root, child, coarse)?;
+            for next in self.split(&current, &root)? {
                 if let Some(slot) = stack.get_mut(top) {
                     *slot = next;
                     top = top.saturating_add(1);
