@@ -94,6 +94,7 @@ mod clip;
 mod compensated;
 mod cull;
 mod disk_sampling;
+mod distance;
 mod error;
 #[cfg(feature = "micromath")]
 pub mod fast;
@@ -118,7 +119,8 @@ pub use point_to_disk::{point_to_disk, point_to_disk_visible};
 pub use point_to_point::point_to_point;
 pub use point_to_polygon::point_to_polygon;
 pub use polygon_to_polygon::{
-    Estimate, LEAF_CAPACITY, Tolerance, polygon_to_polygon, polygon_to_polygon_with,
+    Estimate, LEAF_CAPACITY, Tolerance, polygon_to_polygon, polygon_to_polygon_in,
+    polygon_to_polygon_with,
 };
 pub use vec3::Vec3;
 #[cfg(feature = "rayon")]

@@ -25,6 +25,7 @@
 
 use crate::clip::clip_polygon;
 use crate::cull::pair_is_culled;
+use crate::distance::triangle_polygon_squared;
 use crate::error::Error;
 use crate::math::Libm;
 use crate::plane::polygon_normal;
@@ -132,15 +133,19 @@ pub const LEAF_CAPACITY: usize = 48;
 const MIN_SIDE: f32 = 1.0 / 65_536.0;
 
 /// A retired leaf is refined locally at most this many levels.
-const LOCAL_DEPTH: usize = 6;
+const LOCAL_DEPTH: usize = 4;
 
 /// `2⁻⁶`: the side below which local refinement stops, relative to the
 /// retired leaf's.
 const LOCAL_MIN: f32 = 1.0 / 64.0;
 
-/// The share of the whole's tolerance that a retired leaf may keep:
-/// `1 / (4 · LEAF_CAPACITY)`.
-const RETIRED_SHARE: f32 = 1.0 / (4.0 * LEAF_CAPACITY as f32);
+/// A triangle counts as resolved when its longest side is at most this
+/// times its distance to the source.
+const RESOLVED_RATIO: f32 = 4.0;
+
+/// The estimate of an unresolved triangle is at least this fraction of
+/// its value, so that the refinement splits it first.
+const UNRESOLVED: f32 = 1.0 / 256.0;
 
 /// The factor on the estimate of a root triangle, not yet checked by a
 /// split.
@@ -271,6 +276,55 @@ pub fn polygon_to_polygon_with(
     source: &[Vec3],
     tolerance: &Tolerance,
 ) -> Result<Estimate, Error> {
+    polygon_to_polygon_in::<LEAF_CAPACITY>(receiver, source, tolerance)
+}
+
+/// [`polygon_to_polygon_with`] with a leaf array of `N` leaves (48 bytes
+/// each) on the stack instead of [`LEAF_CAPACITY`].
+///
+/// ```text
+/// stack ≈ 48 N bytes + about 2 KiB (the point factor's and the
+/// quadrature's frames; 1.3 KiB more on a Cortex-M0)
+/// ```
+///
+/// Fewer leaves save stack (firmware); more let a pair whose integrand
+/// has many small features (polygons nearly touching along a line)
+/// converge where a small array runs out: when the array is full, the
+/// leaves with the smallest estimates are retired (their value and
+/// estimate kept, no longer refinable), and the refinement stops, not
+/// converged, once the retired estimates alone pass the tolerance.
+/// `N` must be at least 1; below 8 every pair retires almost at once.
+///
+/// # Errors
+///
+/// Those of [`polygon_to_polygon_with`].
+///
+/// # Example
+///
+/// ```
+/// use formfactor::{polygon_to_polygon_in, Tolerance, Vec3};
+/// let floor = [
+///     Vec3::new(0.0, 0.0, 0.0),
+///     Vec3::new(1.0, 0.0, 0.0),
+///     Vec3::new(1.0, 1.0, 0.0),
+///     Vec3::new(0.0, 1.0, 0.0),
+/// ];
+/// let ceiling = [
+///     Vec3::new(0.0, 0.0, 1.0),
+///     Vec3::new(0.0, 1.0, 1.0),
+///     Vec3::new(1.0, 1.0, 1.0),
+///     Vec3::new(1.0, 0.0, 1.0),
+/// ];
+/// // 16 leaves: under 3 KiB of stack.
+/// let e = polygon_to_polygon_in::<16>(&floor, &ceiling, &Tolerance::DEFAULT)?;
+/// assert!(e.converged && (e.value - 0.199_824_9).abs() < 1e-6);
+/// # Ok::<(), formfactor::Error>(())
+/// ```
+pub fn polygon_to_polygon_in<const N: usize>(
+    receiver: &[Vec3],
+    source: &[Vec3],
+    tolerance: &Tolerance,
+) -> Result<Estimate, Error> {
     let receiver_normal = polygon_normal::<Libm>(receiver)?;
     let source_normal = polygon_normal::<Libm>(source)?;
     tolerance.check()?;
@@ -283,10 +337,12 @@ pub fn polygon_to_polygon_with(
     let Some(fan) = Fan::new(receiver, receiver_normal, source_point, source_normal) else {
         return Ok(Estimate::ZERO);
     };
+    // The leaves in a local array, borrowed: built in place, never moved.
+    let mut leaves = [Leaf::EMPTY; N];
     let mut run = Refinement {
         fan,
         source,
-        leaves: [Leaf::EMPTY; LEAF_CAPACITY],
+        leaves: &mut leaves,
         len: 0,
         retired: Sum::ZERO,
         retired_error: 0.0,
@@ -417,6 +473,7 @@ impl<'a> Fan<'a> {
 
     /// Root triangle `index` (piece `index % 2` of fan triangle
     /// `index / 2`), or `None` where that piece is empty or has no area.
+    #[inline(never)]
     fn root(&self, index: u32) -> Option<Root> {
         let i = usize::try_from(index / 2).ok()?;
         let a = *self.receiver.get(i)?;
@@ -456,8 +513,11 @@ struct Leaf {
     /// `|coarse − fine|`.
     raw: f32,
     /// The estimate: `raw` times the leaf's trust factor (see
-    /// [`Refinement::split`]).
+    /// [`Refinement::split`]), at least `floor`.
     error: f32,
+    /// `UNRESOLVED · |fine|` for a triangle large against its distance to
+    /// the source (see [`Refinement::leaf`]), else 0.
+    floor: f32,
     children: [f32; 4],
 }
 
@@ -470,6 +530,7 @@ impl Leaf {
         fine: 0.0,
         raw: 0.0,
         error: 0.0,
+        floor: 0.0,
         children: [0.0; 4],
     };
 }
@@ -508,10 +569,10 @@ impl Sum {
     }
 }
 
-struct Refinement<'a> {
+struct Refinement<'a, const N: usize> {
     fan: Fan<'a>,
     source: &'a [Vec3],
-    leaves: [Leaf; LEAF_CAPACITY],
+    leaves: &'a mut [Leaf; N],
     len: usize,
     retired: Sum,
     retired_error: f32,
@@ -520,7 +581,7 @@ struct Refinement<'a> {
     budget: u32,
 }
 
-impl Refinement<'_> {
+impl<const N: usize> Refinement<'_, N> {
     fn integrate(&mut self, tolerance: &Tolerance) -> Result<Estimate, Error> {
         for index in 0..self.fan.roots() {
             if let Some(root) = self.fan.root(index) {
@@ -580,6 +641,7 @@ impl Refinement<'_> {
 
     /// The rule on sub-triangle `(u, v, s)` of `root`, weighted by its
     /// share of the receiver's area.
+    #[inline(never)]
     fn rule(&mut self, root: &Root, u: f32, v: f32, s: f32) -> Result<f32, Error> {
         let mut sum = 0.0_f32;
         for &(b, c, w) in NODES.iter() {
@@ -606,6 +668,11 @@ impl Refinement<'_> {
         let [k0, k1, k2, k3] = kids;
         let fine = (k0 + k1) + (k2 + k3);
         let raw = (coarse - fine).abs();
+        let floor = if self.resolved(root, (u, v, s)) {
+            0.0
+        } else {
+            UNRESOLVED * fine.abs()
+        };
         Ok(Leaf {
             root: index,
             u,
@@ -613,9 +680,39 @@ impl Refinement<'_> {
             s,
             fine,
             raw,
-            error: raw * UNVERIFIED,
+            error: (raw * UNVERIFIED).max(floor),
+            floor,
             children: kids,
         })
+    }
+
+    /// Whether the sub-triangle is small enough against its distance `d`
+    /// to the source for its estimate to be trusted: its longest side `h`
+    /// at most `RESOLVED_RATIO · d`. Nearer, the point factor varies on the
+    /// scale `d` and the rule's nodes may all miss where it does. Touching
+    /// (`d = 0`) is exempt: the integrand is then continuous up to the
+    /// contact, which lies on the triangle's boundary, and the estimate
+    /// follows it as the triangles shrink towards it; so is `d` below
+    /// `2⁻¹⁰ h`, where what varies covers at most `2⁻²⁰` of the triangle.
+    fn resolved(&self, root: &Root, (u, v, s): (f32, f32, f32)) -> bool {
+        let p0 = root.a + root.e1 * u + root.e2 * v;
+        let t = [p0, p0 + root.e1 * s, p0 + root.e2 * s];
+        let [a, b, c] = t;
+        let h2 = (b - a)
+            .length_squared()
+            .max((c - b).length_squared())
+            .max((a - c).length_squared());
+        // The triangle's least height above the source's plane bounds its
+        // distance from below: enough, most of the time.
+        let low = t.iter().fold(f32::INFINITY, |m, &p| {
+            m.min(self.fan.plane_normal.dot(p - self.fan.plane_point))
+        });
+        let ratio2 = RESOLVED_RATIO * RESOLVED_RATIO;
+        if low > 0.0 && h2 <= ratio2 * low * low {
+            return true;
+        }
+        let d2 = triangle_polygon_squared(&t, self.fan.normal, self.source, self.fan.plane_normal);
+        !(h2 > ratio2 * d2 && d2 > h2 * (1.0 / 1_048_576.0)) || !h2.is_finite()
     }
 
     /// The four children of `leaf`, each with its own children evaluated.
@@ -628,6 +725,7 @@ impl Refinement<'_> {
     /// multiplied by `Δ / raw` (at most [`MAX_TRUST`]); elsewhere by 1.
     /// Root triangles, whose estimates nothing has checked yet, count
     /// [`UNVERIFIED`] times theirs.
+    #[inline(never)]
     fn split(&mut self, leaf: &Leaf, root: &Root) -> Result<[Leaf; 4], Error> {
         let mut out = [Leaf::EMPTY; 4];
         for ((slot, &child), &coarse) in out
@@ -647,7 +745,7 @@ impl Refinement<'_> {
             MAX_TRUST
         };
         for l in out.iter_mut() {
-            l.error = l.raw * trust;
+            l.error = (l.raw * trust).max(l.floor);
         }
         Ok(out)
     }
@@ -655,7 +753,7 @@ impl Refinement<'_> {
     /// Stores a leaf, first retiring the one with the smallest estimate
     /// when the array is full.
     fn push(&mut self, leaf: Leaf) -> Result<(), Error> {
-        if self.len >= LEAF_CAPACITY {
+        if self.len >= N {
             let best = self.best();
             match best.and_then(|i| self.leaves.get(i).copied()) {
                 Some(b) if b.error < leaf.error => {
@@ -679,9 +777,10 @@ impl Refinement<'_> {
     /// Adds a leaf to the retired sum, first refining it locally (depth
     /// first, at most [`LOCAL_DEPTH`] levels, within the budget) until
     /// each part's estimate is at most half the relative tolerance of its
-    /// own value or [`RETIRED_SHARE`] of the tolerance of the whole.
+    /// own value or `1 / (4 N)` of the tolerance of the whole.
+    #[inline(never)]
     fn retire(&mut self, leaf: &Leaf) -> Result<(), Error> {
-        let share = self.relative * (self.totals().0 + leaf.fine).abs() * RETIRED_SHARE;
+        let share = self.relative * (self.totals().0 + leaf.fine).abs() / (4.0 * N.max(1) as f32);
         let mut stack = [Leaf::EMPTY; 3 * LOCAL_DEPTH + 1];
         let mut top = 0_usize;
         let floor = leaf.s.abs() * LOCAL_MIN;

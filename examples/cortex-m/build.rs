@@ -19,6 +19,11 @@ mod oracle;
 #[allow(dead_code)]
 mod cases;
 
+#[path = "../../tests/common/surface.rs"]
+mod surface;
+
+mod surfaces_vectors;
+
 use cases::{CLIP_N, Op, evaluate, fingerprint};
 use formfactor::{Error, Vec3};
 use oracle::V3;
@@ -64,11 +69,14 @@ fn main() {
     println!("cargo:rerun-if-changed=build.rs");
     println!("cargo:rerun-if-changed=src/cases.rs");
     println!("cargo:rerun-if-changed=../../tests/common/oracle.rs");
+    println!("cargo:rerun-if-changed=../../tests/common/surface.rs");
+    println!("cargo:rerun-if-changed=surfaces_vectors.rs");
 
     let mut t = Table::default();
     published(&mut t);
     random(&mut t);
     errors(&mut t);
+    surfaces_vectors::cases(&mut t);
     fs::write(out.join("vectors.rs"), t.finish()).expect("write vectors.rs");
 }
 
@@ -233,6 +241,24 @@ fn op_text(op: &Op) -> String {
             )
         }
         Op::SolidAngle { f } => format!("Op::SolidAngle {{ f: {} }}", f32lit(f)),
+        Op::PolygonToPolygon {
+            r,
+            s,
+            relative,
+            budget,
+        } => format!(
+            "Op::PolygonToPolygon {{ r: {}, s: {}, relative: {}, budget: {budget} }}",
+            slit(r),
+            slit(s),
+            f32lit(relative)
+        ),
+        Op::MatrixRow { polygons, row } => {
+            let items: Vec<String> = polygons.iter().map(|p| slit(p)).collect();
+            format!(
+                "Op::MatrixRow {{ polygons: &[{}], row: {row} }}",
+                items.join(", ")
+            )
+        }
     }
 }
 

@@ -69,7 +69,24 @@ pub enum Op {
     WithVisibility { f: f32, vis: f32 },
     /// `projected_solid_angle(f)`.
     SolidAngle { f: f32 },
+    /// `polygon_to_polygon_with(r, s, &Tolerance::new(relative, budget))`,
+    /// its value.
+    PolygonToPolygon {
+        r: &'static [Vec3],
+        s: &'static [Vec3],
+        relative: f32,
+        budget: u32,
+    },
+    /// `view_factor_rows(polygons, row..row + 1, ..)` at the default
+    /// tolerance into an `N × N` buffer (`N ≤ MATRIX_N`), the row's sum.
+    MatrixRow {
+        polygons: &'static [&'static [Vec3]],
+        row: usize,
+    },
 }
+
+/// The largest polygon count of the matrix cases.
+pub const MATRIX_N: usize = 6;
 
 impl Op {
     /// The public function the case calls.
@@ -85,6 +102,8 @@ impl Op {
             Op::Culled { .. } => Function::PairIsCulled,
             Op::WithVisibility { .. } => Function::WithVisibility,
             Op::SolidAngle { .. } => Function::ProjectedSolidAngle,
+            Op::PolygonToPolygon { .. } => Function::PolygonToPolygon,
+            Op::MatrixRow { .. } => Function::ViewFactorRows,
         }
     }
 }
@@ -102,11 +121,13 @@ pub enum Function {
     PairIsCulled,
     WithVisibility,
     ProjectedSolidAngle,
+    PolygonToPolygon,
+    ViewFactorRows,
 }
 
 impl Function {
     /// Every public function, in report order.
-    pub const ALL: [Function; 10] = [
+    pub const ALL: [Function; 12] = [
         Function::PointToPoint,
         Function::PointToDisk,
         Function::PointToDiskVisible,
@@ -117,6 +138,8 @@ impl Function {
         Function::PairIsCulled,
         Function::WithVisibility,
         Function::ProjectedSolidAngle,
+        Function::PolygonToPolygon,
+        Function::ViewFactorRows,
     ];
 
     /// The function's name in the crate.
@@ -132,6 +155,8 @@ impl Function {
             Function::PairIsCulled => "pair_is_culled",
             Function::WithVisibility => "with_visibility",
             Function::ProjectedSolidAngle => "projected_solid_angle",
+            Function::PolygonToPolygon => "polygon_to_polygon",
+            Function::ViewFactorRows => "view_factor_rows",
         }
     }
 
@@ -196,16 +221,24 @@ pub fn evaluate(op: &Op) -> Outcome {
         Op::Culled { a, b } => call::culled(a, b),
         Op::WithVisibility { f, vis } => call::visibility(f, vis),
         Op::SolidAngle { f } => call::solid_angle(f),
+        Op::PolygonToPolygon {
+            r,
+            s,
+            relative,
+            budget,
+        } => call::polygon_pair(r, s, relative, budget),
+        Op::MatrixRow { polygons, row } => call::matrix_row(polygons, row),
     }
 }
 
 /// One never-inlined wrapper per public function.
 pub mod call {
-    use super::{CLIP_N, Outcome, copy};
+    use super::{CLIP_N, MATRIX_N, Outcome, copy};
     use formfactor::{
-        Error, Unoccluded, Vec3, clip_polygon, is_wholly_behind, pair_is_culled, point_to_disk,
-        point_to_disk_visible, point_to_point, point_to_polygon, point_to_polygon_disks,
-        projected_solid_angle, with_visibility,
+        Error, Tolerance, Unoccluded, Vec3, clip_polygon, is_wholly_behind, pair_is_culled,
+        point_to_disk, point_to_disk_visible, point_to_point, point_to_polygon,
+        point_to_polygon_disks, polygon_to_polygon_with, projected_solid_angle,
+        view_factor_rows, with_visibility,
     };
 
     fn value(r: Result<f32, Error>) -> Outcome {
@@ -300,6 +333,26 @@ pub mod call {
     pub fn solid_angle(f: f32) -> Outcome {
         Outcome::Value(projected_solid_angle(f))
     }
+
+    #[inline(never)]
+    pub fn polygon_pair(r: &[Vec3], s: &[Vec3], relative: f32, budget: u32) -> Outcome {
+        value(polygon_to_polygon_with(r, s, &Tolerance::new(relative, budget)).map(|e| e.value))
+    }
+
+    /// One row of a matrix in a stack buffer, summed.
+    #[inline(never)]
+    pub fn matrix_row(polygons: &[&[Vec3]], row: usize) -> Outcome {
+        let mut m = [0.0_f32; MATRIX_N * MATRIX_N];
+        let n = polygons.len();
+        let Some(buf) = m.get_mut(..n.saturating_mul(n)) else {
+            return Outcome::Err(Error::MatrixSize);
+        };
+        let rows = row..row.saturating_add(1);
+        match view_factor_rows(polygons, rows, buf, &Tolerance::DEFAULT, |_, _| 1.0) {
+            Ok(_) => Outcome::Value(buf.iter().skip(row.saturating_mul(n)).take(n).sum()),
+            Err(e) => Outcome::Err(e),
+        }
+    }
 }
 
 fn copy(to: &mut [Vec3; CLIP_N], from: &[Vec3]) -> usize {
@@ -324,6 +377,9 @@ pub fn error_code(e: Error) -> u32 {
         Error::OutOfRange => 10,
         Error::ZeroSubdivisions => 11,
         Error::Overflow => 12,
+        Error::InvalidTolerance => 13,
+        Error::MatrixSize => 14,
+        Error::RowRange => 15,
         _ => 99,
     }
 }
