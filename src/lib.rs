@@ -12,6 +12,8 @@
 //! | [`point_to_disk_visible`] | the same times the caller's visibility `vis(r, s)` |
 //! | [`point_to_polygon`] | the exact point-to-polygon form factor (Lambert's contour sum), clipped to the receiver's tangent plane |
 //! | [`point_to_polygon_disks`] | a polygon as disks sampled over its area, one visibility query each |
+//! | [`polygon_to_polygon`], [`polygon_to_polygon_with`] | the form factor between two polygons (adaptive quadrature of the exact point factor over the receiver), with an error estimate |
+//! | [`view_factor_matrix`], [`view_factor_rows`] | the view-factor matrix of a set of polygons (all rows or a range, with a per-pair visibility hook); [`matrix_report`] checks row sums and reciprocity |
 //! | [`clip_polygon`] | a polygon clipped to a half-space, into a fixed-capacity buffer |
 //! | [`is_wholly_behind`], [`pair_is_culled`] | whether a pair of one-sided polygons can be skipped |
 //! | [`with_visibility`] | an unoccluded form factor scaled by a coarse visibility estimate |
@@ -108,6 +110,8 @@
 //! - `mint`: conversions between [`Vec3`] and `mint::Vector3<f32>` /
 //!   `mint::Point3<f32>`, the interoperability types that glam, nalgebra
 //!   and cgmath convert to and from.
+//! - `rayon`: adds `view_factor_matrix_par`, the matrix rows on all cores
+//!   (brings in `std` through rayon; host builds only).
 //!
 //! The crate re-exports [`heapless`], so that the output type of
 //! [`clip_polygon`] can be named without a dependency of one's own.
@@ -141,6 +145,7 @@ mod compensated;
 mod crescent;
 mod cull;
 mod disk_sampling;
+mod distance;
 mod error;
 #[cfg(feature = "micromath")]
 #[cfg_attr(docsrs, doc(cfg(feature = "micromath")))]
@@ -151,8 +156,11 @@ mod point_to_disk;
 mod point_to_point;
 mod point_to_polygon;
 mod polygon_normal;
+mod polygon_to_polygon;
 mod scale;
+mod triangle_rule;
 mod vec3;
+mod view_factor_matrix;
 mod visibility;
 
 pub use clip::clip_polygon;
@@ -168,7 +176,16 @@ pub use point_to_disk::{point_to_disk, point_to_disk_visible};
 pub use point_to_point::point_to_point;
 pub use point_to_polygon::point_to_polygon;
 pub use polygon_normal::polygon_normal;
+pub use polygon_to_polygon::{
+    Estimate, LEAF_CAPACITY, Tolerance, polygon_to_polygon, polygon_to_polygon_in,
+    polygon_to_polygon_with,
+};
 pub use vec3::Vec3;
+#[cfg(feature = "rayon")]
+pub use view_factor_matrix::view_factor_matrix_par;
+pub use view_factor_matrix::{
+    MatrixReport, MatrixSummary, matrix_report, view_factor_matrix, view_factor_rows,
+};
 pub use visibility::{Unoccluded, Visibility, with_visibility};
 
 /// The projected solid angle of a source, `π · F`: the quantity some texts
