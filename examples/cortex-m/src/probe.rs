@@ -4,9 +4,9 @@
 //! (volatile stores), nothing formatted.
 
 use formfactor::{
-    Unoccluded, Vec3, clip_polygon, is_wholly_behind, pair_is_culled, point_to_disk,
+    Tolerance, Unoccluded, Vec3, clip_polygon, is_wholly_behind, pair_is_culled, point_to_disk,
     point_to_disk_visible, point_to_point, point_to_polygon, point_to_polygon_disks,
-    projected_solid_angle, with_visibility,
+    polygon_to_polygon_with, projected_solid_angle, view_factor_rows, with_visibility,
 };
 
 use crate::volatile::{input, polygon, sink, sink_bool, sink_result, sink_vec3};
@@ -15,8 +15,9 @@ use crate::volatile::{input, polygon, sink, sink_bool, sink_result, sink_vec3};
 /// (`vec3` is the methods and operators of `Vec3`, `fast::` the `fast`
 /// module, present with the `fast` feature). The last, `self_test_panic`,
 /// is no function of the crate: it indexes out of bounds, so its build must
-/// fail to link, which shows that the no-panic check works.
-pub const FUNCTIONS: [&str; 16] = [
+/// fail to link, which shows that the no-panic check works. The surface
+/// functions follow it (bits 16 and 17).
+pub const FUNCTIONS: [&str; 18] = [
     "point_to_point",
     "point_to_disk",
     "point_to_disk_visible",
@@ -33,16 +34,19 @@ pub const FUNCTIONS: [&str; 16] = [
     "fast::point_to_polygon",
     "fast::point_to_polygon_disks",
     "self_test_panic",
+    "polygon_to_polygon",
+    "view_factor_rows",
 ];
 
 /// The mask of one function by name, every function for `None`. Evaluated
 /// at compile time: an unknown name stops the build.
 pub const fn mask(only: Option<&str>) -> u32 {
     let Some(only) = only else {
+        let surfaces = (1 << 16) | (1 << 17);
         return if cfg!(feature = "fast") {
-            (1 << 15) - 1
+            ((1 << 15) - 1) | surfaces
         } else {
-            (1 << 11) - 1
+            ((1 << 11) - 1) | surfaces
         };
     };
     let mut i = 0;
@@ -166,6 +170,32 @@ pub fn exercise<const MASK: u32>() {
         sink_vec3(-(f * p));
         let a: [f32; 3] = q.into();
         sink_vec3(Vec3::from(a));
+    }
+    if MASK & (1 << 16) != 0 {
+        let t = Tolerance::new(input(&F) * 1e-4, 1 << input(&SUB));
+        match polygon_to_polygon_with(poly, other, &t) {
+            Ok(e) => {
+                sink(e.value.to_bits());
+                sink(e.error.to_bits());
+                sink(e.evaluations);
+            }
+            Err(e) => sink(crate::cases::error_code(e)),
+        }
+    }
+    if MASK & (1 << 17) != 0 {
+        let mut m = [0.0_f32; 4];
+        let polygons = [poly, other];
+        let rows = 0..input(&LEN) / 4;
+        let t = Tolerance::new(input(&F) * 1e-4, 1 << input(&SUB));
+        match view_factor_rows(&polygons, rows, &mut m, &t, |_, _| input(&VIS)) {
+            Ok(s) => {
+                sink(s.evaluations as u32);
+                for x in m {
+                    sink(x.to_bits());
+                }
+            }
+            Err(e) => sink(crate::cases::error_code(e)),
+        }
     }
     if MASK & (1 << 15) != 0 {
         let i = input(&LEN);
