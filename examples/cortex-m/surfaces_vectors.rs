@@ -31,11 +31,26 @@ fn pair(t: &mut Table, name: &str, r: &'static [Vec3], s: &'static [Vec3], want:
 /// The six inward faces of the box `[0, a] × [0, b] × [0, c]`.
 fn box_faces(a: f32, b: f32, c: f32) -> &'static [&'static [Vec3]] {
     let faces = vec![
-        leak(vec![v(0.0, 0.0, 0.0), v(a, 0.0, 0.0), v(a, b, 0.0), v(0.0, b, 0.0)]),
+        leak(vec![
+            v(0.0, 0.0, 0.0),
+            v(a, 0.0, 0.0),
+            v(a, b, 0.0),
+            v(0.0, b, 0.0),
+        ]),
         leak(vec![v(0.0, 0.0, c), v(0.0, b, c), v(a, b, c), v(a, 0.0, c)]),
-        leak(vec![v(0.0, 0.0, 0.0), v(0.0, 0.0, c), v(a, 0.0, c), v(a, 0.0, 0.0)]),
+        leak(vec![
+            v(0.0, 0.0, 0.0),
+            v(0.0, 0.0, c),
+            v(a, 0.0, c),
+            v(a, 0.0, 0.0),
+        ]),
         leak(vec![v(0.0, b, 0.0), v(a, b, 0.0), v(a, b, c), v(0.0, b, c)]),
-        leak(vec![v(0.0, 0.0, 0.0), v(0.0, b, 0.0), v(0.0, b, c), v(0.0, 0.0, c)]),
+        leak(vec![
+            v(0.0, 0.0, 0.0),
+            v(0.0, b, 0.0),
+            v(0.0, b, c),
+            v(0.0, 0.0, c),
+        ]),
         leak(vec![v(a, 0.0, 0.0), v(a, 0.0, c), v(a, b, c), v(a, b, 0.0)]),
     ];
     Box::leak(faces.into_boxed_slice())
@@ -67,7 +82,13 @@ pub fn cases(t: &mut Table) {
         W::Value(surface::c11(1.0, 1.0, 10.0), PUBLISHED_REL, 0.0),
     );
     // Exact zeros: with itself, back to back.
-    pair(t, "pair with itself is 0", bottom, bottom, W::Value(0.0, 0.0, 0.0));
+    pair(
+        t,
+        "pair with itself is 0",
+        bottom,
+        bottom,
+        W::Value(0.0, 0.0, 0.0),
+    );
     let below: Vec<Vec3> = top.iter().map(|&p| p - v(0.0, 0.0, 2.0)).collect();
     pair(
         t,
@@ -97,7 +118,9 @@ pub fn cases(t: &mut Table) {
         let m_r = super::oracle::area2(&poly64(&r)).unit();
         let m_s = super::oracle::area2(&poly64(&s)).unit();
         let front = |p: &[Vec3], m: super::V3, o: Vec3| {
-            poly64(p).iter().all(|q| m.dot(q.sub(super::to64(o))) > 1e-3)
+            poly64(p)
+                .iter()
+                .all(|q| m.dot(q.sub(super::to64(o))) > 1e-3)
         };
         if want <= 1e-6 || !front(&s, m_r, r[0]) || !front(&r, m_s, s[0]) {
             continue;
@@ -125,7 +148,11 @@ pub fn cases(t: &mut Table) {
     }
 
     // Errors.
-    let nan = leak(vec![v(f32::NAN, 0.0, 1.0), v(0.0, 1.0, 1.0), v(1.0, 1.0, 1.0)]);
+    let nan = leak(vec![
+        v(f32::NAN, 0.0, 1.0),
+        v(0.0, 1.0, 1.0),
+        v(1.0, 1.0, 1.0),
+    ]);
     let two = leak(vec![v(0.0, 0.0, 0.0), v(1.0, 0.0, 0.0)]);
     pair(
         t,

@@ -237,8 +237,8 @@ pub mod call {
     use formfactor::{
         Error, Tolerance, Unoccluded, Vec3, clip_polygon, is_wholly_behind, pair_is_culled,
         point_to_disk, point_to_disk_visible, point_to_point, point_to_polygon,
-        point_to_polygon_disks, polygon_to_polygon_with, projected_solid_angle,
-        view_factor_rows, with_visibility,
+        point_to_polygon_disks, polygon_to_polygon_with, projected_solid_angle, view_factor_rows,
+        with_visibility,
     };
 
     fn value(r: Result<f32, Error>) -> Outcome {
