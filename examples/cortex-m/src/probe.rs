@@ -4,9 +4,9 @@
 //! (volatile stores), nothing formatted.
 
 use formfactor::{
-    Unoccluded, Vec3, clip_polygon, is_wholly_behind, pair_is_culled, point_to_disk,
+    Tolerance, Unoccluded, Vec3, clip_polygon, is_wholly_behind, pair_is_culled, point_to_disk,
     point_to_disk_visible, point_to_point, point_to_polygon, point_to_polygon_disks,
-    projected_solid_angle, with_visibility,
+    polygon_to_polygon_with, projected_solid_angle, view_factor_rows, with_visibility,
 };
 
 use crate::volatile::{input, polygon, sink, sink_bool, sink_result, sink_vec3};
@@ -37,6 +37,8 @@ pub const FUNCTIONS: &[&str] = &[
     "fast::point_to_polygon",
     "fast::point_to_polygon_disks",
     "self_test_panic",
+    "polygon_to_polygon",
+    "view_factor_rows",
 ];
 
 /// The functions the probe calls: `FORMFACTOR_PROBE_ONLY`, a
@@ -212,6 +214,32 @@ pub fn exercise<const EMPTY: bool>() {
         sink_vec3(-(f * p));
         let a: [f32; 3] = q.into();
         sink_vec3(Vec3::from(a));
+    }
+    if !EMPTY && const { on("polygon_to_polygon") } {
+        let t = Tolerance::new(input(&F) * 1e-4, 1 << input(&SUB));
+        match polygon_to_polygon_with(poly, other, &t) {
+            Ok(e) => {
+                sink(e.value.to_bits());
+                sink(e.error.to_bits());
+                sink(e.evaluations);
+            }
+            Err(e) => sink(crate::cases::error_code(e)),
+        }
+    }
+    if !EMPTY && const { on("view_factor_rows") } {
+        let mut m = [0.0_f32; 4];
+        let polygons = [poly, other];
+        let rows = 0..input(&LEN) / 4;
+        let t = Tolerance::new(input(&F) * 1e-4, 1 << input(&SUB));
+        match view_factor_rows(&polygons, rows, &mut m, &t, |_, _| input(&VIS)) {
+            Ok(s) => {
+                sink(s.evaluations as u32);
+                for x in m {
+                    sink(x.to_bits());
+                }
+            }
+            Err(e) => sink(crate::cases::error_code(e)),
+        }
     }
     if !EMPTY && const { on("self_test_panic") } {
         let i = input(&LEN);
