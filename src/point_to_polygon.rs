@@ -633,7 +633,8 @@ impl Sum {
     /// The midpoint of the arc from `a` to `b` about `axis`: along the
     /// bisector `axis × (â − b̂)`, well conditioned for long arcs
     /// (`|â − b̂| > 1.3`), also near `θ = π`.
-    #[inline(always)]
+    #[cfg_attr(target_arch = "arm", inline(never))]
+    #[cfg_attr(not(target_arch = "arm"), inline(always))]
     fn midpoint<M: Backend>(&self, axis: Vec3, a: &Point, b: &Point) -> Point {
         let m = axis.cross(a.r / a.len - b.r / b.len);
         let r = m / frame_length::<M>(m);

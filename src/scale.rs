@@ -117,8 +117,10 @@ pub(crate) fn unit<M: Backend>(v: Vec3) -> Option<Vec3> {
 }
 
 /// The Euclidean length of a finite vector, without intermediate overflow
-/// or underflow.
-#[inline]
+/// or underflow. Out of line on ARM: one copy serves every caller there
+/// (the callers' common case, [`frame_length_of`], needs no scaling).
+#[cfg_attr(target_arch = "arm", inline(never))]
+#[cfg_attr(not(target_arch = "arm"), inline)]
 pub(crate) fn length<M: Backend>(v: Vec3) -> f32 {
     let m = v.max_abs();
     if !(m > 0.0) || !m.is_finite() {
