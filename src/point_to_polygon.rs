@@ -223,13 +223,9 @@ pub(crate) fn form_factor<M: Backend>(
             return Ok(unit_interval(s * (0.5 / PI)));
         }
     }
-    let Some((head, tail)) = vertices.split_at_checked(start) else {
+    let Some(&anchor) = vertices.get(start) else {
         return Ok(0.0);
     };
-    let Some(&anchor) = tail.first() else {
-        return Ok(0.0);
-    };
-    let next = tail.iter().chain(head.iter()).skip(1).chain(tail.first());
 
     let q = Anchor::new::<M>(frame.rel(anchor));
     let mut sum = Sum::new(n, &q);
@@ -238,7 +234,17 @@ pub(crate) fn form_factor<M: Backend>(
     let (mut a, mut ra, mut ha) = (anchor, q.r, top);
     let mut prev = q.point();
     let mut exit: Option<Point> = None;
-    for &b in next {
+    // The vertices after the anchor, round to it again, by index: one copy
+    // of the loop (a chain of iterators is compiled as one loop per part).
+    let mut j = start;
+    for _ in 0..vertices.len() {
+        j += 1;
+        if j == vertices.len() {
+            j = 0;
+        }
+        let Some(&b) = vertices.get(j) else {
+            break;
+        };
         let rb = frame.rel(b);
         let hb = n.dot(rb);
         let (a_in, b_in) = (ha >= 0.0, hb >= 0.0);
