@@ -66,17 +66,23 @@ pub(crate) fn crescent_sum<M: Backend>(
     start: usize,
 ) -> Option<f32> {
     let rel = frame.scaled_rel()?;
-    let (head, tail) = vertices.split_at_checked(start)?;
-    let &first = tail.first()?;
+    let &first = vertices.get(start)?;
     let height = |r: Vec3| dot_accurate(normal, r) / normal_len;
-    let (mut a, mut ra) = (first, rel(first));
-    let mut ha = height(ra);
+    let (mut a, mut ra, mut ha) = (first, Vec3::ZERO, 0.0_f32);
     let (mut sum, mut mass) = (0.0_f32, 0.0_f32);
-    for &b in tail.iter().chain(head.iter()).skip(1).chain(tail.first()) {
+    // The first vertex (which only starts the first edge), the others, and
+    // the first again, by index: one copy of the loop and of its height.
+    let mut j = start;
+    for k in 0..=vertices.len() {
+        let &b = vertices.get(j)?;
+        j += 1;
+        if j == vertices.len() {
+            j = 0;
+        }
         let rb = rel(b);
         let hb = height(rb);
         let (a_in, b_in) = (ha >= 0.0, hb >= 0.0);
-        if a_in || b_in {
+        if k > 0 && (a_in || b_in) {
             // The edge vector from the input coordinates, and the part of
             // it above the plane, from the crossing's parameter.
             let e = frame.edge(a, b);
