@@ -223,8 +223,24 @@ pub(crate) fn form_factor<M: Backend>(
             return Ok(unit_interval(s * (0.5 / PI)));
         }
     }
+    Ok(regrouped_sum::<M>(&frame, n, vertices, start, top))
+}
+
+/// The regrouped sum over the part of the source above the tangent plane,
+/// starting at its highest vertex `start` (height `top`): the form factor.
+/// Out of line on the host (fewer instructions for every path there),
+/// inline on ARM (where that is 536 bytes smaller on the Cortex-M4F).
+#[cfg_attr(target_arch = "arm", inline(always))]
+#[cfg_attr(not(target_arch = "arm"), inline(never))]
+fn regrouped_sum<M: Backend>(
+    frame: &ReceiverFrame,
+    n: Vec3,
+    vertices: &[Vec3],
+    start: usize,
+    top: f32,
+) -> f32 {
     let Some(&anchor) = vertices.get(start) else {
-        return Ok(0.0);
+        return 0.0;
     };
 
     let q = Anchor::new::<M>(frame.rel(anchor));
@@ -233,7 +249,6 @@ pub(crate) fn form_factor<M: Backend>(
     // and (while it is kept) its clipped-polygon vertex.
     let (mut a, mut ra, mut ha) = (anchor, q.r, top);
     let mut prev = q.point();
-    let mut exit: Option<Point> = None;
     // The vertices after the anchor, round to it again, by index: one copy
     // of the loop (a chain of iterators is compiled as one loop per part).
     let mut j = start;
@@ -251,34 +266,36 @@ pub(crate) fn form_factor<M: Backend>(
         if a_in || b_in {
             let e = frame.edge(a, b);
             // The edge's moment: its great circle's axis, |c| = |rₐ × r_b|.
-            let c = moment::<M>(&frame, a, b, ra, e);
-            if a_in && b_in {
-                let pb = q.vertex::<M>(rb, frame.edge(anchor, b));
-                sum.edge::<M>(c, c.1, ra.dot(rb), &prev, &pb);
-                prev = pb;
-            } else if a_in {
-                // Leaves the half-space at x.
-                let (rx, dx) = crossing(&q, n, frame.edge(anchor, a), e, c.0, (ha, hb));
-                let px = q.vertex::<M>(rx, dx);
-                sum.edge::<M>(c, frame_length::<M>(ra.cross(rx)), ra.dot(rx), &prev, &px);
-                exit = Some(px);
+            let c = moment::<M>(frame, a, b, ra, e);
+            // The kept part of the edge: from `from` to `to`, with
+            // `|r_from × r_to| = s` and `r_from · r_to = d`; one call of
+            // the edge's sum for every case.
+            let (pb, px);
+            let (from, to, s, d) = if a_in && b_in {
+                pb = q.vertex::<M>(rb, frame.edge(anchor, b));
+                (&prev, &pb, c.1, ra.dot(rb))
             } else {
-                // Enters at y.
-                let (ry, dy) = crossing(&q, n, frame.edge(anchor, a), e, c.0, (ha, hb));
-                let py = q.vertex::<M>(ry, dy);
-                // The horizon edge x→y lies in the tangent plane, so its
-                // plane normal is ±n exactly.
-                if let Some(px) = exit.take() {
-                    sum.horizon::<M>(&px, &py);
+                // Leaves the half-space at x, or enters at y.
+                let (rx, dx) = crossing(&q, n, frame.edge(anchor, a), e, c.0, (ha, hb));
+                px = q.vertex::<M>(rx, dx);
+                if a_in {
+                    (&prev, &px, frame_length::<M>(ra.cross(rx)), ra.dot(rx))
+                } else {
+                    // The horizon edge x→y lies in the tangent plane, so
+                    // its plane normal is ±n exactly.
+                    // (`prev` is where the source left it: every edge
+                    // between is below the plane.)
+                    sum.horizon::<M>(&prev, &px);
+                    pb = q.vertex::<M>(rb, frame.edge(anchor, b));
+                    (&px, &pb, frame_length::<M>(rx.cross(rb)), rx.dot(rb))
                 }
-                let pb = q.vertex::<M>(rb, frame.edge(anchor, b));
-                sum.edge::<M>(c, frame_length::<M>(ry.cross(rb)), ry.dot(rb), &py, &pb);
-                prev = pb;
-            }
+            };
+            sum.edge::<M>(c, s, d, from, to);
+            prev = *to;
         }
         (a, ra, ha) = (b, rb, hb);
     }
-    Ok(unit_interval(sum.total() * (0.5 / PI)))
+    unit_interval(sum.total() * (0.5 / PI))
 }
 
 /// What the first pass over the vertices finds.
