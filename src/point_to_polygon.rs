@@ -405,6 +405,15 @@ fn moment<M: Backend>(frame: &ReceiverFrame, a: Vec3, b: Vec3, ra: Vec3, e: Vec3
     if c2 * 4096.0 >= ra.length_squared() * e.length_squared() {
         return (c, frame_length_of::<M>(c, c2));
     }
+    moment_split::<M>(frame, a, b)
+}
+
+/// [`moment`] from the exact differences, for an edge whose line passes
+/// close to the receiver. Out of line on ARM (rare, and one copy there);
+/// inline on the host, where that takes fewer instructions.
+#[cfg_attr(target_arch = "arm", inline(never))]
+#[cfg_attr(not(target_arch = "arm"), inline(always))]
+fn moment_split<M: Backend>(frame: &ReceiverFrame, a: Vec3, b: Vec3) -> (Vec3, f32) {
     let (rh, rl) = frame.rel_split(a);
     let (eh, el) = frame.edge_split(a, b);
     let c = cross_split(rh, rl, eh, el);
