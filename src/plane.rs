@@ -175,10 +175,8 @@ impl Scan {
         let n = vertices.len() as f32;
         let len = M::sqrt(area2.length_squared());
         if !(len > 8.0 * n * f32::EPSILON) {
-            let magnitude = match k_factor {
-                Some(f) => newell_magnitude(rest, |v| (v * pre_factor - origin) * f),
-                None => newell_magnitude(rest, |v| plane.q(v)),
-            };
+            // Rare (slivers, long strips): one copy for every scale factor.
+            let magnitude = newell_magnitude(rest, |v| plane.q(v));
             if !has_area(len, magnitude, n) {
                 return Err(Error::ZeroArea);
             }
