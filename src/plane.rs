@@ -367,15 +367,22 @@ impl ReceiverFrame {
     /// `v − p` in the frame, exactly, as `hi + lo` (`hi` is [`rel`](Self::rel)).
     #[inline]
     pub(crate) fn rel_split(&self, v: Vec3) -> (Vec3, Vec3) {
-        let (hi, lo) = difference(v * self.pre_factor, self.p);
-        (self.post(hi), self.post(lo))
+        self.split(v * self.pre_factor, self.p)
     }
 
     /// The edge vector `b − a` in the frame, exactly, as `hi + lo` (`hi` is
     /// [`edge`](Self::edge)).
     #[inline]
     pub(crate) fn edge_split(&self, a: Vec3, b: Vec3) -> (Vec3, Vec3) {
-        let (hi, lo) = difference(b * self.pre_factor, a * self.pre_factor);
+        self.split(b * self.pre_factor, a * self.pre_factor)
+    }
+
+    /// The prescaled difference `x − y` in the frame, exactly, as
+    /// `hi + lo`. Out of line on ARM: one copy for both splits.
+    #[cfg_attr(target_arch = "arm", inline(never))]
+    #[cfg_attr(not(target_arch = "arm"), inline)]
+    fn split(&self, x: Vec3, y: Vec3) -> (Vec3, Vec3) {
+        let (hi, lo) = difference(x, y);
         (self.post(hi), self.post(lo))
     }
 
