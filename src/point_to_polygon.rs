@@ -182,6 +182,7 @@ pub(crate) fn form_factor<M: Backend>(
         planar,
         side,
         top,
+        top_r,
         start,
         low,
     } = match (plane.scaled_holds(), frame.scaled_rel()) {
@@ -210,12 +211,7 @@ pub(crate) fn form_factor<M: Backend>(
     }
     // A source across the horizon: the crescent sum where it applies (a
     // highest vertex above 30° elevation rules it out at once).
-    if M::RELATIVE_ATAN2
-        && low < 0.0
-        && vertices
-            .get(start)
-            .is_some_and(|&v| 4.0 * top * top <= frame.rel(v).length_squared())
-    {
+    if M::RELATIVE_ATAN2 && low < 0.0 && 4.0 * top * top <= top_r.length_squared() {
         let scaled =
             receiver_normal.scaled_by_pow2(exponent_of(receiver_normal.max_abs()).saturating_neg());
         let len = M::sqrt(scaled.length_squared());
@@ -308,6 +304,8 @@ struct Survey {
     /// The largest and smallest height `n · rᵢ` above the tangent plane,
     /// and the index of the highest vertex (the first if tied).
     top: f32,
+    /// `rᵢ` of the highest vertex.
+    top_r: Vec3,
     start: usize,
     low: f32,
 }
@@ -325,6 +323,7 @@ fn survey(
         planar: true,
         side: 0.0,
         top: f32::NEG_INFINITY,
+        top_r: Vec3::ZERO,
         start: 0,
         low: f32::INFINITY,
     };
@@ -335,6 +334,7 @@ fn survey(
         let h = n.dot(r);
         if h > s.top {
             s.top = h;
+            s.top_r = r;
             s.start = i;
         }
         if h < s.low {
