@@ -99,21 +99,25 @@ fn distill(t: &mut [f32]) {
     }
 }
 
+/// One component of [`cross_split`]: `ay·bz − az·by`, each factor as
+/// `(hi, lo)`, paired as the cross product pairs them. Out of line on ARM:
+/// one copy for the three components.
+#[cfg_attr(target_arch = "arm", inline(never))]
+#[cfg_attr(not(target_arch = "arm"), inline)]
+fn comp(ay: (f32, f32), bz: (f32, f32), az: (f32, f32), by: (f32, f32)) -> f32 {
+    let (p1, e1) = two_product(ay.0, bz.0);
+    let (p2, e2) = two_product(az.0, by.0);
+    let (s, t) = two_sum(p1, -p2);
+    let tails = (ay.0 * bz.1 + ay.1 * bz.0) - (az.0 * by.1 + az.1 * by.0);
+    s + (t + (e1 - e2) + tails)
+}
+
 /// `(ah + al) × (bh + bl)` with the accuracy of a product computed in twice
 /// the precision (the `lo × lo` term, below `ε²` of the inputs, dropped):
 /// the moment of an edge whose line passes close to the receiver, where the
 /// plain cross product loses all its digits to cancellation.
 #[inline]
 pub(crate) fn cross_split(ah: Vec3, al: Vec3, bh: Vec3, bl: Vec3) -> Vec3 {
-    // One component: ay·bz − az·by, for (ay, az) and (by, bz) paired as
-    // the cross product pairs them.
-    let comp = |ay: (f32, f32), bz: (f32, f32), az: (f32, f32), by: (f32, f32)| {
-        let (p1, e1) = two_product(ay.0, bz.0);
-        let (p2, e2) = two_product(az.0, by.0);
-        let (s, t) = two_sum(p1, -p2);
-        let tails = (ay.0 * bz.1 + ay.1 * bz.0) - (az.0 * by.1 + az.1 * by.0);
-        s + (t + (e1 - e2) + tails)
-    };
     let (x, y, z) = ((ah.x, al.x), (ah.y, al.y), (ah.z, al.z));
     let (bx, by, bz) = ((bh.x, bl.x), (bh.y, bl.y), (bh.z, bl.z));
     Vec3::new(comp(y, bz, z, by), comp(z, bx, x, bz), comp(x, by, y, bx))
