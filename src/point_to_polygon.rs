@@ -489,8 +489,10 @@ impl Anchor {
         }
     }
 
-    /// The vertex at receiver-relative `r` and anchor-relative `d`.
-    #[inline]
+    /// The vertex at receiver-relative `r` and anchor-relative `d`. Out of
+    /// line on ARM: one copy.
+    #[cfg_attr(target_arch = "arm", inline(never))]
+    #[cfg_attr(not(target_arch = "arm"), inline)]
     fn vertex<M: Backend>(&self, r: Vec3, d: Vec3) -> Point {
         let r2 = r.length_squared();
         let len = frame_length_of::<M>(r, r2);
