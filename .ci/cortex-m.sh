@@ -101,8 +101,9 @@ polygon_to_polygon (on top of point_to_polygon)|point_to_polygon,polygon_to_poly
 # (ceiling X) and fails only above X; a figure with no ceiling fails above
 # its budget. Lower a ceiling whenever a change shrinks its figure (about
 # the new figure + 2 %); remove it once the figure is within its budget
-# (the report says so). Recorded at the tree after e696f7f (the first
-# report of this table), each the measurement + 2 %, rounded up.
+# (the report says so). Recorded at e696f7f (the first report of this
+# table), each the measurement + 2 %, rounded up; the point_to_polygon,
+# together and polygon_to_polygon M4F rows lowered at ef71a07 the same way.
 CEILINGS='
 point_to_point flash M4F=2322
 point_to_point flash M0=5529
@@ -116,18 +117,18 @@ point_to_disk stack painted M4F=543
 point_to_disk stack bound M4F=543
 point_to_disk stack painted M0=723
 point_to_disk stack bound M0=706
-point_to_polygon flash M4F=14415
-point_to_polygon flash M0=20800
-point_to_polygon stack painted M4F=1020
-point_to_polygon stack bound M4F=1069
-point_to_polygon stack painted M0=1294
-point_to_polygon stack bound M0=1335
-point_to_polygon instructions quad M4F=1692
-point_to_polygon instructions clipped quad M4F=2833
-point_to_polygon instructions quad M0=55446
-kernel + disk + polygon + clip_polygon flash M4F=19074
-kernel + disk + polygon + clip_polygon flash M0=25496
-polygon_to_polygon (on top of point_to_polygon) flash M4F=13558
+point_to_polygon flash M4F=12090
+point_to_polygon flash M0=19046
+point_to_polygon stack painted M4F=882
+point_to_polygon stack bound M4F=996
+point_to_polygon stack painted M0=1106
+point_to_polygon stack bound M0=1237
+point_to_polygon instructions quad M4F=1691
+point_to_polygon instructions clipped quad M4F=2777
+point_to_polygon instructions quad M0=55322
+kernel + disk + polygon + clip_polygon flash M4F=16867
+kernel + disk + polygon + clip_polygon flash M0=23726
+polygon_to_polygon (on top of point_to_polygon) flash M4F=13538
 polygon_to_polygon (on top of point_to_polygon) flash M0=14232
 '
 # A row stands here before its function does: the flash loop below skips a
