@@ -40,6 +40,9 @@ pub enum Error {
     /// The point kernel is larger than `f32::MAX` (the two points are
     /// closer than about `1e-19` in the caller's units).
     Overflow,
+    /// Slices that must match in length do not (a batch's receivers,
+    /// normals and output).
+    LengthMismatch,
 }
 
 impl fmt::Display for Error {
@@ -57,6 +60,7 @@ impl fmt::Display for Error {
             Error::OutOfRange => "form factor is outside [0, 1]",
             Error::ZeroSubdivisions => "zero subdivisions asked for",
             Error::Overflow => "kernel value exceeds f32::MAX",
+            Error::LengthMismatch => "slice lengths do not match",
         })
     }
 }

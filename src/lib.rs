@@ -11,6 +11,7 @@
 //! | [`point_to_disk`] | the point-to-disk approximation `A cos θr cos θs / (π d² + A)` |
 //! | [`point_to_disk_visible`] | the same times the caller's visibility `vis(r, s)` |
 //! | [`point_to_polygon`] | the exact point-to-polygon form factor (Lambert's contour sum), clipped to the receiver's tangent plane |
+//! | [`point_to_polygon_many`] | the same for one source and many receivers (a map or a form-factor row), in vector lanes |
 //! | [`point_to_polygon_disks`] | a polygon as disks sampled over its area, one visibility query each |
 //! | [`clip_polygon`] | a polygon clipped to a half-space, into a fixed-capacity buffer |
 //! | [`is_wholly_behind`], [`pair_is_culled`] | whether a pair of one-sided polygons can be skipped |
@@ -93,11 +94,13 @@ mod disk_sampling;
 mod error;
 #[cfg(feature = "micromath")]
 pub mod fast;
+mod lanes;
 mod math;
 mod plane;
 mod point_to_disk;
 mod point_to_point;
 mod point_to_polygon;
+mod point_to_polygon_many;
 mod scale;
 mod vec3;
 mod visibility;
@@ -110,6 +113,7 @@ pub use plane::PLANARITY_TOLERANCE;
 pub use point_to_disk::{point_to_disk, point_to_disk_visible};
 pub use point_to_point::point_to_point;
 pub use point_to_polygon::point_to_polygon;
+pub use point_to_polygon_many::point_to_polygon_many;
 pub use vec3::Vec3;
 pub use visibility::{Unoccluded, Visibility, with_visibility};
 

@@ -1,0 +1,517 @@
+//! One polygonal source seen from many receivers: an illuminance map over
+//! a plane, or a form-factor row.
+//!
+//! Method: the regrouped Lambert sum of [`point_to_polygon`] (its module
+//! documentation has the derivation and sources), evaluated for
+//! [`LANES`] receivers at once in structure-of-arrays form, the clip to
+//! each lane's tangent plane done inside the lanes with selects. The
+//! source is validated once.
+//!
+//! Each lane follows the scalar function's regrouped path step by step
+//! (the same frame, heights, side test, anchor, crossings, arcs and fan),
+//! with a vectorisable correctly rounded square root and a polynomial
+//! `atan2` within one ulp of `libm`'s. Wherever the scalar function leaves
+//! its plain arithmetic for a careful one, the lane leaves too and that
+//! receiver is computed by [`point_to_polygon`] itself: a receiver frame
+//! that needs a prescale or a subnormal scale, an edge whose line passes
+//! within 1/64 rad of the receiver (the compensated moment), a length whose
+//! square is below `10⁻³⁰` in the frame (the rescaled length), a normal
+//! with a subnormal or huge largest component. These are the only
+//! differences in conditioning between the two paths, so the batch keeps
+//! the scalar function's accuracy everywhere.
+
+use core::f32::consts::PI;
+
+use crate::error::Error;
+use crate::lanes::{
+    F, LANES, Mask, V3, atan2, inverse_pow2, select, select3, sqrt, theta_minus_sin,
+};
+use crate::math::Libm;
+use crate::plane::Scan;
+use crate::point_to_polygon::{point_to_polygon, unit_interval};
+use crate::scale::unit;
+use crate::vec3::Vec3;
+
+/// The form factors from many receivers to one planar polygon:
+/// `out[i] = point_to_polygon(receivers[i], normal_i, vertices)`, within
+/// that function's documented accuracy.
+///
+/// ```text
+/// out[i] = F(receivers[i], nᵢ, vertices),   nᵢ = receiver_normals[i]
+///                                            (or receiver_normals[0] for all)
+/// F = −(1 / 2π) · Σⱼ θⱼ · (n · ĉⱼ)            (see point_to_polygon)
+/// ```
+///
+/// # Conventions
+///
+/// As [`point_to_polygon`]: normals point out of the receiving surface and
+/// need not be unit length; the source emits from the side from which its
+/// vertices run counter-clockwise; the source is clipped to each receiver's
+/// tangent plane. `receiver_normals` holds one normal per receiver, or
+/// exactly one normal shared by all (a map over a plane).
+///
+/// # Errors
+///
+/// [`Error::LengthMismatch`] when `out` is not as long as `receivers`, or
+/// `receiver_normals` holds neither one normal nor one per receiver.
+/// Otherwise the error that [`point_to_polygon`] returns for the first
+/// receiver for which it fails, in its order (vertex count, non-finite
+/// vertex, non-finite receiver or normal, zero normal, zero area,
+/// non-planar); with no receivers, the source's own error. On any error
+/// every element of `out` is set to `0.0`; `out` never holds a NaN.
+///
+/// # Accuracy
+///
+/// Each result is within the documented accuracy of [`point_to_polygon`],
+/// and exact zeros (receiver behind the source, source wholly behind the
+/// tangent plane) are exactly `0.0`. Measured against a 256-bit reference by
+/// the accuracy report's batch families (`cd examples/accuracy && cargo run
+/// --release --bin batch`; the README has its table): illuminance maps,
+/// generic and clipped form-factor rows at median 1.4–3.2 ulp, tiny far
+/// sources at median 1.2 ulp, every receiver within
+/// `8 × floor + 64 (ulp + 2⁻²⁴)`.
+///
+/// # Cost
+///
+/// About 16–26 times faster than a plain scalar loop on an illuminance map
+/// (`cd examples/accuracy && cargo run --release --bin throughput`); no
+/// allocation, no panic.
+///
+/// # Example
+///
+/// ```
+/// use formfactor::{point_to_polygon, point_to_polygon_many, Vec3};
+/// let panel = [
+///     Vec3::new(-0.3, -0.3, 2.0),
+///     Vec3::new(-0.3, 0.3, 2.0),
+///     Vec3::new(0.3, 0.3, 2.0),
+///     Vec3::new(0.3, -0.3, 2.0),
+/// ];
+/// // A row of desk points sharing the desk's normal.
+/// let points: Vec<Vec3> = (0..20).map(|i| Vec3::new(0.1 * i as f32, 0.0, 0.0)).collect();
+/// let mut f = vec![0.0; points.len()];
+/// point_to_polygon_many(&points, &[Vec3::Z], &panel, &mut f)?;
+/// for (p, f) in points.iter().zip(&f) {
+///     let one = point_to_polygon(*p, Vec3::Z, &panel)?;
+///     assert!((f - one).abs() <= 1e-6 * one);
+/// }
+/// # Ok::<(), formfactor::Error>(())
+/// ```
+pub fn point_to_polygon_many(
+    receivers: &[Vec3],
+    receiver_normals: &[Vec3],
+    vertices: &[Vec3],
+    out: &mut [f32],
+) -> Result<(), Error> {
+    let r = evaluate(receivers, receiver_normals, vertices, out);
+    if r.is_err() {
+        out.fill(0.0);
+    }
+    r
+}
+
+/// The normals of a batch.
+#[derive(Clone, Copy)]
+enum Normals<'a> {
+    /// One unit normal for every receiver, and the caller's.
+    Shared(Vec3, Vec3),
+    /// One per receiver (the caller's, not normalised).
+    Each(&'a [Vec3]),
+}
+
+fn evaluate(
+    receivers: &[Vec3],
+    receiver_normals: &[Vec3],
+    vertices: &[Vec3],
+    out: &mut [f32],
+) -> Result<(), Error> {
+    if out.len() != receivers.len()
+        || !(receiver_normals.len() == 1 || receiver_normals.len() == receivers.len())
+    {
+        return Err(Error::LengthMismatch);
+    }
+    let scan = Scan::of(vertices)?;
+    // The first receiver that point_to_polygon would refuse.
+    let shared = match receiver_normals {
+        [n] => Some(*n),
+        _ => None,
+    };
+    for (i, &p) in receivers.iter().enumerate() {
+        let n = shared.or_else(|| receiver_normals.get(i).copied());
+        let Some(n) = n else {
+            return Err(Error::LengthMismatch);
+        };
+        if !p.is_finite() || !n.is_finite() {
+            return Err(Error::NonFinite);
+        }
+        if n.max_abs() == 0.0 {
+            return Err(Error::ZeroNormal);
+        }
+    }
+    let plane = scan.plane::<Libm>(vertices)?;
+    if !vertices.iter().all(|&v| plane.holds(v)) {
+        return Err(Error::NonPlanar);
+    }
+    let normals = match shared {
+        Some(n) => match unit::<Libm>(n) {
+            Some(u) => Normals::Shared(u, n),
+            // Only without receivers (the loop above refuses the rest).
+            None => return Ok(()),
+        },
+        None => Normals::Each(receiver_normals),
+    };
+    let source = Source {
+        vertices,
+        normal: plane.normal,
+    };
+    for (k, (chunk, out)) in receivers
+        .chunks(LANES)
+        .zip(out.chunks_mut(LANES))
+        .enumerate()
+    {
+        let first = k.saturating_mul(LANES);
+        let normals = match normals {
+            Normals::Shared(u, n) => Normals::Shared(u, n),
+            Normals::Each(all) => Normals::Each(all.get(first..).unwrap_or(&[])),
+        };
+        chunk_form_factors(&source, chunk, normals, out);
+    }
+    Ok(())
+}
+
+/// A validated source.
+struct Source<'a> {
+    vertices: &'a [Vec3],
+    /// Its unit normal.
+    normal: Vec3,
+}
+
+/// Loads up to [`LANES`] vectors into lanes, repeating the last to fill.
+#[inline(always)]
+fn load(vs: &[Vec3]) -> V3 {
+    let mut o = V3::ZERO;
+    let last = vs.last().copied().unwrap_or(Vec3::Z);
+    let all = vs.iter().chain(core::iter::repeat(&last));
+    for (((x, y), z), v) in
+        o.x.0
+            .iter_mut()
+            .zip(o.y.0.iter_mut())
+            .zip(o.z.0.iter_mut())
+            .zip(all)
+    {
+        (*x, *y, *z) = (v.x, v.y, v.z);
+    }
+    o
+}
+
+/// The form factors of one chunk of receivers.
+fn chunk_form_factors(source: &Source, receivers: &[Vec3], normals: Normals, out: &mut [f32]) {
+    let p = load(receivers);
+    let (n, mut careful) = match normals {
+        Normals::Shared(u, _) => (V3::splat(u), Mask::splat(false)),
+        Normals::Each(ns) => unit_lanes(load(ns.get(..receivers.len()).unwrap_or(ns))),
+    };
+    let (f, needs) = lanes_form_factor(source, p, n);
+    careful = careful.or(needs);
+    for (i, ((o, &f), &c)) in out
+        .iter_mut()
+        .zip(f.0.iter())
+        .zip(careful.0.iter())
+        .enumerate()
+    {
+        *o = f;
+        if c {
+            let n = match normals {
+                Normals::Shared(_, n) => Some(n),
+                Normals::Each(ns) => ns.get(i).copied(),
+            };
+            if let (Some(&r), Some(n)) = (receivers.get(i), n) {
+                // Validated input: point_to_polygon cannot fail here.
+                *o = point_to_polygon(r, n, source.vertices).unwrap_or(0.0);
+            }
+        }
+    }
+}
+
+/// Unit normals per lane, as `scale::unit` computes them; the mask marks
+/// lanes whose largest component is subnormal or beyond `2¹²⁶` (left to
+/// the scalar path).
+#[inline(always)]
+fn unit_lanes(v: V3) -> (V3, Mask) {
+    let (s, ok) = inverse_pow2(v.max_abs());
+    let v = v.scale(s);
+    let len = sqrt(v.length_squared());
+    (v.div(len), ok.not())
+}
+
+/// A vertex of the clipped polygon, as in `point_to_polygon`: its
+/// receiver-relative position, length, and `u = r̂ − q̂`.
+#[derive(Clone, Copy)]
+struct Point {
+    r: V3,
+    len: F,
+    u: V3,
+}
+
+/// The fan's anchor: per lane, the highest vertex above the tangent plane.
+struct Anchor {
+    r: V3,
+    len: F,
+    dir: V3,
+}
+
+/// The smallest squared length in the frame taken by a plain square root;
+/// below it the scalar function rescales, and so the lane leaves.
+const TINY: f32 = 1.0e-30;
+
+impl Anchor {
+    /// The point at receiver-relative `r` and anchor-relative `d`; the mask
+    /// marks lanes whose `|r|²` is below [`TINY`].
+    #[inline(always)]
+    fn vertex(&self, r: V3, d: V3) -> (Point, Mask) {
+        let r2 = r.length_squared();
+        let len = sqrt(r2);
+        let d2 = d.length_squared();
+        let near = d2.lt(r2);
+        // r̂ − q̂ = [d − q̂ (d · (r_q + r)) / (|r_q| + |r|)] / |r| where the
+        // vertex is farther from the receiver than from the anchor, the
+        // plain difference of unit vectors elsewhere.
+        let k = d.dot(self.r + r) / (self.len + len);
+        let num = select3(near, d - self.dir.scale(k), r);
+        let u = num.div(len) - select3(near, V3::ZERO, self.dir);
+        (Point { r, len, u }, r2.lt(F::splat(TINY)))
+    }
+}
+
+/// The running sums of one chunk.
+struct Sums {
+    /// The receivers' unit normals.
+    n: V3,
+    /// The anchors' unit directions `q̂`.
+    q: V3,
+    segments: F,
+    fan: F,
+    /// Lanes that need the scalar path.
+    careful: Mask,
+}
+
+impl Sums {
+    /// The arc of angle `theta` from `a` to `b` about `axis`, weight `w`,
+    /// in the lanes of `m`: its segment `w (θ − sin θ)` and its chord's fan
+    /// triangle, halved once where longer than 1.5 rad (as the scalar path
+    /// does; the halves, at most π/2, are within the series' range).
+    #[inline(always)]
+    fn arc(&mut self, m: Mask, w: F, axis: V3, theta: F, a: &Point, b: &Point) {
+        let n = self.n;
+        let long = theta.gt(F::splat(1.5)).and(m);
+        let fan = n.dot(a.u.cross(b.u));
+        let mut seg = w * theta_minus_sin(theta);
+        let mut tri = fan;
+        if long.any() {
+            let mid = axis.cross(a.r.div(a.len) - b.r.div(b.len));
+            let m2 = mid.length_squared();
+            self.careful = self.careful.or(long.and(m2.lt(F::splat(TINY))));
+            let r = mid.div(sqrt(m2));
+            let u = r - self.q;
+            let half = theta * 0.5;
+            let seg2 = w * theta_minus_sin(half) * 2.0;
+            let tri2 = n.dot(a.u.cross(u)) + n.dot(u.cross(b.u));
+            seg = select(long, seg2, seg);
+            tri = select(long, tri2, tri);
+        }
+        self.segments = self.segments + select(m, seg, F::splat(0.0));
+        self.fan = self.fan + select(m, tri, F::splat(0.0));
+    }
+
+    /// The horizon edge from `x` to `y` (in the tangent plane, weight ±1
+    /// exactly) in the lanes of `m`.
+    #[inline(always)]
+    fn horizon(&mut self, m: Mask, x: &Point, y: &Point) {
+        let n = self.n;
+        let s = n.dot(x.r.cross(y.r));
+        let neg = s.lt(F::splat(0.0));
+        let w = select(neg, F::splat(1.0), F::splat(-1.0));
+        let axis = select3(neg, -n, n);
+        let theta = atan2(s.abs(), x.r.dot(y.r));
+        self.arc(m, w, axis, theta, x, y);
+    }
+}
+
+/// Where each lane's edge from `a` along `e` crosses its tangent plane (the
+/// scalar path's `crossing`, lane by lane): receiver- and anchor-relative.
+#[inline(always)]
+fn crossing(q: &Anchor, n: V3, da: V3, e: V3, c: V3, ha: F, hb: F) -> (V3, V3) {
+    let zero = F::splat(0.0);
+    let ne = n.dot(e);
+    let proper = select_mask(ha.ge(zero), ne.lt(zero), ne.gt(zero));
+    let t = ha / select(proper, -ne, ha - hb);
+    let t = select(proper, t.map(|t| t.clamp(0.0, 1.0)), t);
+    let d = da + e.scale(t);
+    let r = n.cross(c).div(ne);
+    let d2 = d.length_squared();
+    let qlen2 = q.len * q.len;
+    let formula = proper
+        .and(r.length_squared().lt(d2))
+        .and(c.length_squared().le(ne * ne * (qlen2 + d2)));
+    (select3(formula, r, q.r + d), select3(formula, r - q.r, d))
+}
+
+/// `if m { a } else { b }` for masks.
+#[inline(always)]
+fn select_mask(m: Mask, a: Mask, b: Mask) -> Mask {
+    a.and(m).or(b.and_not(m))
+}
+
+/// The form factors of one chunk, and the lanes that need the scalar path.
+#[inline(never)]
+fn lanes_form_factor(source: &Source, p: V3, n: V3) -> (F, Mask) {
+    let vs = source.vertices;
+    let zero = F::splat(0.0);
+    let Some(&first) = vs.first() else {
+        return (zero, Mask::splat(true));
+    };
+    // The frame: (v − p) · 2^post with the largest component of the
+    // farthest vertex in [1, 2), as ReceiverFrame::with_reach.
+    let mut reach = zero;
+    for &v in vs {
+        reach = reach.max(p.to(v).max_abs());
+    }
+    let (s, frame_ok) = inverse_pow2(reach);
+    let mut careful = frame_ok.not();
+    let rel = |v: Vec3| p.to(v).scale(s);
+
+    // The side of the source, and the highest vertex (the first if tied).
+    let mut side = zero;
+    let mut top = F::splat(f32::NEG_INFINITY);
+    let mut anchor = V3::splat(first);
+    for &v in vs {
+        let r = rel(v);
+        side = side + r.dot_splat(source.normal);
+        let h = n.dot(r);
+        let higher = h.gt(top);
+        top = select(higher, h, top);
+        anchor = select3(higher, V3::splat(v), anchor);
+    }
+    let lit = side.lt(zero).and(top.gt(zero));
+    if !lit.and_not(careful).any() {
+        return (zero, careful);
+    }
+
+    let qr = rel_of(&anchor, p, s);
+    let ql2 = qr.length_squared();
+    careful = careful.or(ql2.lt(F::splat(TINY)).and(lit));
+    let qlen = sqrt(ql2);
+    let q = Anchor {
+        r: qr,
+        len: qlen,
+        dir: qr.div(qlen),
+    };
+    let anchor_rel = |v: Vec3| anchor.to(v).scale(s);
+
+    let mut sums = Sums {
+        n,
+        q: q.dir,
+        segments: zero,
+        fan: zero,
+        careful,
+    };
+    // Stream the clip round the polygon from vertex 0; an exit pairs with
+    // the next entry, and an entry before any exit with the last exit.
+    let mut ra = rel(first);
+    let mut ha = n.dot(ra);
+    let mut da = anchor_rel(first);
+    let (mut pa, tiny) = q.vertex(ra, da);
+    sums.careful = sums.careful.or(tiny.and(ha.ge(zero)).and(lit));
+    let mut exit = pa;
+    let mut has_exit = Mask::splat(false);
+    let mut entry = pa;
+    let mut has_entry = Mask::splat(false);
+    let mut a = first;
+    let next = vs.iter().skip(1).chain(core::iter::once(&first));
+    for &b in next {
+        let rb = rel(b);
+        let hb = n.dot(rb);
+        let db = anchor_rel(b);
+        let (pb, tiny_b) = q.vertex(rb, db);
+        let a_in = ha.ge(zero);
+        let b_in = hb.ge(zero);
+        let active = a_in.or(b_in).and(lit);
+        if active.any() {
+            sums.careful = sums.careful.or(tiny_b.and(b_in).and(lit));
+            let e = V3::splat(b - a).scale(s);
+            let c = ra.cross(e);
+            let c2 = c.length_squared();
+            // The scalar path's compensated moment and rescaled length.
+            let ill = (c2 * 4096.0)
+                .lt(ra.length_squared() * e.length_squared())
+                .or(c2.lt(F::splat(TINY)));
+            sums.careful = sums.careful.or(ill.and(active));
+            let cl = sqrt(c2);
+            let w = -(n.dot(c) / cl);
+            let leaves = a_in.and_not(b_in).and(lit);
+            let enters = b_in.and_not(a_in).and(lit);
+            let (mut start, mut end) = (pa, pb);
+            let (mut sarc, mut darc) = (cl, ra.dot(rb));
+            if leaves.or(enters).any() {
+                let (rx, dx) = crossing(&q, n, da, e, c, ha, hb);
+                let (px, tiny_x) = q.vertex(rx, dx);
+                let crossed = leaves.or(enters);
+                sums.careful = sums.careful.or(tiny_x.and(crossed));
+                // Leaving: the arc a → x; entering: y → b.
+                let cross_l = ra.cross(rx);
+                let cross_e = rx.cross(rb);
+                let sub = select3(leaves, cross_l, cross_e);
+                let sub2 = sub.length_squared();
+                sums.careful = sums.careful.or(sub2.lt(F::splat(TINY)).and(crossed));
+                sarc = select(crossed, sqrt(sub2), sarc);
+                darc = select(leaves, ra.dot(rx), select(enters, rx.dot(rb), darc));
+                end = select_point(leaves, &px, &end);
+                start = select_point(enters, &px, &start);
+                // The horizon edge from the pending exit to this entry, or
+                // the entry kept for the last exit.
+                let close = enters.and(has_exit);
+                if close.any() {
+                    sums.horizon(close, &exit, &px);
+                }
+                let keep = enters.and_not(has_exit).and_not(has_entry);
+                entry = select_point(keep, &px, &entry);
+                has_entry = has_entry.or(keep);
+                has_exit = has_exit.and_not(enters);
+                exit = select_point(leaves, &px, &exit);
+                has_exit = has_exit.or(leaves);
+            }
+            let theta = atan2(sarc, darc);
+            sums.arc(active, w, c, theta, &start, &end);
+        }
+        (a, ra, ha, da, pa) = (b, rb, hb, db, pb);
+    }
+    let close = has_exit.and(has_entry);
+    if close.any() {
+        sums.horizon(close, &exit, &entry);
+    }
+    let total = sums.segments - sums.fan;
+    let f = (total * (0.5 / PI)).map(unit_interval);
+    // No NaN ever leaves: a non-finite sum (not expected on the lanes'
+    // domain) goes to the scalar path.
+    let bad = total
+        .map(|t| if t.is_finite() { 0.0 } else { 1.0 })
+        .gt(zero);
+    let careful = sums.careful.or(bad.and(lit));
+    (select(lit, f, zero), careful)
+}
+
+/// `(v − p) · s` for per-lane `v`.
+#[inline(always)]
+fn rel_of(v: &V3, p: V3, s: F) -> V3 {
+    (*v - p).scale(s)
+}
+
+/// `if m { a } else { b }` for points.
+#[inline(always)]
+fn select_point(m: Mask, a: &Point, b: &Point) -> Point {
+    Point {
+        r: select3(m, a.r, b.r),
+        len: select(m, a.len, b.len),
+        u: select3(m, a.u, b.u),
+    }
+}
