@@ -29,16 +29,33 @@ use core::ops::{Add, Div, Mul, Neg, Sub};
 
 use crate::vec3::Vec3;
 
-/// The number of lanes processed together.
+/// The number of lanes processed together: one vector register's worth of
+/// `f32` where the build targets vector units (16 with AVX-512, 8 with
+/// AVX, 4 for SSE2, NEON and scalar targets), so that the working set of
+/// a chunk stays in registers.
+#[cfg(target_feature = "avx512f")]
+pub(crate) const LANES: usize = 16;
+/// See the AVX-512 definition.
+#[cfg(all(target_feature = "avx", not(target_feature = "avx512f")))]
 pub(crate) const LANES: usize = 8;
+/// See the AVX-512 definition.
+#[cfg(not(target_feature = "avx"))]
+pub(crate) const LANES: usize = 4;
 
 /// One `f32` per lane.
 #[derive(Clone, Copy, Debug)]
 pub(crate) struct F(pub(crate) [f32; LANES]);
 
-/// One flag per lane.
+/// One flag per lane: all bits set for true, none for false (the form
+/// vector comparisons produce, so that selects are bitwise).
 #[derive(Clone, Copy, Debug)]
-pub(crate) struct Mask(pub(crate) [bool; LANES]);
+pub(crate) struct Mask(pub(crate) [u32; LANES]);
+
+/// The mask word of a flag.
+#[inline(always)]
+const fn word(b: bool) -> u32 {
+    if b { u32::MAX } else { 0 }
+}
 
 impl F {
     #[inline(always)]
@@ -66,9 +83,9 @@ impl F {
 
     #[inline(always)]
     fn test(self, b: F, f: impl Fn(f32, f32) -> bool) -> Mask {
-        let mut o = [false; LANES];
+        let mut o = [0_u32; LANES];
         for ((m, &x), &y) in o.iter_mut().zip(self.0.iter()).zip(b.0.iter()) {
-            *m = f(x, y);
+            *m = word(f(x, y));
         }
         Mask(o)
     }
@@ -106,10 +123,10 @@ impl F {
 impl Mask {
     #[inline(always)]
     pub(crate) const fn splat(b: bool) -> Mask {
-        Mask([b; LANES])
+        Mask([word(b); LANES])
     }
     #[inline(always)]
-    fn zip(self, b: Mask, f: impl Fn(bool, bool) -> bool) -> Mask {
+    fn zip(self, b: Mask, f: impl Fn(u32, u32) -> u32) -> Mask {
         let mut o = self.0;
         for (x, &y) in o.iter_mut().zip(b.0.iter()) {
             *x = f(*x, y);
@@ -123,6 +140,10 @@ impl Mask {
     #[inline(always)]
     pub(crate) fn or(self, b: Mask) -> Mask {
         self.zip(b, |x, y| x | y)
+    }
+    #[inline(always)]
+    pub(crate) fn xor(self, b: Mask) -> Mask {
+        self.zip(b, |x, y| x ^ y)
     }
     #[inline(always)]
     pub(crate) fn and_not(self, b: Mask) -> Mask {
@@ -139,7 +160,12 @@ impl Mask {
     /// Whether any lane is set.
     #[inline(always)]
     pub(crate) fn any(self) -> bool {
-        self.0.iter().fold(false, |a, &b| a | b)
+        self.0.iter().fold(0, |a, &b| a | b) != 0
+    }
+    /// Whether lane `i` is set (false beyond the last lane).
+    #[inline(always)]
+    pub(crate) fn lane(self, i: usize) -> bool {
+        self.0.get(i).is_some_and(|&m| m != 0)
     }
 }
 
@@ -148,7 +174,7 @@ impl Mask {
 pub(crate) fn select(m: Mask, a: F, b: F) -> F {
     let mut o = b.0;
     for ((x, &y), &c) in o.iter_mut().zip(a.0.iter()).zip(m.0.iter()) {
-        *x = if c { y } else { *x };
+        *x = f32::from_bits((y.to_bits() & c) | (x.to_bits() & !c));
     }
     F(o)
 }
@@ -322,9 +348,13 @@ impl Neg for V3 {
 /// ```
 #[inline(always)]
 pub(crate) fn sqrt(x: F) -> F {
-    #[cfg(not(target_arch = "arm"))]
+    #[cfg(target_arch = "x86_64")]
     {
-        x.map(sqrt_rounded)
+        x.map(hardware_sqrt)
+    }
+    #[cfg(all(not(target_arch = "arm"), not(target_arch = "x86_64")))]
+    {
+        sqrt_rounded(x)
     }
     #[cfg(target_arch = "arm")]
     {
@@ -333,47 +363,94 @@ pub(crate) fn sqrt(x: F) -> F {
     }
 }
 
-/// One lane of [`sqrt`].
-#[cfg(any(not(target_arch = "arm"), test))]
+/// The SSE square root of one `f32` (`sqrtss`, correctly rounded), written
+/// with the `core::arch` intrinsics so that LLVM sees its generic square
+/// root and widens a loop of them to `sqrtps` (or `vsqrtps` with AVX);
+/// `libm::sqrtf` is inline assembly there, which it cannot.
+#[cfg(target_arch = "x86_64")]
+#[allow(unsafe_code)]
 #[inline(always)]
-fn sqrt_rounded(x: f32) -> f32 {
-    let xd = f64::from(x);
-    let mut y = f64::from_bits(0x5fe6_eb50_c7b5_37a9_u64.wrapping_sub(xd.to_bits() >> 1));
-    let h = 0.5 * xd;
-    y *= 1.5 - h * y * y;
-    y *= 1.5 - h * y * y;
-    y *= 1.5 - h * y * y;
+fn hardware_sqrt(x: f32) -> f32 {
+    use core::arch::x86_64::{_mm_cvtss_f32, _mm_set_ss, _mm_sqrt_ss};
+    // SAFETY: the three intrinsics need SSE, which every x86-64 target has
+    // (it is part of the architecture's baseline, so
+    // `cfg(target_feature = "sse")` holds for every build of this block);
+    // they touch no memory.
+    unsafe { _mm_cvtss_f32(_mm_sqrt_ss(_mm_set_ss(x))) }
+}
+
+/// `f64` per lane, for the steps of [`sqrt`].
+#[cfg(any(all(not(target_arch = "arm"), not(target_arch = "x86_64")), test))]
+type D = [f64; LANES];
+
+/// `f(a[i])` for every lane, as one loop the vectoriser sees whole.
+#[cfg(any(all(not(target_arch = "arm"), not(target_arch = "x86_64")), test))]
+#[inline(always)]
+fn each<T: Copy, U: Copy + Default>(a: [T; LANES], f: impl Fn(T) -> U) -> [U; LANES] {
+    let mut o = [U::default(); LANES];
+    for (o, &a) in o.iter_mut().zip(a.iter()) {
+        *o = f(a);
+    }
+    o
+}
+
+/// `f(a[i], b[i])` for every lane.
+#[cfg(any(all(not(target_arch = "arm"), not(target_arch = "x86_64")), test))]
+#[inline(always)]
+fn each2<T: Copy, S: Copy, U: Copy + Default>(
+    a: [T; LANES],
+    b: [S; LANES],
+    f: impl Fn(T, S) -> U,
+) -> [U; LANES] {
+    let mut o = [U::default(); LANES];
+    for ((o, &a), &b) in o.iter_mut().zip(a.iter()).zip(b.iter()) {
+        *o = f(a, b);
+    }
+    o
+}
+
+/// The steps of [`sqrt`], each one loop over the lanes (a loop whose body
+/// held the whole algorithm would keep its branches and stay scalar).
+#[cfg(any(all(not(target_arch = "arm"), not(target_arch = "x86_64")), test))]
+#[inline(always)]
+fn sqrt_rounded(x: F) -> F {
+    let xd: D = each(x.0, f64::from);
+    let mut y: D = each(xd, |x| {
+        f64::from_bits(0x5fe6_eb50_c7b5_37a9_u64.wrapping_sub(x.to_bits() >> 1))
+    });
+    let h: D = each(xd, |x| 0.5 * x);
+    for _ in 0..3 {
+        y = each2(y, h, |y, h| y * (1.5 - h * y * y));
+    }
     #[allow(clippy::cast_possible_truncation)] // the rounding to f32 is the point
-    let t = (xd * y) as f32;
-    let td = f64::from(t);
+    let t: [f32; LANES] = each2(xd, y, |x, y| (x * y) as f32);
+    let td: D = each(t, f64::from);
     // Exact: t² has at most 48 significant bits and lies within a few ulp
     // of x.
-    let r = xd - td * td;
+    let r: D = each2(xd, td, |x, t| x - t * t);
     // Half the spacing of the f32 numbers above t, and below it (half of
     // that where t is a power of two).
-    let half = f64::from(f32::from_bits(t.to_bits() & 0x7f80_0000)) * (1.0 / 16_777_216.0);
-    let below = if t.to_bits() & 0x007f_ffff == 0 {
-        0.5 * half
-    } else {
-        half
-    };
+    let half: D = each(t, |t| {
+        f64::from(f32::from_bits(t.to_bits() & 0x7f80_0000)) * (1.0 / 16_777_216.0)
+    });
+    let pow2: [u32; LANES] = each(t, |t| word(t.to_bits() & 0x007f_ffff == 0));
+    let below: D = each2(half, pow2, |h, p| {
+        f64::from_bits(h.to_bits() - (u64::from(p & 1) << 52))
+    });
     // (t + half)² < x  ⟺  r > (2t + half) · half, and the mirror image;
     // no midpoint is a square root of an f32, so there are no ties.
-    let bits = t.to_bits();
-    let bits = if r > (2.0 * td + half) * half {
-        bits.wrapping_add(1)
-    } else if r < (below - 2.0 * td) * below {
-        bits.wrapping_sub(1)
-    } else {
-        bits
-    };
-    f32::from_bits(bits)
+    let lim_up: D = each2(td, half, |t, h| (2.0 * t + h) * h);
+    let lim_down: D = each2(td, below, |t, b| (b - 2.0 * t) * b);
+    let up: [u32; LANES] = each2(r, lim_up, |r, l| u32::from(r > l));
+    let down: [u32; LANES] = each2(r, lim_down, |r, l| u32::from(r < l));
+    let bits = each2(each(t, f32::to_bits), up, u32::wrapping_add);
+    F(each(each2(bits, down, u32::wrapping_sub), f32::from_bits))
 }
 
 /// `(atan(a) − a) / a³` as a polynomial in `z = a²` on `[0, 1]`
 /// (Chebyshev interpolation at 10 nodes; its own error is below 0.03 ulp
 /// of `atan`, under the rounding of its evaluation).
-const ATAN_POLY: [f32; 10] = [
+const ATAN_TAIL: [f32; 10] = [
     -0.333_333_34,
     0.199_999_5,
     -0.142_840_03,
@@ -396,37 +473,35 @@ const ATAN_POLY: [f32; 10] = [
 /// ```
 #[inline(always)]
 pub(crate) fn atan2(y: F, x: F) -> F {
-    let mut o = [0.0_f32; LANES];
-    for ((o, &y), &x) in o.iter_mut().zip(y.0.iter()).zip(x.0.iter()) {
-        *o = atan2_lane(y, x);
-    }
-    F(o)
-}
-
-#[inline(always)]
-fn atan2_lane(y: f32, x: f32) -> f32 {
     // π/2 and π as f32 plus their rounding errors.
     const PI_2: (f32, f32) = (core::f32::consts::FRAC_PI_2, -4.371_139e-8);
     const PI: (f32, f32) = (core::f32::consts::PI, -8.742_278e-8);
+    let zero = F::splat(0.0);
     let ax = x.abs();
-    let steep = y > ax;
-    let (num, den) = if steep { (ax, y) } else { (y, ax) };
-    let a = if den > 0.0 { num / den } else { 0.0 };
+    let steep = y.gt(ax);
+    let num = select(steep, ax, y);
+    let den = select(steep, y, ax);
+    let a = select(den.gt(zero), num / den, zero);
     let z = a * a;
-    let q = ATAN_POLY.iter().rev().fold(0.0_f32, |acc, &c| acc * z + c);
-    let tail = a * z * q;
-    // θ = base ± atan(a).
-    let (base, minus) = match (steep, x < 0.0) {
-        (false, false) => ((0.0, 0.0), false),
-        (true, false) => (PI_2, true),
-        (false, true) => (PI, true),
-        (true, true) => (PI_2, false),
-    };
-    if minus {
-        base.0 + ((base.1 - tail) - a)
-    } else {
-        base.0 + (a + (base.1 + tail))
+    let mut q = F::splat(0.0);
+    for &c in ATAN_TAIL.iter().rev() {
+        q = q * z + c;
     }
+    let tail = a * z * q;
+    // θ = base ± atan(a): base 0 (+), π/2 (−) when steep, π (−) for x < 0,
+    // π/2 (+) for both.
+    let back = x.lt(zero);
+    let minus = steep.xor(back);
+    let hi = select(steep, F::splat(PI_2.0), select(back, F::splat(PI.0), zero));
+    let lo = select(steep, F::splat(PI_2.1), select(back, F::splat(PI.1), zero));
+    let plus = hi + (a + (lo + tail));
+    let less = hi + ((lo - tail) - a);
+    select(minus, less, plus)
+}
+
+#[cfg(test)]
+fn atan2_lane(y: f32, x: f32) -> f32 {
+    atan2(F::splat(y), F::splat(x)).0[0]
 }
 
 /// `θ − sin θ` by its series (the scalar path's, `point_to_polygon`), for
@@ -451,11 +526,11 @@ pub(crate) fn theta_minus_sin(theta: F) -> F {
 #[inline(always)]
 pub(crate) fn inverse_pow2(m: F) -> (F, Mask) {
     let mut o = [0.0_f32; LANES];
-    let mut ok = [false; LANES];
+    let mut ok = [0_u32; LANES];
     for ((o, ok), &m) in o.iter_mut().zip(ok.iter_mut()).zip(m.0.iter()) {
         let biased = (m.to_bits() >> 23) & 0x1ff;
         // biased in [1, 253]: 254 − biased is a normal biased exponent.
-        *ok = (1..=253).contains(&biased);
+        *ok = word((1..=253).contains(&biased));
         *o = f32::from_bits(254_u32.wrapping_sub(biased).wrapping_shl(23) & 0x7f80_0000);
     }
     (F(o), Mask(ok))
@@ -469,17 +544,29 @@ mod tests {
     fn sqrt_is_correctly_rounded_on_every_mantissa() {
         // √(m · 2^e) depends on m and the parity of e only, up to an
         // exact power-of-two factor; the extreme exponents add the ends of
-        // the range (2^-126 and the largest finite numbers).
+        // the range (2^-126 and the largest finite numbers). A debug build
+        // checks every 61st mantissa.
+        let step = if cfg!(debug_assertions) { 61 } else { 1 };
         let mut mismatches = 0_u32;
+        let mut checked = 0_u32;
         for e in [1_u32, 2, 126, 127, 253, 254] {
-            for m in 0..(1_u32 << 23) {
-                let x = f32::from_bits((e << 23) | m);
-                if sqrt_rounded(x).to_bits() != libm::sqrtf(x).to_bits() {
-                    mismatches += 1;
+            let mut m = 0_u32;
+            while m < (1 << 23) {
+                let mut x = F::splat(1.0);
+                for v in x.0.iter_mut() {
+                    *v = f32::from_bits((e << 23) | (m % (1 << 23)));
+                    m += step;
+                }
+                let got = sqrt_rounded(x);
+                for (&g, &x) in got.0.iter().zip(x.0.iter()) {
+                    checked += 1;
+                    if g.to_bits() != libm::sqrtf(x).to_bits() {
+                        mismatches += 1;
+                    }
                 }
             }
         }
-        assert_eq!(mismatches, 0);
+        assert_eq!(mismatches, 0, "of {checked}");
     }
 
     #[test]

@@ -131,21 +131,28 @@ fn evaluate(
         return Err(Error::LengthMismatch);
     }
     let scan = Scan::of(vertices)?;
-    // The first receiver that point_to_polygon would refuse.
+    // The first receiver that point_to_polygon would refuse: one
+    // branch-free pass, and a search only when it finds something.
     let shared = match receiver_normals {
         [n] => Some(*n),
         _ => None,
     };
-    for (i, &p) in receivers.iter().enumerate() {
-        let n = shared.or_else(|| receiver_normals.get(i).copied());
-        let Some(n) = n else {
-            return Err(Error::LengthMismatch);
-        };
-        if !p.is_finite() || !n.is_finite() {
-            return Err(Error::NonFinite);
-        }
-        if n.max_abs() == 0.0 {
-            return Err(Error::ZeroNormal);
+    let bad_normal = |n: &Vec3| !n.is_finite() || n.max_abs() == 0.0;
+    let any_bad = receivers.iter().fold(false, |b, p| b | !p.is_finite())
+        | receiver_normals
+            .iter()
+            .fold(false, |b, n| b | bad_normal(n));
+    if any_bad {
+        for (i, &p) in receivers.iter().enumerate() {
+            let n = shared
+                .or_else(|| receiver_normals.get(i).copied())
+                .unwrap_or(Vec3::ZERO);
+            if !p.is_finite() || !n.is_finite() {
+                return Err(Error::NonFinite);
+            }
+            if n.max_abs() == 0.0 {
+                return Err(Error::ZeroNormal);
+            }
         }
     }
     let plane = scan.plane::<Libm>(vertices)?;
@@ -163,6 +170,7 @@ fn evaluate(
     let source = Source {
         vertices,
         normal: plane.normal,
+        far: Far::of(vertices),
     };
     for (k, (chunk, out)) in receivers
         .chunks(LANES)
@@ -184,6 +192,8 @@ struct Source<'a> {
     vertices: &'a [Vec3],
     /// Its unit normal.
     normal: Vec3,
+    /// The far-field constants, where the source has them.
+    far: Option<Far>,
 }
 
 /// Loads up to [`LANES`] vectors into lanes, repeating the last to fill.
@@ -213,14 +223,9 @@ fn chunk_form_factors(source: &Source, receivers: &[Vec3], normals: Normals, out
     };
     let (f, needs) = lanes_form_factor(source, p, n);
     careful = careful.or(needs);
-    for (i, ((o, &f), &c)) in out
-        .iter_mut()
-        .zip(f.0.iter())
-        .zip(careful.0.iter())
-        .enumerate()
-    {
+    for (i, (o, &f)) in out.iter_mut().zip(f.0.iter()).enumerate() {
         *o = f;
-        if c {
+        if careful.lane(i) {
             let n = match normals {
                 Normals::Shared(_, n) => Some(n),
                 Normals::Each(ns) => ns.get(i).copied(),
@@ -362,14 +367,24 @@ fn select_mask(m: Mask, a: Mask, b: Mask) -> Mask {
     a.and(m).or(b.and_not(m))
 }
 
-/// The form factors of one chunk, and the lanes that need the scalar path.
-#[inline(never)]
-fn lanes_form_factor(source: &Source, p: V3, n: V3) -> (F, Mask) {
+/// What the first pass over the vertices finds for each lane, as the
+/// scalar path's survey does (the same frame and arithmetic, so the same
+/// zero decisions).
+struct Survey {
+    /// The frame's scale `2^post`, and whether it is a normal power of two.
+    s: F,
+    frame_ok: Mask,
+    /// The receiver is in front of the source and some of the source above
+    /// the tangent plane.
+    lit: Mask,
+    /// The lowest height above the tangent plane.
+    low: F,
+}
+
+#[inline(always)]
+fn survey(source: &Source, p: V3, n: V3) -> Survey {
     let vs = source.vertices;
     let zero = F::splat(0.0);
-    let Some(&first) = vs.first() else {
-        return (zero, Mask::splat(true));
-    };
     // The frame: (v − p) · 2^post with the largest component of the
     // farthest vertex in [1, 2), as ReceiverFrame::with_reach.
     let mut reach = zero;
@@ -377,26 +392,71 @@ fn lanes_form_factor(source: &Source, p: V3, n: V3) -> (F, Mask) {
         reach = reach.max(p.to(v).max_abs());
     }
     let (s, frame_ok) = inverse_pow2(reach);
-    let mut careful = frame_ok.not();
-    let rel = |v: Vec3| p.to(v).scale(s);
-
     // The side of the source, and the highest vertex (the first if tied).
     let mut side = zero;
     let mut top = F::splat(f32::NEG_INFINITY);
-    let mut anchor = V3::splat(first);
+    let mut low = F::splat(f32::INFINITY);
     for &v in vs {
-        let r = rel(v);
+        let r = p.to(v).scale(s);
         side = side + r.dot_splat(source.normal);
         let h = n.dot(r);
+        top = top.max(h);
+        low = select(h.lt(low), h, low);
+    }
+    Survey {
+        s,
+        frame_ok,
+        lit: side.lt(zero).and(top.gt(zero)),
+        low,
+    }
+}
+
+/// The form factors of one chunk, and the lanes that need the scalar path.
+#[inline(never)]
+fn lanes_form_factor(source: &Source, p: V3, n: V3) -> (F, Mask) {
+    let zero = F::splat(0.0);
+    let sv = survey(source, p, n);
+    let careful = sv.frame_ok.not();
+    let lit = sv.lit.and(sv.frame_ok);
+    // Sources wholly above the tangent plane and small against their
+    // distance take the far-field form; the rest the regrouped sum.
+    let (far, f_far) = match &source.far {
+        Some(far) if lit.and(sv.low.gt(zero)).any() => {
+            let (ok, f) = far_field(far, p, n);
+            (ok.and(lit).and(sv.low.gt(zero)), f)
+        }
+        _ => (Mask::splat(false), zero),
+    };
+    let rest = lit.and_not(far);
+    let (f_rest, careful_rest) = if rest.any() {
+        regrouped(source, p, n, &sv, rest)
+    } else {
+        (zero, Mask::splat(false))
+    };
+    let f = select(far, f_far, select(rest, f_rest, zero));
+    (f, careful.or(careful_rest.and(rest)))
+}
+
+/// The regrouped sum with the clip, for the lanes of `lit`.
+#[inline(always)]
+fn regrouped(source: &Source, p: V3, n: V3, sv: &Survey, lit: Mask) -> (F, Mask) {
+    let vs = source.vertices;
+    let zero = F::splat(0.0);
+    let Some(&first) = vs.first() else {
+        return (zero, Mask::splat(true));
+    };
+    let s = sv.s;
+    let rel = |v: Vec3| p.to(v).scale(s);
+    let mut careful = Mask::splat(false);
+    // The fan's anchor: the highest vertex (the first if tied).
+    let mut top = F::splat(f32::NEG_INFINITY);
+    let mut anchor = V3::splat(first);
+    for &v in vs {
+        let h = n.dot(rel(v));
         let higher = h.gt(top);
         top = select(higher, h, top);
         anchor = select3(higher, V3::splat(v), anchor);
     }
-    let lit = side.lt(zero).and(top.gt(zero));
-    if !lit.and_not(careful).any() {
-        return (zero, careful);
-    }
-
     let qr = rel_of(&anchor, p, s);
     let ql2 = qr.length_squared();
     careful = careful.or(ql2.lt(F::splat(TINY)).and(lit));
@@ -514,4 +574,147 @@ fn select_point(m: Mask, a: &Point, b: &Point) -> Point {
         len: select(m, a.len, b.len),
         u: select3(m, a.u, b.u),
     }
+}
+
+/// The most vertices for which the far-field constants are kept (larger
+/// sources take the regrouped sum).
+const FAR_VERTICES: usize = 16;
+
+/// One edge's constants for the far-field form, in the source's scale:
+/// the edge vector `eᵢ`, `qᵢ × qᵢ₊₁`, `qᵢ + qᵢ₊₁` and `qᵢ · qᵢ₊₁`.
+#[derive(Clone, Copy, Default)]
+struct FarEdge {
+    e: Vec3,
+    k: Vec3,
+    sum: Vec3,
+    dot: f32,
+}
+
+/// The source's constants for the far-field form: its centroid `o`, the
+/// power of two `t` that brings its largest offset `vᵢ − o` into `[1, 2)`,
+/// and its doubled vector area in that scale.
+pub(crate) struct Far {
+    o: Vec3,
+    t: f32,
+    /// `16 · max |(vᵢ − o) t|²`: a lane is far when `|(o − p) t|²` is at
+    /// least this (every vertex within a quarter of the distance).
+    near_limit: f32,
+    /// `Σ qᵢ × qᵢ₊₁`, `qᵢ = (vᵢ − o) t`.
+    area2: Vec3,
+    edges: [FarEdge; FAR_VERTICES],
+    count: usize,
+}
+
+/// `φ(u)/u = (atan(√u)/√u − 1)/u` as a polynomial in `u` on `[0, 0.32]`
+/// (Chebyshev interpolation at 6 nodes; error below 0.07 · 2⁻²⁴ in
+/// `1 + φ`).
+const FAR_TAIL: [f32; 6] = [
+    -0.333_333_3,
+    0.199_996_32,
+    -0.142_720_48,
+    0.109_212_3,
+    -0.078_525_38,
+    0.036_297_79,
+];
+
+/// The largest `|(o − p) t|²` taken by the far-field form (`2⁹⁶`): its
+/// products, of order `|r₀|⁴ |q|²`, stay finite.
+const FAR_LIMIT: f32 = 7.922_816_3e28;
+
+impl Far {
+    /// The far-field constants of validated vertices; `None` where the
+    /// offsets from the centroid are zero, subnormal or beyond `2¹²⁶`.
+    pub(crate) fn of(vertices: &[Vec3]) -> Option<Far> {
+        let k = vertices.len() as f32;
+        let sum = vertices
+            .iter()
+            .fold(Vec3::ZERO, |a, &v| a + v * (1.0 / 1024.0));
+        let o = sum * (1024.0 / k);
+        if !o.is_finite() {
+            return None;
+        }
+        let big = vertices
+            .iter()
+            .fold(0.0_f32, |m, &v| m.max((v - o).max_abs()));
+        let (t, ok) = inverse_pow2(F::splat(big));
+        let t = *t.0.first()?;
+        if !ok.any() || !big.is_finite() {
+            return None;
+        }
+        if vertices.len() > FAR_VERTICES {
+            return None;
+        }
+        let q = |v: Vec3| (v - o) * t;
+        let (&last, _) = vertices.split_last()?;
+        let (mut a, mut qa) = (last, q(last));
+        let (mut area2, mut m2) = (Vec3::ZERO, 0.0_f32);
+        let mut edges = [FarEdge::default(); FAR_VERTICES];
+        for (&b, edge) in vertices.iter().zip(edges.iter_mut()) {
+            let qb = q(b);
+            *edge = FarEdge {
+                e: (b - a) * t,
+                k: qa.cross(qb),
+                sum: qa + qb,
+                dot: qa.dot(qb),
+            };
+            area2 += edge.k;
+            m2 = m2.max(qb.length_squared());
+            (a, qa) = (b, qb);
+        }
+        Some(Far {
+            o,
+            t,
+            near_limit: 16.0 * m2,
+            area2,
+            edges,
+            count: vertices.len(),
+        })
+    }
+}
+
+/// The far-field form of Lambert's sum for sources small against their
+/// distance, with `rᵢ = r₀ + qᵢ` about the centroid:
+///
+/// ```text
+/// cᵢ = r₀ × eᵢ + qᵢ × qᵢ₊₁,   dᵢ = D + ddᵢ,   D = |r₀|²,
+/// ddᵢ = r₀ · (qᵢ + qᵢ₊₁) + qᵢ · qᵢ₊₁,   uᵢ = |cᵢ|² / dᵢ²,
+/// −2π F = [n · Σ qᵢ × qᵢ₊₁ − Σ (n · cᵢ) ddᵢ / dᵢ] / D + Σ φ(uᵢ) (n · cᵢ) / dᵢ,
+/// φ(u) = atan(√u)/√u − 1
+/// ```
+///
+/// exact algebra (`θᵢ/|cᵢ| = (1 + φ(uᵢ))/dᵢ` and `Σ r₀ × eᵢ = 0`) that
+/// drops the large cancelling terms: each remaining term is accurate
+/// relative to the result. Valid with every vertex within a quarter of the
+/// distance (then `uᵢ ≤ 0.31` and `dᵢ > 0`); the mask marks those lanes.
+#[inline(always)]
+fn far_field(far: &Far, p: V3, n: V3) -> (Mask, F) {
+    let zero = F::splat(0.0);
+    let t = far.t;
+    let r0 = p.to(far.o).scale(F::splat(t));
+    let d0 = r0.length_squared();
+    let ok = d0
+        .ge(F::splat(far.near_limit))
+        .and(d0.le(F::splat(FAR_LIMIT)));
+    let (mut moments, mut bends) = (zero, zero);
+    for edge in far.edges.iter().take(far.count) {
+        let c = r0.cross(V3::splat(edge.e)) + V3::splat(edge.k);
+        let nc = n.dot(c);
+        let dd = r0.dot_splat(edge.sum) + edge.dot;
+        let inv = F::splat(1.0) / (d0 + dd);
+        let u = c.length_squared() * inv * inv;
+        let mut poly = zero;
+        for &coef in FAR_TAIL.iter().rev() {
+            poly = poly * u + coef;
+        }
+        let nci = nc * inv;
+        moments = moments + nci * dd;
+        bends = bends + u * poly * nci;
+    }
+    let na = n.dot_splat(far.area2);
+    let total = (na - moments) / d0 + bends;
+    let f = (total * (-0.5 / PI)).map(unit_interval);
+    let finite = total
+        .map(|x| if x.is_finite() { 1.0 } else { 0.0 })
+        .gt(zero);
+    (ok.and(finite), f)
 }
