@@ -172,19 +172,140 @@ fn evaluate(
         normal: plane.normal,
         far: Far::of(vertices),
     };
-    for (k, (chunk, out)) in receivers
-        .chunks(LANES)
-        .zip(out.chunks_mut(LANES))
-        .enumerate()
-    {
-        let first = k.saturating_mul(LANES);
-        let normals = match normals {
-            Normals::Shared(u, n) => Normals::Shared(u, n),
-            Normals::Each(all) => Normals::Each(all.get(first..).unwrap_or(&[])),
-        };
-        chunk_form_factors(&source, chunk, normals, out);
+    let mut batch = Batch {
+        source: &source,
+        receivers,
+        normals,
+        queue: [0; LANES],
+        queued: 0,
+    };
+    let mut first = 0;
+    while first < receivers.len() {
+        batch.far_chunk(first, out);
+        first = first.saturating_add(LANES);
     }
+    batch.flush(out);
     Ok(())
+}
+
+/// A batch in progress: receivers that the far-field form does not take
+/// are queued until they fill a chunk of their own for the regrouped sum,
+/// so that neither kind of lane waits on the other's work.
+struct Batch<'a> {
+    source: &'a Source<'a>,
+    receivers: &'a [Vec3],
+    normals: Normals<'a>,
+    queue: [usize; LANES],
+    queued: usize,
+}
+
+/// `out[i] = f` where `i` is in range.
+#[inline(always)]
+fn set(out: &mut [f32], i: usize, f: f32) {
+    if let Some(o) = out.get_mut(i) {
+        *o = f;
+    }
+}
+
+impl Batch<'_> {
+    /// The caller's normal of receiver `i`.
+    #[inline(always)]
+    fn normal(&self, i: usize) -> Vec3 {
+        match self.normals {
+            Normals::Shared(_, n) => n,
+            Normals::Each(ns) => ns.get(i).copied().unwrap_or(Vec3::Z),
+        }
+    }
+
+    /// Receiver `i` by the scalar function (validated input: it cannot
+    /// fail).
+    #[cold]
+    fn scalar(&self, i: usize) -> f32 {
+        let p = self.receivers.get(i).copied().unwrap_or(Vec3::ZERO);
+        point_to_polygon(p, self.normal(i), self.source.vertices).unwrap_or(0.0)
+    }
+
+    /// Unit normals for lanes of caller normals.
+    #[inline(always)]
+    fn units(&self, m: V3) -> (V3, Mask) {
+        match self.normals {
+            Normals::Shared(u, _) => (V3::splat(u), Mask::splat(false)),
+            Normals::Each(_) => unit_lanes(m),
+        }
+    }
+
+    /// The chunk of receivers from `first`: zeros and far-field lanes
+    /// written now, so are the scalar path's; the rest queued.
+    fn far_chunk(&mut self, first: usize, out: &mut [f32]) {
+        let end = first.saturating_add(LANES).min(self.receivers.len());
+        let p = load(self.receivers.get(first..end).unwrap_or(&[]));
+        let m = match self.normals {
+            Normals::Shared(..) => V3::ZERO,
+            Normals::Each(ns) => load(ns.get(first..end).unwrap_or(&[])),
+        };
+        let (n, careful) = self.units(m);
+        let (f, done, frame) = far_lanes(self.source, p, n);
+        let careful = careful.or(frame);
+        for (i, &f) in f.0.iter().enumerate().take(end.saturating_sub(first)) {
+            let index = first.saturating_add(i);
+            if careful.lane(i) {
+                set(out, index, self.scalar(index));
+            } else if done.lane(i) {
+                set(out, index, f);
+            } else {
+                if let Some(q) = self.queue.get_mut(self.queued) {
+                    *q = index;
+                }
+                self.queued = self.queued.saturating_add(1);
+                if self.queued >= LANES {
+                    self.flush(out);
+                }
+            }
+        }
+    }
+
+    /// The queued receivers by the regrouped sum.
+    fn flush(&mut self, out: &mut [f32]) {
+        let queue = self.queue;
+        let Some(indices) = queue.get(..self.queued) else {
+            return;
+        };
+        self.queued = 0;
+        let Some(&last) = indices.last() else {
+            return;
+        };
+        let mut p = V3::ZERO;
+        let mut m = V3::ZERO;
+        let all = indices.iter().chain(core::iter::repeat(&last));
+        for (lane, &i) in all.take(LANES).enumerate() {
+            let r = self.receivers.get(i).copied().unwrap_or(Vec3::ZERO);
+            put(&mut p, lane, r);
+            put(&mut m, lane, self.normal(i));
+        }
+        let (n, careful) = self.units(m);
+        let (f, needs) = regrouped_lanes(self.source, p, n);
+        let careful = careful.or(needs);
+        for (lane, (&i, &f)) in indices.iter().zip(f.0.iter()).enumerate() {
+            let f = if careful.lane(lane) {
+                self.scalar(i)
+            } else {
+                f
+            };
+            set(out, i, f);
+        }
+    }
+}
+
+/// Sets lane `lane` of `v`.
+#[inline(always)]
+fn put(v: &mut V3, lane: usize, x: Vec3) {
+    if let (Some(a), Some(b), Some(c)) = (
+        v.x.0.get_mut(lane),
+        v.y.0.get_mut(lane),
+        v.z.0.get_mut(lane),
+    ) {
+        (*a, *b, *c) = (x.x, x.y, x.z);
+    }
 }
 
 /// A validated source.
@@ -212,30 +333,6 @@ fn load(vs: &[Vec3]) -> V3 {
         (*x, *y, *z) = (v.x, v.y, v.z);
     }
     o
-}
-
-/// The form factors of one chunk of receivers.
-fn chunk_form_factors(source: &Source, receivers: &[Vec3], normals: Normals, out: &mut [f32]) {
-    let p = load(receivers);
-    let (n, mut careful) = match normals {
-        Normals::Shared(u, _) => (V3::splat(u), Mask::splat(false)),
-        Normals::Each(ns) => unit_lanes(load(ns.get(..receivers.len()).unwrap_or(ns))),
-    };
-    let (f, needs) = lanes_form_factor(source, p, n);
-    careful = careful.or(needs);
-    for (i, (o, &f)) in out.iter_mut().zip(f.0.iter()).enumerate() {
-        *o = f;
-        if careful.lane(i) {
-            let n = match normals {
-                Normals::Shared(_, n) => Some(n),
-                Normals::Each(ns) => ns.get(i).copied(),
-            };
-            if let (Some(&r), Some(n)) = (receivers.get(i), n) {
-                // Validated input: point_to_polygon cannot fail here.
-                *o = point_to_polygon(r, n, source.vertices).unwrap_or(0.0);
-            }
-        }
-    }
 }
 
 /// Unit normals per lane, as `scale::unit` computes them; the mask marks
@@ -381,7 +478,7 @@ struct Survey {
     low: F,
 }
 
-#[inline(always)]
+#[inline(never)]
 fn survey(source: &Source, p: V3, n: V3) -> Survey {
     let vs = source.vertices;
     let zero = F::splat(0.0);
@@ -411,9 +508,10 @@ fn survey(source: &Source, p: V3, n: V3) -> Survey {
     }
 }
 
-/// The form factors of one chunk, and the lanes that need the scalar path.
+/// The far-field and zero lanes of a chunk: their form factors, which
+/// lanes they are, and the lanes whose frame needs the scalar path.
 #[inline(never)]
-fn lanes_form_factor(source: &Source, p: V3, n: V3) -> (F, Mask) {
+fn far_lanes(source: &Source, p: V3, n: V3) -> (F, Mask, Mask) {
     let zero = F::splat(0.0);
     let sv = survey(source, p, n);
     let careful = sv.frame_ok.not();
@@ -427,14 +525,21 @@ fn lanes_form_factor(source: &Source, p: V3, n: V3) -> (F, Mask) {
         }
         _ => (Mask::splat(false), zero),
     };
-    let rest = lit.and_not(far);
-    let (f_rest, careful_rest) = if rest.any() {
-        regrouped(source, p, n, &sv, rest)
+    let done = lit.not().or(far);
+    (select(far, f_far, zero), done, careful)
+}
+
+/// The regrouped sum of a chunk, and the lanes that need the scalar path.
+#[inline(never)]
+fn regrouped_lanes(source: &Source, p: V3, n: V3) -> (F, Mask) {
+    let sv = survey(source, p, n);
+    let lit = sv.lit.and(sv.frame_ok);
+    let (f, careful) = if lit.any() {
+        regrouped(source, p, n, &sv, lit)
     } else {
-        (zero, Mask::splat(false))
+        (F::splat(0.0), Mask::splat(false))
     };
-    let f = select(far, f_far, select(rest, f_rest, zero));
-    (f, careful.or(careful_rest.and(rest)))
+    (f, careful.and(lit).or(sv.frame_ok.not()))
 }
 
 /// The regrouped sum with the clip, for the lanes of `lit`.
@@ -686,7 +791,7 @@ impl Far {
 /// drops the large cancelling terms: each remaining term is accurate
 /// relative to the result. Valid with every vertex within a quarter of the
 /// distance (then `uᵢ ≤ 0.31` and `dᵢ > 0`); the mask marks those lanes.
-#[inline(always)]
+#[inline(never)]
 fn far_field(far: &Far, p: V3, n: V3) -> (Mask, F) {
     let zero = F::splat(0.0);
     let t = far.t;
