@@ -162,6 +162,11 @@ impl Mask {
     pub(crate) fn any(self) -> bool {
         self.0.iter().fold(0, |a, &b| a | b) != 0
     }
+    /// Whether every lane is set.
+    #[inline(always)]
+    pub(crate) fn all(self) -> bool {
+        self.0.iter().fold(u32::MAX, |a, &b| a & b) != 0
+    }
     /// Whether lane `i` is set (false beyond the last lane).
     #[inline(always)]
     pub(crate) fn lane(self, i: usize) -> bool {

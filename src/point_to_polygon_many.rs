@@ -246,6 +246,15 @@ impl Batch<'_> {
         let (n, careful) = self.units(m);
         let (f, done, frame) = far_lanes(self.source, p, n);
         let careful = careful.or(frame);
+        if !careful.any() && done.all() {
+            // The common case: every lane is done.
+            if let Some(out) = out.get_mut(first..end) {
+                for (o, &f) in out.iter_mut().zip(f.0.iter()) {
+                    *o = f;
+                }
+            }
+            return;
+        }
         for (i, &f) in f.0.iter().enumerate().take(end.saturating_sub(first)) {
             let index = first.saturating_add(i);
             if careful.lane(i) {
