@@ -731,6 +731,11 @@ const FAR_TAIL: [f32; 6] = [
     0.036_297_79,
 ];
 
+/// The largest cancellation `(|n · A₂| + Σ |(n · cᵢ) ddᵢ / dᵢ|) / |n · A₂ −
+/// Σ (n · cᵢ) ddᵢ / dᵢ|` taken by the far-field form (a source seen at
+/// cosines whose product is above about 1/8).
+const CANCEL: f32 = 8.0;
+
 /// The largest `|(o − p) t|²` taken by the far-field form (`2⁹⁶`): its
 /// products, of order `|r₀|⁴ |q|²`, stay finite.
 const FAR_LIMIT: f32 = 7.922_816_3e28;
@@ -809,7 +814,7 @@ fn far_field(far: &Far, p: V3, n: V3) -> (Mask, F) {
     let ok = d0
         .ge(F::splat(far.near_limit))
         .and(d0.le(F::splat(FAR_LIMIT)));
-    let (mut moments, mut bends) = (zero, zero);
+    let (mut moments, mut bends, mut mass) = (zero, zero, zero);
     for edge in far.edges.iter().take(far.count) {
         let c = r0.cross(V3::splat(edge.e)) + V3::splat(edge.k);
         let nc = n.dot(c);
@@ -821,11 +826,18 @@ fn far_field(far: &Far, p: V3, n: V3) -> (Mask, F) {
             poly = poly * u + coef;
         }
         let nci = nc * inv;
-        moments = moments + nci * dd;
+        let moment = nci * dd;
+        moments = moments + moment;
+        mass = mass + moment.abs();
         bends = bends + u * poly * nci;
     }
     let na = n.dot_splat(far.area2);
-    let total = (na - moments) / d0 + bends;
+    let first = na - moments;
+    // The two parts of the first term cancel where the source is seen
+    // obliquely; beyond a factor CANCEL their rounding would show, and the
+    // regrouped sum takes the lane.
+    let ok = ok.and((na.abs() + mass).le(first.abs() * CANCEL));
+    let total = first / d0 + bends;
     let f = (total * (-0.5 / PI)).map(unit_interval);
     let finite = total
         .map(|x| if x.is_finite() { 1.0 } else { 0.0 })

@@ -6,6 +6,7 @@
 // failing branch.
 #![allow(clippy::neg_cmp_op_on_partial_ord)]
 
+pub mod batch;
 pub mod cases;
 pub mod eval;
 pub mod reference;
