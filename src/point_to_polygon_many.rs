@@ -732,9 +732,10 @@ const FAR_TAIL: [f32; 6] = [
 ];
 
 /// The largest cancellation `(|n · A₂| + Σ |(n · cᵢ) ddᵢ / dᵢ|) / |n · A₂ −
-/// Σ (n · cᵢ) ddᵢ / dᵢ|` taken by the far-field form (a source seen at
-/// cosines whose product is above about 1/8).
-const CANCEL: f32 = 8.0;
+/// Σ (n · cᵢ) ddᵢ / dᵢ|` taken by the far-field form: at 16 the tiny-far
+/// family's p99.9 is 25 ulp through the batch (37 at 32), and no receiver
+/// of the throughput benchmark's map leaves.
+const CANCEL: f32 = 16.0;
 
 /// The largest `|(o − p) t|²` taken by the far-field form (`2⁹⁶`): its
 /// products, of order `|r₀|⁴ |q|²`, stay finite.
@@ -834,7 +835,7 @@ fn far_field(far: &Far, p: V3, n: V3) -> (Mask, F) {
     let na = n.dot_splat(far.area2);
     let first = na - moments;
     // The two parts of the first term cancel where the source is seen
-    // obliquely; beyond a factor CANCEL their rounding would show, and the
+    // obliquely; beyond CANCEL their rounding would show, and the
     // regrouped sum takes the lane.
     let ok = ok.and((na.abs() + mass).le(first.abs() * CANCEL));
     let total = first / d0 + bends;
