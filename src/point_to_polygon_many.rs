@@ -142,7 +142,15 @@ fn evaluate(
         | receiver_normals
             .iter()
             .fold(false, |b, n| b | bad_normal(n));
-    if any_bad {
+    // The source's plane errors come after the first receiver's own.
+    let plane = scan.plane::<Libm>(vertices).and_then(|plane| {
+        if vertices.iter().all(|&v| plane.holds(v)) {
+            Ok(plane)
+        } else {
+            Err(Error::NonPlanar)
+        }
+    });
+    if any_bad || plane.is_err() {
         for (i, &p) in receivers.iter().enumerate() {
             let n = shared
                 .or_else(|| receiver_normals.get(i).copied())
@@ -153,12 +161,12 @@ fn evaluate(
             if n.max_abs() == 0.0 {
                 return Err(Error::ZeroNormal);
             }
+            if let Err(e) = plane {
+                return Err(e);
+            }
         }
     }
-    let plane = scan.plane::<Libm>(vertices)?;
-    if !vertices.iter().all(|&v| plane.holds(v)) {
-        return Err(Error::NonPlanar);
-    }
+    let plane = plane?;
     let normals = match shared {
         Some(n) => match unit::<Libm>(n) {
             Some(u) => Normals::Shared(u, n),

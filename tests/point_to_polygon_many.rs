@@ -330,3 +330,37 @@ fn errors_are_the_scalar_functions_and_leave_zeros() {
     nan_v[2].z = f32::NAN;
     assert_eq!(run(&ps, &ns, &nan_v, 3), Err(Error::NonFinite));
 }
+
+/// Fuzz finding (`point_to_polygon_many` target): with a valid first
+/// receiver, a later invalid one and a non-planar source, the batch
+/// reported the later receiver's `NonFinite`; the scalar function fails on
+/// the first receiver already, with `NonPlanar`.
+#[test]
+fn a_source_error_comes_at_the_first_valid_receiver() {
+    let bent = [
+        Vec3::new(-0.5, -0.5, 1.0),
+        Vec3::new(-0.5, 0.5, 1.0),
+        Vec3::new(0.5, 0.5, 1.3),
+        Vec3::new(0.5, -0.5, 1.0),
+    ];
+    let ps = [Vec3::ZERO, Vec3::new(f32::NAN, 0.0, 0.0)];
+    let mut out = [f32::NAN; 2];
+    let first = point_to_polygon(ps[0], Vec3::Z, &bent);
+    assert_eq!(first, Err(Error::NonPlanar));
+    assert_eq!(
+        point_to_polygon_many(&ps, &[Vec3::Z], &bent, &mut out),
+        Err(Error::NonPlanar)
+    );
+    assert_eq!(out, [0.0, 0.0]);
+    // The invalid receiver first: its own error.
+    let ps = [ps[1], ps[0]];
+    assert_eq!(
+        point_to_polygon_many(&ps, &[Vec3::Z], &bent, &mut out),
+        Err(Error::NonFinite)
+    );
+    let zero_first = [Vec3::ZERO, Vec3::Z];
+    assert_eq!(
+        point_to_polygon_many(&[Vec3::ZERO, Vec3::X], &zero_first, &bent, &mut out),
+        Err(Error::ZeroNormal)
+    );
+}
