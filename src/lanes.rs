@@ -29,18 +29,15 @@ use core::ops::{Add, Div, Mul, Neg, Sub};
 
 use crate::vec3::Vec3;
 
-/// The number of lanes processed together: one vector register's worth of
-/// `f32` where the build targets vector units (16 with AVX-512, 8 with
-/// AVX, 4 for SSE2, NEON and scalar targets), so that the working set of
-/// a chunk stays in registers.
+/// The number of lanes processed together: 16 with AVX-512 (one register),
+/// 8 elsewhere (one AVX register, two SSE2 or NEON ones: measured faster
+/// than 4 on SSE2 by `examples/accuracy`'s throughput bin, as the two
+/// halves' instructions overlap).
 #[cfg(target_feature = "avx512f")]
 pub(crate) const LANES: usize = 16;
 /// See the AVX-512 definition.
-#[cfg(all(target_feature = "avx", not(target_feature = "avx512f")))]
+#[cfg(not(target_feature = "avx512f"))]
 pub(crate) const LANES: usize = 8;
-/// See the AVX-512 definition.
-#[cfg(not(target_feature = "avx"))]
-pub(crate) const LANES: usize = 4;
 
 /// One `f32` per lane.
 #[derive(Clone, Copy, Debug)]

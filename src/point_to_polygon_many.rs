@@ -718,8 +718,8 @@ struct FarEdge {
 pub(crate) struct Far {
     o: Vec3,
     t: f32,
-    /// `16 · max |(vᵢ − o) t|²`: a lane is far when `|(o − p) t|²` is at
-    /// least this (every vertex within a quarter of the distance).
+    /// `9 · max |(vᵢ − o) t|²`: a lane is far when `|(o − p) t|²` is at
+    /// least this (every vertex within a third of the distance).
     near_limit: f32,
     /// `Σ qᵢ × qᵢ₊₁`, `qᵢ = (vᵢ − o) t`.
     area2: Vec3,
@@ -727,16 +727,18 @@ pub(crate) struct Far {
     count: usize,
 }
 
-/// `φ(u)/u = (atan(√u)/√u − 1)/u` as a polynomial in `u` on `[0, 0.32]`
-/// (Chebyshev interpolation at 6 nodes; error below 0.07 · 2⁻²⁴ in
+/// `φ(u)/u = (atan(√u)/√u − 1)/u` as a polynomial in `u` on `[0, 0.66]`
+/// (Chebyshev interpolation at 8 nodes; error below 0.06 · 2⁻²⁴ in
 /// `1 + φ`).
-const FAR_TAIL: [f32; 6] = [
+const FAR_TAIL: [f32; 8] = [
     -0.333_333_3,
-    0.199_996_32,
-    -0.142_720_48,
-    0.109_212_3,
-    -0.078_525_38,
-    0.036_297_79,
+    0.199_998_42,
+    -0.142_805_74,
+    0.110_459_36,
+    -0.086_721_95,
+    0.061_535_127,
+    -0.032_067_537,
+    0.008_426_81,
 ];
 
 /// The largest cancellation `(|n · A₂| + Σ |(n · cᵢ) ddᵢ / dᵢ|) / |n · A₂ −
@@ -792,7 +794,7 @@ impl Far {
         Some(Far {
             o,
             t,
-            near_limit: 16.0 * m2,
+            near_limit: 9.0 * m2,
             area2,
             edges,
             count: vertices.len(),
@@ -812,8 +814,8 @@ impl Far {
 ///
 /// exact algebra (`θᵢ/|cᵢ| = (1 + φ(uᵢ))/dᵢ` and `Σ r₀ × eᵢ = 0`) that
 /// drops the large cancelling terms: each remaining term is accurate
-/// relative to the result. Valid with every vertex within a quarter of the
-/// distance (then `uᵢ ≤ 0.31` and `dᵢ > 0`); the mask marks those lanes.
+/// relative to the result. Valid with every vertex within a third of the
+/// distance (then `uᵢ ≤ 0.65` and `dᵢ > 0`); the mask marks those lanes.
 #[inline(never)]
 fn far_field(far: &Far, p: V3, n: V3) -> (Mask, F) {
     let zero = F::splat(0.0);

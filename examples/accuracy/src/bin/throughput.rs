@@ -294,8 +294,15 @@ fn main() -> ExitCode {
     if !args.is_empty() {
         return usage();
     }
-    const ROUNDS: usize = 7;
-    println!("wall-clock, one thread, best of {ROUNDS} rounds; M/s = million receiver-quads per second");
+    // Each row (one source) is timed on its own, the three implementations
+    // interleaved, and the best of ROUNDS kept per row and implementation:
+    // on a shared machine the minimum over short intervals is the least
+    // disturbed figure.
+    const ROUNDS: usize = 25;
+    println!(
+        "wall-clock, one thread, per source the best of {ROUNDS} interleaved rounds; M/s = million \
+         receiver-quads per second"
+    );
     println!(
         "{:<7} {:>7} {:>7} {:>6} {:>10} {:>10} {:>10} {:>9} {:>9} {:>11}",
         "work", "pairs", "clipped", "zeros", "batch M/s", "scalar M/s", "yard M/s", "vs yard", "vs scalar",
@@ -305,12 +312,27 @@ fn main() -> ExitCode {
         let pairs = w.pairs() as f64;
         let mut outs = [buffers(&w), buffers(&w), buffers(&w)];
         let impls = [Impl::Batch, Impl::Scalar, Impl::Yardstick];
-        let mut best = [f64::INFINITY; 3];
-        for _ in 0..ROUNDS {
-            for (k, &which) in impls.iter().enumerate() {
-                let t = Instant::now();
-                run(&w, which, &mut outs[k]);
-                best[k] = best[k].min(t.elapsed().as_secs_f64());
+        let mut best = [0.0_f64; 3];
+        for (r, row) in w.rows.iter().enumerate() {
+            let one = Workload {
+                name: w.name,
+                rows: vec![Row {
+                    quad: row.quad,
+                    receivers: row.receivers.clone(),
+                    normals: row.normals.clone(),
+                }],
+            };
+            let mut row_best = [f64::INFINITY; 3];
+            for _ in 0..ROUNDS {
+                for (k, &which) in impls.iter().enumerate() {
+                    let out = std::slice::from_mut(&mut outs[k][r]);
+                    let t = Instant::now();
+                    run(&one, which, out);
+                    row_best[k] = row_best[k].min(t.elapsed().as_secs_f64());
+                }
+            }
+            for k in 0..3 {
+                best[k] += row_best[k];
             }
         }
         let (clipped, zeros) = classes(&w, &outs[1]);
