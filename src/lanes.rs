@@ -30,14 +30,21 @@ use core::ops::{Add, Div, Mul, Neg, Sub};
 use crate::vec3::Vec3;
 
 /// The number of lanes processed together: 16 with AVX-512 (one register),
-/// 8 elsewhere (one AVX register, two SSE2 or NEON ones: measured faster
-/// than 4 on SSE2 by `examples/accuracy`'s throughput bin, as the two
-/// halves' instructions overlap).
+/// 8 on the other 64-bit targets (one AVX register, two SSE2 or NEON ones:
+/// measured faster than 4 on SSE2 by `examples/accuracy`'s throughput bin,
+/// as the two halves' instructions overlap), and 1 on 32-bit ARM, which has
+/// no vector unit for `f32` lanes and little stack (the Cortex-M vectors
+/// measure the batch's stack, with 8 far-field vertices: 1.6 KB on a
+/// Cortex-M4F and 1.9 KB on a Cortex-M0 with 1 lane; 3.8 KB on the M4F
+/// with 2 lanes and 16 vertices).
 #[cfg(target_feature = "avx512f")]
 pub(crate) const LANES: usize = 16;
 /// See the AVX-512 definition.
-#[cfg(not(target_feature = "avx512f"))]
+#[cfg(all(not(target_feature = "avx512f"), not(target_arch = "arm")))]
 pub(crate) const LANES: usize = 8;
+/// See the AVX-512 definition.
+#[cfg(target_arch = "arm")]
+pub(crate) const LANES: usize = 1;
 
 /// One `f32` per lane.
 #[derive(Clone, Copy, Debug)]

@@ -699,8 +699,13 @@ fn select_point(m: Mask, a: &Point, b: &Point) -> Point {
 }
 
 /// The most vertices for which the far-field constants are kept (larger
-/// sources take the regrouped sum).
+/// sources take the regrouped sum): 16, or 8 on 32-bit ARM, where the
+/// constants' 40 bytes per vertex are on a small stack.
+#[cfg(not(target_arch = "arm"))]
 const FAR_VERTICES: usize = 16;
+/// See the other definition.
+#[cfg(target_arch = "arm")]
+const FAR_VERTICES: usize = 8;
 
 /// One edge's constants for the far-field form, in the source's scale:
 /// the edge vector `eᵢ`, `qᵢ × qᵢ₊₁`, `qᵢ + qᵢ₊₁` and `qᵢ · qᵢ₊₁`.

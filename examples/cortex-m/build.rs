@@ -68,6 +68,7 @@ fn main() {
     let mut t = Table::default();
     published(&mut t);
     random(&mut t);
+    many(&mut t);
     errors(&mut t);
     fs::write(out.join("vectors.rs"), t.finish()).expect("write vectors.rs");
 }
@@ -97,6 +98,15 @@ impl Table {
         let mass = match op {
             Op::Polygon { p, n, verts } | Op::PolygonDisks { p, n, verts, .. } => {
                 oracle::polygon_contour_mass(to64(p), to64(n), &poly64(verts))
+            }
+            Op::PolygonMany {
+                ps,
+                ns,
+                verts,
+                index,
+            } => {
+                let n = if ns.len() == 1 { ns[0] } else { ns[index] };
+                oracle::polygon_contour_mass(to64(ps[index]), to64(n), &poly64(verts))
             }
             _ => 0.0,
         };
@@ -197,6 +207,17 @@ fn op_text(op: &Op) -> String {
             "Op::Polygon {{ p: {}, n: {}, verts: {} }}",
             vlit(p),
             vlit(n),
+            slit(verts)
+        ),
+        Op::PolygonMany {
+            ps,
+            ns,
+            verts,
+            index,
+        } => format!(
+            "Op::PolygonMany {{ ps: {}, ns: {}, verts: {}, index: {index} }}",
+            slit(ps),
+            slit(ns),
             slit(verts)
         ),
         Op::PolygonDisks {
@@ -771,6 +792,103 @@ fn random(t: &mut Table) {
 }
 
 // -------------------------------------------------------- error cases --
+
+/// `point_to_polygon_many`: a 3 × 3 map under a unit square with one
+/// shared normal, a row of 10 random receivers with their own normals
+/// (some clipped), each receiver one case against the oracle, and its two
+/// kinds of error.
+fn many(t: &mut Table) {
+    let sq: &'static [Vec3] = leak(vec![
+        v(-0.5, -0.5, 1.0),
+        v(-0.5, 0.5, 1.0),
+        v(0.5, 0.5, 1.0),
+        v(0.5, -0.5, 1.0),
+    ]);
+    let expect = |p: Vec3, n: Vec3, verts: &[Vec3]| {
+        let (p64, n64, q64) = (to64(p), to64(n), poly64(verts));
+        let want = oracle::polygon_contour(p64, n64, &q64);
+        let mass = oracle::polygon_contour_mass(p64, n64, &q64);
+        if oracle::is_well_conditioned(p64, n64, &q64, want, mass) {
+            W::Value(want, POLY_REL, if want < 1e-3 { POLY_ABS } else { 0.0 })
+        } else {
+            let floor = oracle::polygon_sensitivity(p64, n64, &q64);
+            W::Value(
+                want,
+                0.0,
+                (POLY_COND * f64::from(f32::EPSILON) * (mass + floor)).max(POLY_ILL_ABS),
+            )
+        }
+    };
+    let grid: Vec<Vec3> = (0..9)
+        .map(|i| v(0.6 * (i % 3) as f32 - 0.6, 0.6 * (i / 3) as f32 - 0.6, 0.0))
+        .collect();
+    let grid = leak(grid);
+    let up = leak(vec![Vec3::Z]);
+    for index in 0..grid.len() {
+        t.push(
+            "batch map under a square",
+            Op::PolygonMany {
+                ps: grid,
+                ns: up,
+                verts: sq,
+                index,
+            },
+            expect(grid[index], Vec3::Z, sq),
+        );
+    }
+    let mut rng = Rng(SEED ^ 0x6d61_6e79);
+    let (centre, _, poly) = pose(&mut rng, 0.0, 5);
+    let poly = leak(poly);
+    let (mut ps, mut ns) = (Vec::new(), Vec::new());
+    while ps.len() < 10 {
+        let p = to32(to64(centre).add(rng.point(0.3)));
+        let n = to32(rng.direction());
+        let heights: Vec<f64> = poly64(poly)
+            .iter()
+            .map(|q| to64(n).unit().dot(q.sub(to64(p))))
+            .collect();
+        if heights.iter().any(|h| h.abs() < 1e-4) {
+            continue;
+        }
+        ps.push(p);
+        ns.push(n);
+    }
+    let (ps, ns) = (leak(ps), leak(ns));
+    for index in 0..ps.len() {
+        t.push(
+            "batch row",
+            Op::PolygonMany {
+                ps,
+                ns,
+                verts: poly,
+                index,
+            },
+            expect(ps[index], ns[index], poly),
+        );
+    }
+    t.push(
+        "error: batch lengths",
+        Op::PolygonMany {
+            ps,
+            ns: leak(ns[..2].to_vec()),
+            verts: poly,
+            index: 0,
+        },
+        W::Err(Error::LengthMismatch),
+    );
+    let mut bad = ps.to_vec();
+    bad[3].x = f32::NAN;
+    t.push(
+        "error: NaN receiver in a batch",
+        Op::PolygonMany {
+            ps: leak(bad),
+            ns,
+            verts: poly,
+            index: 0,
+        },
+        W::Err(Error::NonFinite),
+    );
+}
 
 fn errors(t: &mut Table) {
     let o = Vec3::ZERO;

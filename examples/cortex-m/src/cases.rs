@@ -10,6 +10,9 @@ use formfactor::{Error, Vec3};
 /// Capacity of the clip output in the clip cases.
 pub const CLIP_N: usize = 12;
 
+/// The most receivers of a batch case.
+pub const MANY_N: usize = 12;
+
 /// One call of a public function, with its inputs.
 #[derive(Clone, Copy)]
 pub enum Op {
@@ -37,6 +40,14 @@ pub enum Op {
         p: Vec3,
         n: Vec3,
         verts: &'static [Vec3],
+    },
+    /// `point_to_polygon_many(ps, ns, verts, out)`, its result `out[index]`
+    /// (at most [`MANY_N`] receivers).
+    PolygonMany {
+        ps: &'static [Vec3],
+        ns: &'static [Vec3],
+        verts: &'static [Vec3],
+        index: usize,
     },
     /// `point_to_polygon_disks(p, n, verts, sub, |_, _| vis)`, or with
     /// `Unoccluded` when `vis` is 1.
@@ -79,6 +90,7 @@ impl Op {
             Op::Disk { .. } => Function::PointToDisk,
             Op::DiskVisible { .. } => Function::PointToDiskVisible,
             Op::Polygon { .. } => Function::PointToPolygon,
+            Op::PolygonMany { .. } => Function::PointToPolygonMany,
             Op::PolygonDisks { .. } => Function::PointToPolygonDisks,
             Op::Clip { .. } => Function::ClipPolygon,
             Op::Behind { .. } => Function::IsWhollyBehind,
@@ -96,6 +108,7 @@ pub enum Function {
     PointToDisk,
     PointToDiskVisible,
     PointToPolygon,
+    PointToPolygonMany,
     PointToPolygonDisks,
     ClipPolygon,
     IsWhollyBehind,
@@ -106,11 +119,12 @@ pub enum Function {
 
 impl Function {
     /// Every public function, in report order.
-    pub const ALL: [Function; 10] = [
+    pub const ALL: [Function; 11] = [
         Function::PointToPoint,
         Function::PointToDisk,
         Function::PointToDiskVisible,
         Function::PointToPolygon,
+        Function::PointToPolygonMany,
         Function::PointToPolygonDisks,
         Function::ClipPolygon,
         Function::IsWhollyBehind,
@@ -126,6 +140,7 @@ impl Function {
             Function::PointToDisk => "point_to_disk",
             Function::PointToDiskVisible => "point_to_disk_visible",
             Function::PointToPolygon => "point_to_polygon",
+            Function::PointToPolygonMany => "point_to_polygon_many",
             Function::PointToPolygonDisks => "point_to_polygon_disks",
             Function::ClipPolygon => "clip_polygon",
             Function::IsWhollyBehind => "is_wholly_behind",
@@ -173,6 +188,12 @@ pub fn evaluate(op: &Op) -> Outcome {
             vis,
         } => call::disk_visible(p, n, c, nc, area, vis),
         Op::Polygon { p, n, verts } => call::polygon(p, n, verts),
+        Op::PolygonMany {
+            ps,
+            ns,
+            verts,
+            index,
+        } => call::polygon_many(ps, ns, verts, index),
         Op::PolygonDisks {
             p,
             n,
@@ -201,11 +222,11 @@ pub fn evaluate(op: &Op) -> Outcome {
 
 /// One never-inlined wrapper per public function.
 pub mod call {
-    use super::{CLIP_N, Outcome, copy};
+    use super::{CLIP_N, MANY_N, Outcome, copy};
     use formfactor::{
         Error, Unoccluded, Vec3, clip_polygon, is_wholly_behind, pair_is_culled, point_to_disk,
         point_to_disk_visible, point_to_point, point_to_polygon, point_to_polygon_disks,
-        projected_solid_angle, with_visibility,
+        point_to_polygon_many, projected_solid_angle, with_visibility,
     };
 
     fn value(r: Result<f32, Error>) -> Outcome {
@@ -247,6 +268,19 @@ pub mod call {
     #[inline(never)]
     pub fn polygon(p: Vec3, n: Vec3, verts: &[Vec3]) -> Outcome {
         value(point_to_polygon(p, n, verts))
+    }
+
+    /// The batch into a buffer of [`MANY_N`], one of its results returned.
+    #[inline(never)]
+    pub fn polygon_many(ps: &[Vec3], ns: &[Vec3], verts: &[Vec3], index: usize) -> Outcome {
+        let mut buf = [0.0_f32; MANY_N];
+        let Some(out) = buf.get_mut(..ps.len()) else {
+            return Outcome::Err(Error::CapacityExceeded);
+        };
+        match point_to_polygon_many(ps, ns, verts, out) {
+            Ok(()) => Outcome::Value(out.get(index).copied().unwrap_or(f32::NAN)),
+            Err(e) => Outcome::Err(e),
+        }
     }
 
     #[inline(never)]
@@ -324,6 +358,7 @@ pub fn error_code(e: Error) -> u32 {
         Error::OutOfRange => 10,
         Error::ZeroSubdivisions => 11,
         Error::Overflow => 12,
+        Error::LengthMismatch => 13,
         _ => 99,
     }
 }

@@ -10,7 +10,7 @@
 //!
 //! `--groups`: groups per batch family (default 300: 19 200 map, 19 200
 //! row and 9 600 tiny-far receivers); `--cases`: cases per report family
-//! (default 5000). `--check-goals` exits 1 when a goal is missed.
+//! (default 50 000, the report's full count). `--check-goals` exits 1 when a goal is missed.
 
 #![allow(clippy::neg_cmp_op_on_partial_ord)]
 
@@ -40,7 +40,7 @@ fn parse() -> Options {
     let mut o = Options {
         seed: 20_250_505,
         groups: 300,
-        cases: 5000,
+        cases: 50_000,
         threads: std::thread::available_parallelism().map_or(2, |n| n.get()),
         check_goals: false,
     };
@@ -108,6 +108,8 @@ struct Stats {
     /// The largest |batch − scalar|, absolute and in ulps of the reference.
     diff_abs: f64,
     diff_ulps: f64,
+    /// The scalar function's median on the same inputs.
+    scalar_median: f64,
 }
 
 fn stats(items: &[(&Outcome, &Result<f32, Error>)]) -> Stats {
@@ -130,8 +132,15 @@ fn stats(items: &[(&Outcome, &Result<f32, Error>)]) -> Stats {
             diff_ulps = diff_ulps.max(d / o.ulp);
         }
     }
+    let mut scalar_ulps: Vec<f64> = items
+        .iter()
+        .filter(|(o, _)| o.err.is_finite() && !o.decided_by_rounding() && !o.structural_zero)
+        .filter_map(|(o, s)| s.ok().map(|s| (s as f64 - o.reference).abs() / o.ulp))
+        .collect();
+    scalar_ulps.sort_by(f64::total_cmp);
     let n = measured.len().max(1) as f64;
     Stats {
+        scalar_median: quantile(&scalar_ulps, 0.5),
         count: items.len(),
         errs: items.iter().filter(|(o, _)| o.result.is_err()).count(),
         bad: items
@@ -153,7 +162,7 @@ fn stats(items: &[(&Outcome, &Result<f32, Error>)]) -> Stats {
 
 fn header(first: &str) {
     println!(
-        "{:<12} {:>6} {:>4} {:>6} {:>11} {:>7} {:>8} {:>9} {:>7} {:>8} {:>10} {:>9}",
+        "{:<12} {:>6} {:>4} {:>6} {:>11} {:>7} {:>8} {:>9} {:>7} {:>8} {:>10} {:>9} {:>10}",
         first,
         "count",
         "Err",
@@ -165,13 +174,14 @@ fn header(first: &str) {
         "ratio",
         "<=64",
         "|b-s| abs",
-        "|b-s| ulp"
+        "|b-s| ulp",
+        "scalar med"
     );
 }
 
 fn line(name: &str, s: &Stats) {
     println!(
-        "{:<12} {:>6} {:>4} {:>6} {:>11} {:>7.2} {:>8.1} {:>9.1} {:>7.3} {:>7.3}% {:>10.2e} {:>9.1}",
+        "{:<12} {:>6} {:>4} {:>6} {:>11} {:>7.2} {:>8.1} {:>9.1} {:>7.3} {:>7.3}% {:>10.2e} {:>9.1} {:>10.2}",
         name,
         s.count,
         s.errs,
@@ -183,7 +193,8 @@ fn line(name: &str, s: &Stats) {
         s.max_ratio,
         100.0 * s.within_64,
         s.diff_abs,
-        s.diff_ulps
+        s.diff_ulps,
+        s.scalar_median
     );
 }
 
