@@ -239,7 +239,7 @@ fn main() {
     let mut enc = png::Encoder::new(std::io::BufWriter::new(file), img.w as u32, img.h as u32);
     enc.set_color(png::ColorType::Rgb);
     enc.set_depth(png::BitDepth::Eight);
-    enc.set_compression(png::Compression::Best);
+    enc.set_compression(png::Compression::High);
     enc.write_header()
         .and_then(|mut w| w.write_image_data(&img.rgb))
         .expect("write the PNG");

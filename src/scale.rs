@@ -41,6 +41,18 @@ pub(crate) fn normal_pow2(e: i32) -> Option<f32> {
 /// `x · 2^e`, exact unless the result overflows or is subnormal.
 #[inline]
 pub(crate) fn mul_pow2(x: f32, e: i32) -> f32 {
+    if (-126..=127).contains(&e) {
+        // One step: the common case, inline.
+        x * pow2(e)
+    } else {
+        mul_pow2_steps(x, e)
+    }
+}
+
+/// [`mul_pow2`] for `e` beyond one normal power of two. Out of line: one
+/// copy serves every caller.
+#[inline(never)]
+fn mul_pow2_steps(x: f32, e: i32) -> f32 {
     // Beyond ±300 every finite non-zero f32 overflows or flushes anyway.
     let mut e = e.clamp(-300, 300);
     let mut x = x;
@@ -56,34 +68,35 @@ pub(crate) fn mul_pow2(x: f32, e: i32) -> f32 {
     x * pow2(e)
 }
 
-/// `v` scaled exactly by a power of two so that its largest component lies
-/// in `[2¹⁰⁰, 2¹⁰¹)`, and the length of the scaled vector; `None` for a zero
-/// or non-finite `v`. Unlike [`unit`] the direction carries no rounding, so
-/// a dot product with it stays accurate at grazing angles; and the headroom
-/// keeps components up to 2²²⁶ times smaller than the largest at full
-/// precision, where a scale to `[1, 2)` would flush them (and with them the
-/// cosine of a direction they alone decide). 2¹⁰⁰ leaves room for
-/// Dekker's split (`4097 · x`) and for dot products with vectors of
-/// components below 4; the length is taken without overflow.
-#[inline]
-pub(crate) fn direction<M: Backend>(v: Vec3) -> Option<(Vec3, f32)> {
-    if !v.is_finite() {
-        return None;
-    }
-    let m = v.max_abs();
-    if !(m > 0.0) {
-        return None;
-    }
-    let s = v.scaled_by_pow2(100_i32.saturating_sub(exponent_of(m)));
-    Some((s, length::<M>(s)))
+/// The exponent `e` of the largest component of a finite `v` (the one
+/// that `v · 2^-e` brings into `[1, 2)`), or [`ZERO`] for the zero vector.
+/// Out of line: one copy serves every caller.
+#[inline(never)]
+pub(crate) fn max_exponent(v: Vec3) -> i32 {
+    let (x, y, z) = (v.x.abs(), v.y.abs(), v.z.abs());
+    let m = if x > y { x } else { y };
+    let m = if z > m { z } else { m };
+    if m == 0.0 { ZERO } else { split_exponent(m).1 }
 }
 
+/// The exponent [`max_exponent`] gives the zero vector.
+pub(crate) const ZERO: i32 = i32::MIN;
+
 /// `x = m · 2^e` with `m ∈ [1, 2)`, for finite `x > 0` (subnormals
-/// included; scaling them up is exact).
+/// included: scaled up by `2⁶⁴` first, exactly).
 #[inline]
 pub(crate) fn split_exponent(x: f32) -> (f32, i32) {
-    let e = exponent_of(x);
-    (mul_pow2(x, e.saturating_neg()), e)
+    // 2⁶⁴, and 2⁻¹²⁶ (the smallest normal f32).
+    const UP: f32 = 18_446_744_073_709_551_616.0;
+    let (y, shift) = if x < f32::MIN_POSITIVE {
+        (x * UP, 64)
+    } else {
+        (x, 0)
+    };
+    let bits = y.to_bits();
+    let m = f32::from_bits((bits & 0x007f_ffff) | 0x3f80_0000);
+    let biased = ((bits >> 23) & 0xff) as i32;
+    (m, biased.saturating_sub(127).saturating_sub(shift))
 }
 
 /// The unit vector along `v`, or `None` for a zero or non-finite `v`.

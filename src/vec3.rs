@@ -57,6 +57,13 @@ impl Vec3 {
         )
     }
 
+    /// The component-wise absolute value.
+    #[inline]
+    #[must_use]
+    pub(crate) fn abs(self) -> Vec3 {
+        Vec3::new(self.x.abs(), self.y.abs(), self.z.abs())
+    }
+
     /// The squared Euclidean length `self · self`.
     ///
     /// Overflows to infinity for components above about `1.8e19` and
@@ -104,8 +111,9 @@ impl Vec3 {
     }
 
     /// Multiplies every component by `2^e`, exactly unless the result
-    /// overflows or falls into the subnormal range.
-    #[inline]
+    /// overflows or falls into the subnormal range. Out of line: one copy
+    /// serves every caller.
+    #[inline(never)]
     #[must_use]
     pub(crate) fn scaled_by_pow2(self, e: i32) -> Vec3 {
         Vec3::new(
@@ -190,5 +198,49 @@ impl From<Vec3> for [f32; 3] {
     #[inline]
     fn from(v: Vec3) -> [f32; 3] {
         [v.x, v.y, v.z]
+    }
+}
+
+#[cfg(feature = "mint")]
+#[cfg_attr(docsrs, doc(cfg(feature = "mint")))]
+impl From<mint::Vector3<f32>> for Vec3 {
+    #[inline]
+    fn from(v: mint::Vector3<f32>) -> Vec3 {
+        Vec3::new(v.x, v.y, v.z)
+    }
+}
+
+#[cfg(feature = "mint")]
+#[cfg_attr(docsrs, doc(cfg(feature = "mint")))]
+impl From<Vec3> for mint::Vector3<f32> {
+    #[inline]
+    fn from(v: Vec3) -> mint::Vector3<f32> {
+        mint::Vector3 {
+            x: v.x,
+            y: v.y,
+            z: v.z,
+        }
+    }
+}
+
+#[cfg(feature = "mint")]
+#[cfg_attr(docsrs, doc(cfg(feature = "mint")))]
+impl From<mint::Point3<f32>> for Vec3 {
+    #[inline]
+    fn from(v: mint::Point3<f32>) -> Vec3 {
+        Vec3::new(v.x, v.y, v.z)
+    }
+}
+
+#[cfg(feature = "mint")]
+#[cfg_attr(docsrs, doc(cfg(feature = "mint")))]
+impl From<Vec3> for mint::Point3<f32> {
+    #[inline]
+    fn from(v: Vec3) -> mint::Point3<f32> {
+        mint::Point3 {
+            x: v.x,
+            y: v.y,
+            z: v.z,
+        }
     }
 }
