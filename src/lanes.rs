@@ -122,6 +122,12 @@ impl F {
     pub(crate) fn max(self, b: F) -> F {
         self.zip(b, |x, y| if y > x { y } else { x })
     }
+
+    /// The smaller of the two, lane by lane (finite values, as [`F::max`]).
+    #[inline(always)]
+    pub(crate) fn min(self, b: F) -> F {
+        self.zip(b, |x, y| if y < x { y } else { x })
+    }
 }
 
 impl Mask {

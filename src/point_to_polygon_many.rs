@@ -572,16 +572,23 @@ fn regrouped(source: &Source, p: V3, n: V3, sv: &Survey, lit: Mask) -> (F, Mask)
     let mut careful = Mask::splat(false);
     // The fan's anchor: the highest vertex (the first if tied).
     let mut top = F::splat(f32::NEG_INFINITY);
+    let mut low = F::splat(f32::INFINITY);
     let mut anchor = V3::splat(first);
     for &v in vs {
         let h = n.dot(rel(v));
         let higher = h.gt(top);
         top = select(higher, h, top);
+        low = low.min(h);
         anchor = select3(higher, V3::splat(v), anchor);
     }
     let qr = rel_of(&anchor, p, s);
     let ql2 = qr.length_squared();
     careful = careful.or(ql2.lt(F::splat(TINY)).and(lit));
+    // A source across the horizon whose highest vertex stays below 30°:
+    // the scalar function tries the crescent sum there (thin slivers,
+    // where the regrouped sum's terms cancel), and so the lane leaves.
+    let low_arc = low.lt(zero).and((top * top * 4.0).le(ql2));
+    careful = careful.or(low_arc.and(lit));
     let qlen = sqrt(ql2);
     let q = Anchor {
         r: qr,

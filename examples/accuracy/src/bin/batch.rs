@@ -297,6 +297,14 @@ fn main() -> ExitCode {
                     ));
                 }
             }
+            Goal::Straddling => {
+                if !(s.median <= 4.0 && s.max_ratio <= 1.0) {
+                    missed.push(format!(
+                        "{}: median {:.2} (goal 4), ratio {:.3} (goal 1)",
+                        family.name, s.median, s.max_ratio
+                    ));
+                }
+            }
             Goal::IllConditioned => {
                 if !(s.max_ratio <= 1.0) {
                     missed.push(format!("{}: ratio {:.3} > 1", family.name, s.max_ratio));
