@@ -40,7 +40,7 @@ use crate::vec3::Vec3;
 /// The largest ratio `Σ |D| / Σ D` for which the crescent sum is kept:
 /// beyond it its terms cancel, and the regrouped sum is at least as
 /// accurate.
-const MASS_RATIO: f32 = 4.0;
+pub(crate) const MASS_RATIO: f32 = 4.0;
 
 /// The largest sine of the elevation of any direction along the boundary
 /// (30°) for which the crescent sum is used: a projection that encloses
@@ -48,7 +48,7 @@ const MASS_RATIO: f32 = 4.0;
 /// above 30°, `F ≥ 3/4`), one that does not `Σ D = 2π F ≥ 0`, and the
 /// integrand's poles where `ẑ = 1` stay far from the arcs (at 60° some
 /// steep arcs lost 1e-5 to the six-point rule).
-const MAX_ELEVATION: f32 = 0.5;
+pub(crate) const MAX_ELEVATION: f32 = 0.5;
 
 /// `2π F` by the crescent sum for a source straddling the tangent plane,
 /// or `None` where it does not apply (the boundary rising above 30°,
@@ -101,7 +101,7 @@ pub(crate) fn crescent_sum<M: Backend>(
 
 /// Gauss–Legendre nodes and weights on `[0, 1]`, six points: exact for
 /// polynomials of degree 11.
-const NODES: [(f32, f32); 6] = [
+pub(crate) const NODES: [(f32, f32); 6] = [
     (0.033_765_24, 0.085_662_25),
     (0.169_395_3, 0.180_380_79),
     (0.380_690_4, 0.233_956_97),

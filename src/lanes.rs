@@ -123,10 +123,10 @@ impl F {
         self.zip(b, |x, y| if y > x { y } else { x })
     }
 
-    /// The smaller of the two, lane by lane (finite values, as [`F::max`]).
+    /// Whether each lane is zero (either sign).
     #[inline(always)]
-    pub(crate) fn min(self, b: F) -> F {
-        self.zip(b, |x, y| if y < x { y } else { x })
+    pub(crate) fn eq_zero(self) -> Mask {
+        self.test(F::splat(0.0), |x, y| x == y)
     }
 }
 
@@ -533,6 +533,36 @@ pub(crate) fn theta_minus_sin(theta: F) -> F {
                         - t2 * (1.0 / 362_880.0
                             - t2 * (1.0 / 39_916_800.0 - t2 * (1.0 / 6_227_020_800.0))))))
     })
+}
+
+/// `a · b` correctly enough for heights of thin slivers: on 64-bit targets
+/// the three products exactly in `f64` (24-bit by 24-bit mantissas), summed
+/// there and rounded once (error about `ε |a · b| + 2⁻⁵³ Σ |aᵢ bᵢ|`); on
+/// 32-bit ARM, where `f64` is emulated, the crate's compensated `f32` dot
+/// product per lane (error about `ε |a · b| + ε² Σ |aᵢ bᵢ|`).
+#[inline(always)]
+pub(crate) fn dot_accurate(a: V3, b: V3) -> F {
+    let mut o = [0.0_f32; LANES];
+    let lanes =
+        a.x.0
+            .iter()
+            .zip(a.y.0.iter())
+            .zip(a.z.0.iter())
+            .zip(b.x.0.iter().zip(b.y.0.iter()).zip(b.z.0.iter()));
+    for (o, (((&ax, &ay), &az), ((&bx, &by), &bz))) in o.iter_mut().zip(lanes) {
+        #[cfg(not(target_arch = "arm"))]
+        {
+            let w = f64::from(ax) * f64::from(bx)
+                + f64::from(ay) * f64::from(by)
+                + f64::from(az) * f64::from(bz);
+            *o = w as f32;
+        }
+        #[cfg(target_arch = "arm")]
+        {
+            *o = crate::compensated::dot_accurate(Vec3::new(ax, ay, az), Vec3::new(bx, by, bz));
+        }
+    }
+    F(o)
 }
 
 /// `2^−e` for each lane's `m = 2^e · (1 + f)`, where `m` is positive and

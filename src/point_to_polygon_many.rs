@@ -24,7 +24,7 @@ use core::f32::consts::PI;
 
 use crate::error::Error;
 use crate::lanes::{
-    F, LANES, Mask, V3, atan2, inverse_pow2, select, select3, sqrt, theta_minus_sin,
+    F, LANES, Mask, V3, atan2, dot_accurate, inverse_pow2, select, select3, sqrt, theta_minus_sin,
 };
 use crate::math::Libm;
 use crate::plane::Scan;
@@ -300,7 +300,7 @@ impl Batch<'_> {
             put(&mut m, lane, self.normal(i));
         }
         let (n, careful) = self.units(m);
-        let (f, needs) = regrouped_lanes(self.source, p, n);
+        let (f, needs) = regrouped_lanes(self.source, p, n, m);
         let careful = careful.or(needs);
         for (lane, (&i, &f)) in indices.iter().zip(f.0.iter()).enumerate() {
             let f = if careful.lane(lane) {
@@ -548,15 +548,189 @@ fn far_lanes(source: &Source, p: V3, n: V3) -> (F, Mask, Mask) {
 
 /// The regrouped sum of a chunk, and the lanes that need the scalar path.
 #[inline(never)]
-fn regrouped_lanes(source: &Source, p: V3, n: V3) -> (F, Mask) {
+fn regrouped_lanes(source: &Source, p: V3, n: V3, m: V3) -> (F, Mask) {
+    let zero = F::splat(0.0);
     let sv = survey(source, p, n);
     let lit = sv.lit.and(sv.frame_ok);
-    let (f, careful) = if lit.any() {
-        regrouped(source, p, n, &sv, lit)
+    // A source across the horizon whose highest vertex stays below 30°
+    // (`4 h² ≤ |r|²` at the highest vertex): the crescent sum, as the
+    // scalar function takes it; where it does not apply (or its terms
+    // cancel) the regrouped sum, as there.
+    let low_arc = crescent_candidates(source, p, n, &sv).and(lit);
+    let (f_cres, use_cres, tiny) = if low_arc.any() {
+        crescent(source, p, n, m, sv.s, low_arc)
     } else {
-        (F::splat(0.0), Mask::splat(false))
+        (zero, Mask::splat(false), Mask::splat(false))
     };
-    (f, careful.and(lit).or(sv.frame_ok.not()))
+    let rest = lit.and_not(use_cres);
+    let (f, careful) = if rest.any() {
+        regrouped(source, p, n, &sv, rest)
+    } else {
+        (zero, Mask::splat(false))
+    };
+    let f = select(use_cres, f_cres, f);
+    (
+        f,
+        careful
+            .and(rest)
+            .or(tiny.and(low_arc))
+            .or(sv.frame_ok.not()),
+    )
+}
+
+/// The lanes whose source crosses the tangent plane with its highest
+/// vertex at most 30° above it (the scalar function's test, on the same
+/// heights and the first highest vertex).
+#[inline(always)]
+fn crescent_candidates(source: &Source, p: V3, n: V3, sv: &Survey) -> Mask {
+    let zero = F::splat(0.0);
+    if !sv.low.lt(zero).any() {
+        return Mask::splat(false);
+    }
+    let mut top = F::splat(f32::NEG_INFINITY);
+    let mut top_l2 = zero;
+    for &v in source.vertices {
+        let r = p.to(v).scale(sv.s);
+        let h = n.dot(r);
+        let higher = h.gt(top);
+        top = select(higher, h, top);
+        top_l2 = select(higher, r.length_squared(), top_l2);
+    }
+    sv.low.lt(zero).and((top * top * 4.0).le(top_l2))
+}
+
+/// Gauss–Legendre nodes and weights on `[0, 1]`, six points (the scalar
+/// crescent sum's rule).
+const NODES: [(f32, f32); 6] = crate::crescent::NODES;
+
+/// The crescent sum `2π F = Σ ∫ ẑ² dφ` of `crescent.rs` in the lanes of
+/// `m_lanes`, step by step as the scalar one (edges taken from vertex 0
+/// rather than from the highest vertex: the same terms summed in another
+/// order). Returns `F`, the lanes where it applies (every arc within its
+/// range, `Σ D > 0` and `Σ |D| ≤ 4 Σ D`), and the lanes where a length is
+/// so small that the scalar path rescales it (left to the scalar path).
+#[inline(never)]
+fn crescent(source: &Source, p: V3, n: V3, m: V3, s: F, lanes: Mask) -> (F, Mask, Mask) {
+    let zero = F::splat(0.0);
+    let vs = source.vertices;
+    let Some(&first) = vs.first() else {
+        return (zero, Mask::splat(false), lanes);
+    };
+    // The caller's normal scaled exactly by a power of two, and its length:
+    // heights from an accurate dot product with it.
+    let (k, _) = inverse_pow2(m.max_abs());
+    let ms = m.scale(k);
+    let ml = sqrt(ms.length_squared());
+    let rel = |v: Vec3| p.to(v).scale(s);
+    let height = |r: V3| dot_accurate(ms, r) / ml;
+    let mut ra = rel(first);
+    let mut ha = height(ra);
+    let mut a = first;
+    let (mut sum, mut mass) = (zero, zero);
+    let mut fail = Mask::splat(false);
+    let mut tiny = Mask::splat(false);
+    let next = vs.iter().skip(1).chain(core::iter::once(&first));
+    for &b in next {
+        let rb = rel(b);
+        let hb = height(rb);
+        let a_in = ha.ge(zero);
+        let b_in = hb.ge(zero);
+        let active = a_in.or(b_in).and(lanes);
+        if active.any() {
+            let e = V3::splat(b - a).scale(s);
+            // Each crossing from the kept end.
+            let leaves = a_in.and_not(b_in);
+            let enters = b_in.and_not(a_in);
+            let out_part = e.scale(ha / (ha - hb));
+            let in_part = e.scale(hb / (hb - ha));
+            let r1 = select3(enters, rb - in_part, ra);
+            let e1 = select3(leaves, out_part, select3(enters, in_part, e));
+            let h1 = select(enters, zero, ha);
+            let h2 = select(leaves, zero, hb);
+            let (d, ok, small) = arc(n, r1, h1, e1, h2);
+            fail = fail.or(ok.not().and(active));
+            tiny = tiny.or(small.and(active));
+            let d = select(active, d, zero);
+            sum = sum + d;
+            mass = mass + d.abs();
+        }
+        (a, ra, ha) = (b, rb, hb);
+    }
+    let applies = sum
+        .gt(zero)
+        .and(mass.le(sum * MASS_RATIO))
+        .and_not(fail)
+        .and(lanes);
+    let f = (sum * (0.5 / PI)).map(unit_interval);
+    (select(applies, f, zero), applies, tiny)
+}
+
+/// The crescent sum's largest `Σ |D| / Σ D` (as `crescent.rs`).
+const MASS_RATIO: f32 = crate::crescent::MASS_RATIO;
+/// The crescent sum's largest sine of elevation along an arc (30°).
+const MAX_ELEVATION: f32 = crate::crescent::MAX_ELEVATION;
+
+/// One arc's `D = ∫ ẑ² dφ` from `r1` along `e` (heights `h1`, `h2`), lane
+/// by lane as `crescent::arc`: the value, the lanes where it applies, and
+/// the lanes with a length squared below [`TINY`].
+#[inline(always)]
+fn arc(n: V3, r1: V3, h1: F, e: V3, h2: F) -> (F, Mask, Mask) {
+    let zero = F::splat(0.0);
+    let flat = h1.eq_zero().and(h2.eq_zero());
+    let c = r1.cross(e);
+    let k2 = c.length_squared();
+    let k = sqrt(k2);
+    let p = n.dot(c);
+    let dh = h2 - h1;
+    let r2 = r1 + e;
+    let (l1s, l2s) = (r1.length_squared(), r2.length_squared());
+    let small = k2
+        .lt(F::splat(TINY))
+        .or(l1s.lt(F::splat(TINY)))
+        .or(l2s.lt(F::splat(TINY)))
+        .and_not(flat);
+    let (l1, l2) = (sqrt(l1s), sqrt(l2s));
+    let rising = (dh * l1 * l1).gt(h1 * r1.dot(e));
+    let falling = (dh * l2 * l2).lt(h2 * r2.dot(e));
+    let peak = sqrt((r1.scale(dh) - e.scale(h1)).length_squared()) / k;
+    let top = select(rising.and(falling), peak, (h1 / l1).max(h2 / l2));
+    let reach = e.length_squared() * 0.9 / k;
+    let pieces = select(
+        reach.le(F::splat(1.0)),
+        F::splat(1.0),
+        select(
+            reach.le(F::splat(2.0)),
+            F::splat(2.0),
+            select(reach.le(F::splat(3.0)), F::splat(3.0), F::splat(4.0)),
+        ),
+    );
+    let ok = k
+        .gt(zero)
+        .and(top.le(F::splat(MAX_ELEVATION)))
+        .and(reach.le(F::splat(4.0)));
+    let step = F::splat(1.0) / pieces;
+    let mut integral = zero;
+    for piece in 0..4_u8 {
+        let pf = f32::from(piece);
+        let on = F::splat(pf).lt(pieces).and(ok);
+        if !on.any() {
+            break;
+        }
+        let t0 = step * pf;
+        let mut part = zero;
+        for &(x, w) in &NODES {
+            let t = t0 + step * x;
+            let r = r1 + e.scale(t);
+            let h = h1 + dh * t;
+            let rr = r.length_squared();
+            let hh = h * h;
+            part = part + (hh / (rr * (rr - hh))) * w;
+        }
+        integral = integral + select(on, part, zero);
+    }
+    let d = p * integral * step;
+    let finite = d.map(|x| if x.is_finite() { 0.0 } else { 1.0 }).eq_zero();
+    (select(flat, zero, d), flat.or(ok.and(finite)), small)
 }
 
 /// The regrouped sum with the clip, for the lanes of `lit`.
@@ -572,23 +746,16 @@ fn regrouped(source: &Source, p: V3, n: V3, sv: &Survey, lit: Mask) -> (F, Mask)
     let mut careful = Mask::splat(false);
     // The fan's anchor: the highest vertex (the first if tied).
     let mut top = F::splat(f32::NEG_INFINITY);
-    let mut low = F::splat(f32::INFINITY);
     let mut anchor = V3::splat(first);
     for &v in vs {
         let h = n.dot(rel(v));
         let higher = h.gt(top);
         top = select(higher, h, top);
-        low = low.min(h);
         anchor = select3(higher, V3::splat(v), anchor);
     }
     let qr = rel_of(&anchor, p, s);
     let ql2 = qr.length_squared();
     careful = careful.or(ql2.lt(F::splat(TINY)).and(lit));
-    // A source across the horizon whose highest vertex stays below 30°:
-    // the scalar function tries the crescent sum there (thin slivers,
-    // where the regrouped sum's terms cancel), and so the lane leaves.
-    let low_arc = low.lt(zero).and((top * top * 4.0).le(ql2));
-    careful = careful.or(low_arc.and(lit));
     let qlen = sqrt(ql2);
     let q = Anchor {
         r: qr,
