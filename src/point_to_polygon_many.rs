@@ -184,27 +184,61 @@ fn evaluate(
         source: &source,
         receivers,
         normals,
-        queue: [0; LANES],
-        queued: 0,
+        queue: Queue::EMPTY,
+        crescent: Queue::EMPTY,
     };
     let mut first = 0;
     while first < receivers.len() {
         batch.far_chunk(first, out);
         first = first.saturating_add(LANES);
     }
+    batch.flush_crescent(out);
     batch.flush(out);
     Ok(())
 }
 
+/// Receiver indices waiting for a chunk of their own.
+#[derive(Clone, Copy)]
+struct Queue {
+    indices: [usize; LANES],
+    len: usize,
+}
+
+impl Queue {
+    const EMPTY: Queue = Queue {
+        indices: [0; LANES],
+        len: 0,
+    };
+
+    /// Adds `i`; whether the queue is now full.
+    #[inline(always)]
+    fn push(&mut self, i: usize) -> bool {
+        if let Some(q) = self.indices.get_mut(self.len) {
+            *q = i;
+        }
+        self.len = self.len.saturating_add(1);
+        self.len >= LANES
+    }
+
+    /// Empties the queue, returning what it held.
+    #[inline(always)]
+    fn take(&mut self) -> Queue {
+        let q = *self;
+        self.len = 0;
+        q
+    }
+}
+
 /// A batch in progress: receivers that the far-field form does not take
-/// are queued until they fill a chunk of their own for the regrouped sum,
-/// so that neither kind of lane waits on the other's work.
+/// are queued until they fill a chunk of their own, one queue for the
+/// crescent sum (sources across the horizon below 30°) and one for the
+/// regrouped sum, so that no kind of lane waits on another's work.
 struct Batch<'a> {
     source: &'a Source<'a>,
     receivers: &'a [Vec3],
     normals: Normals<'a>,
-    queue: [usize; LANES],
-    queued: usize,
+    queue: Queue,
+    crescent: Queue,
 }
 
 /// `out[i] = f` where `i` is in range.
@@ -252,7 +286,7 @@ impl Batch<'_> {
             Normals::Each(ns) => load(ns.get(first..end).unwrap_or(&[])),
         };
         let (n, careful) = self.units(m);
-        let (f, done, frame) = far_lanes(self.source, p, n);
+        let (f, done, frame, low_arc) = far_lanes(self.source, p, n);
         let careful = careful.or(frame);
         if !careful.any() && done.all() {
             // The common case: every lane is done.
@@ -269,28 +303,21 @@ impl Batch<'_> {
                 set(out, index, self.scalar(index));
             } else if done.lane(i) {
                 set(out, index, f);
-            } else {
-                if let Some(q) = self.queue.get_mut(self.queued) {
-                    *q = index;
+            } else if low_arc.lane(i) {
+                if self.crescent.push(index) {
+                    self.flush_crescent(out);
                 }
-                self.queued = self.queued.saturating_add(1);
-                if self.queued >= LANES {
-                    self.flush(out);
-                }
+            } else if self.queue.push(index) {
+                self.flush(out);
             }
         }
     }
 
-    /// The queued receivers by the regrouped sum.
-    fn flush(&mut self, out: &mut [f32]) {
-        let queue = self.queue;
-        let Some(indices) = queue.get(..self.queued) else {
-            return;
-        };
-        self.queued = 0;
-        let Some(&last) = indices.last() else {
-            return;
-        };
+    /// The receivers of a queue in lanes (the last repeated to fill):
+    /// positions and caller normals.
+    #[inline(always)]
+    fn gather(&self, indices: &[usize]) -> Option<(V3, V3)> {
+        let &last = indices.last()?;
         let mut p = V3::ZERO;
         let mut m = V3::ZERO;
         let all = indices.iter().chain(core::iter::repeat(&last));
@@ -299,8 +326,18 @@ impl Batch<'_> {
             put(&mut p, lane, r);
             put(&mut m, lane, self.normal(i));
         }
+        Some((p, m))
+    }
+
+    /// The queued receivers by the regrouped sum.
+    fn flush(&mut self, out: &mut [f32]) {
+        let queue = self.queue.take();
+        let indices = queue.indices.get(..queue.len).unwrap_or(&[]);
+        let Some((p, m)) = self.gather(indices) else {
+            return;
+        };
         let (n, careful) = self.units(m);
-        let (f, needs) = regrouped_lanes(self.source, p, n, m);
+        let (f, needs) = regrouped_lanes(self.source, p, n);
         let careful = careful.or(needs);
         for (lane, (&i, &f)) in indices.iter().zip(f.0.iter()).enumerate() {
             let f = if careful.lane(lane) {
@@ -309,6 +346,29 @@ impl Batch<'_> {
                 f
             };
             set(out, i, f);
+        }
+    }
+
+    /// The queued receivers by the crescent sum; those where it does not
+    /// apply go on to the regrouped sum's queue, as the scalar function
+    /// goes on to that sum.
+    fn flush_crescent(&mut self, out: &mut [f32]) {
+        let queue = self.crescent.take();
+        let indices = queue.indices.get(..queue.len).unwrap_or(&[]);
+        let Some((p, m)) = self.gather(indices) else {
+            return;
+        };
+        let (n, careful) = self.units(m);
+        let (f, applies, needs) = crescent_lanes(self.source, p, n, m);
+        let careful = careful.or(needs);
+        for (lane, (&i, &f)) in indices.iter().zip(f.0.iter()).enumerate() {
+            if careful.lane(lane) {
+                set(out, i, self.scalar(i));
+            } else if applies.lane(lane) {
+                set(out, i, f);
+            } else if self.queue.push(i) {
+                self.flush(out);
+            }
         }
     }
 }
@@ -493,6 +553,9 @@ struct Survey {
     lit: Mask,
     /// The lowest height above the tangent plane.
     low: F,
+    /// Some of the source below the tangent plane, its highest vertex (the
+    /// first if tied) at most 30° above it: the crescent sum's candidates.
+    low_arc: Mask,
 }
 
 #[inline(never)]
@@ -509,12 +572,15 @@ fn survey(source: &Source, p: V3, n: V3) -> Survey {
     // The side of the source, and the highest vertex (the first if tied).
     let mut side = zero;
     let mut top = F::splat(f32::NEG_INFINITY);
+    let mut top_l2 = zero;
     let mut low = F::splat(f32::INFINITY);
     for &v in vs {
         let r = p.to(v).scale(s);
         side = side + r.dot_splat(source.normal);
         let h = n.dot(r);
-        top = top.max(h);
+        let higher = h.gt(top);
+        top = select(higher, h, top);
+        top_l2 = select(higher, r.length_squared(), top_l2);
         low = select(h.lt(low), h, low);
     }
     Survey {
@@ -522,13 +588,14 @@ fn survey(source: &Source, p: V3, n: V3) -> Survey {
         frame_ok,
         lit: side.lt(zero).and(top.gt(zero)),
         low,
+        low_arc: low.lt(zero).and((top * top * 4.0).le(top_l2)),
     }
 }
 
 /// The far-field and zero lanes of a chunk: their form factors, which
 /// lanes they are, and the lanes whose frame needs the scalar path.
 #[inline(never)]
-fn far_lanes(source: &Source, p: V3, n: V3) -> (F, Mask, Mask) {
+fn far_lanes(source: &Source, p: V3, n: V3) -> (F, Mask, Mask, Mask) {
     let zero = F::splat(0.0);
     let sv = survey(source, p, n);
     let careful = sv.frame_ok.not();
@@ -543,60 +610,37 @@ fn far_lanes(source: &Source, p: V3, n: V3) -> (F, Mask, Mask) {
         _ => (Mask::splat(false), zero),
     };
     let done = lit.not().or(far);
-    (select(far, f_far, zero), done, careful)
+    let low_arc = sv.low_arc.and(lit);
+    (select(far, f_far, zero), done, careful, low_arc)
 }
 
 /// The regrouped sum of a chunk, and the lanes that need the scalar path.
 #[inline(never)]
-fn regrouped_lanes(source: &Source, p: V3, n: V3, m: V3) -> (F, Mask) {
-    let zero = F::splat(0.0);
+fn regrouped_lanes(source: &Source, p: V3, n: V3) -> (F, Mask) {
     let sv = survey(source, p, n);
     let lit = sv.lit.and(sv.frame_ok);
-    // A source across the horizon whose highest vertex stays below 30°
-    // (`4 h² ≤ |r|²` at the highest vertex): the crescent sum, as the
-    // scalar function takes it; where it does not apply (or its terms
-    // cancel) the regrouped sum, as there.
-    let low_arc = crescent_candidates(source, p, n, &sv).and(lit);
-    let (f_cres, use_cres, tiny) = if low_arc.any() {
-        crescent(source, p, n, m, sv.s, low_arc)
+    let (f, careful) = if lit.any() {
+        regrouped(source, p, n, &sv, lit)
     } else {
-        (zero, Mask::splat(false), Mask::splat(false))
+        (F::splat(0.0), Mask::splat(false))
     };
-    let rest = lit.and_not(use_cres);
-    let (f, careful) = if rest.any() {
-        regrouped(source, p, n, &sv, rest)
-    } else {
-        (zero, Mask::splat(false))
-    };
-    let f = select(use_cres, f_cres, f);
-    (
-        f,
-        careful
-            .and(rest)
-            .or(tiny.and(low_arc))
-            .or(sv.frame_ok.not()),
-    )
+    (f, careful.and(lit).or(sv.frame_ok.not()))
 }
 
-/// The lanes whose source crosses the tangent plane with its highest
-/// vertex at most 30° above it (the scalar function's test, on the same
-/// heights and the first highest vertex).
-#[inline(always)]
-fn crescent_candidates(source: &Source, p: V3, n: V3, sv: &Survey) -> Mask {
-    let zero = F::splat(0.0);
-    if !sv.low.lt(zero).any() {
-        return Mask::splat(false);
+/// The crescent sum of a chunk of sources across the horizon whose highest
+/// vertex stays below 30° (`4 h² ≤ |r|²` at the highest vertex), as the
+/// scalar function takes it: its form factors, the lanes where it applies,
+/// and the lanes that need the scalar path. The others take the regrouped
+/// sum, as there.
+#[inline(never)]
+fn crescent_lanes(source: &Source, p: V3, n: V3, m: V3) -> (F, Mask, Mask) {
+    let sv = survey(source, p, n);
+    let lanes = sv.low_arc.and(sv.lit).and(sv.frame_ok);
+    if !lanes.any() {
+        return (F::splat(0.0), Mask::splat(false), sv.frame_ok.not());
     }
-    let mut top = F::splat(f32::NEG_INFINITY);
-    let mut top_l2 = zero;
-    for &v in source.vertices {
-        let r = p.to(v).scale(sv.s);
-        let h = n.dot(r);
-        let higher = h.gt(top);
-        top = select(higher, h, top);
-        top_l2 = select(higher, r.length_squared(), top_l2);
-    }
-    sv.low.lt(zero).and((top * top * 4.0).le(top_l2))
+    let (f, applies, tiny) = crescent(source, p, n, m, sv.s, lanes);
+    (f, applies, tiny.and(lanes).or(sv.frame_ok.not()))
 }
 
 /// Gauss–Legendre nodes and weights on `[0, 1]`, six points (the scalar
