@@ -535,11 +535,10 @@ pub(crate) fn theta_minus_sin(theta: F) -> F {
     })
 }
 
-/// `a · b` correctly enough for heights of thin slivers: on 64-bit targets
-/// the three products exactly in `f64` (24-bit by 24-bit mantissas), summed
-/// there and rounded once (error about `ε |a · b| + 2⁻⁵³ Σ |aᵢ bᵢ|`); on
-/// 32-bit ARM, where `f64` is emulated, the crate's compensated `f32` dot
-/// product per lane (error about `ε |a · b| + ε² Σ |aᵢ bᵢ|`).
+/// `a · b` per lane by the crate's compensated `f32` dot product (Dekker's
+/// product, Knuth's sum: error about `ε |a · b| + ε² Σ |aᵢ bᵢ|`), the same
+/// operations as the scalar path's, so the same bits on every target and
+/// lane count; branch-free, so the lanes vectorise.
 #[inline(always)]
 pub(crate) fn dot_accurate(a: V3, b: V3) -> F {
     let mut o = [0.0_f32; LANES];
@@ -550,17 +549,7 @@ pub(crate) fn dot_accurate(a: V3, b: V3) -> F {
             .zip(a.z.0.iter())
             .zip(b.x.0.iter().zip(b.y.0.iter()).zip(b.z.0.iter()));
     for (o, (((&ax, &ay), &az), ((&bx, &by), &bz))) in o.iter_mut().zip(lanes) {
-        #[cfg(not(target_arch = "arm"))]
-        {
-            let w = f64::from(ax) * f64::from(bx)
-                + f64::from(ay) * f64::from(by)
-                + f64::from(az) * f64::from(bz);
-            *o = w as f32;
-        }
-        #[cfg(target_arch = "arm")]
-        {
-            *o = crate::compensated::dot_accurate(Vec3::new(ax, ay, az), Vec3::new(bx, by, bz));
-        }
+        *o = crate::compensated::dot_accurate(Vec3::new(ax, ay, az), Vec3::new(bx, by, bz));
     }
     F(o)
 }
