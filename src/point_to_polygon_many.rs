@@ -553,9 +553,6 @@ struct Survey {
     lit: Mask,
     /// The lowest height above the tangent plane.
     low: F,
-    /// Some of the source below the tangent plane, its highest vertex (the
-    /// first if tied) at most 30° above it: the crescent sum's candidates.
-    low_arc: Mask,
 }
 
 #[inline(never)]
@@ -572,15 +569,12 @@ fn survey(source: &Source, p: V3, n: V3) -> Survey {
     // The side of the source, and the highest vertex (the first if tied).
     let mut side = zero;
     let mut top = F::splat(f32::NEG_INFINITY);
-    let mut top_l2 = zero;
     let mut low = F::splat(f32::INFINITY);
     for &v in vs {
         let r = p.to(v).scale(s);
         side = side + r.dot_splat(source.normal);
         let h = n.dot(r);
-        let higher = h.gt(top);
-        top = select(higher, h, top);
-        top_l2 = select(higher, r.length_squared(), top_l2);
+        top = top.max(h);
         low = select(h.lt(low), h, low);
     }
     Survey {
@@ -588,7 +582,6 @@ fn survey(source: &Source, p: V3, n: V3) -> Survey {
         frame_ok,
         lit: side.lt(zero).and(top.gt(zero)),
         low,
-        low_arc: low.lt(zero).and((top * top * 4.0).le(top_l2)),
     }
 }
 
@@ -610,8 +603,30 @@ fn far_lanes(source: &Source, p: V3, n: V3) -> (F, Mask, Mask, Mask) {
         _ => (Mask::splat(false), zero),
     };
     let done = lit.not().or(far);
-    let low_arc = sv.low_arc.and(lit);
+    let low_arc = crescent_candidates(source, p, n, &sv).and(lit);
     (select(far, f_far, zero), done, careful, low_arc)
+}
+
+/// The lanes whose source crosses the tangent plane with its highest
+/// vertex (the first if tied) at most 30° above it, `4 h² ≤ |r|²`: the
+/// scalar function's test for the crescent sum, on the same heights.
+#[inline(always)]
+fn crescent_candidates(source: &Source, p: V3, n: V3, sv: &Survey) -> Mask {
+    let zero = F::splat(0.0);
+    let across = sv.low.lt(zero);
+    if !across.any() {
+        return Mask::splat(false);
+    }
+    let mut top = F::splat(f32::NEG_INFINITY);
+    let mut top_l2 = zero;
+    for &v in source.vertices {
+        let r = p.to(v).scale(sv.s);
+        let h = n.dot(r);
+        let higher = h.gt(top);
+        top = select(higher, h, top);
+        top_l2 = select(higher, r.length_squared(), top_l2);
+    }
+    across.and((top * top * 4.0).le(top_l2))
 }
 
 /// The regrouped sum of a chunk, and the lanes that need the scalar path.
@@ -635,7 +650,9 @@ fn regrouped_lanes(source: &Source, p: V3, n: V3) -> (F, Mask) {
 #[inline(never)]
 fn crescent_lanes(source: &Source, p: V3, n: V3, m: V3) -> (F, Mask, Mask) {
     let sv = survey(source, p, n);
-    let lanes = sv.low_arc.and(sv.lit).and(sv.frame_ok);
+    let lanes = crescent_candidates(source, p, n, &sv)
+        .and(sv.lit)
+        .and(sv.frame_ok);
     if !lanes.any() {
         return (F::splat(0.0), Mask::splat(false), sv.frame_ok.not());
     }
