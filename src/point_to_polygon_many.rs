@@ -1,17 +1,29 @@
 //! One polygonal source seen from many receivers: an illuminance map over
 //! a plane, or a form-factor row.
 //!
-//! Method: the regrouped Lambert sum of [`point_to_polygon`] (its module
-//! documentation has the derivation and sources), evaluated for
-//! [`LANES`] receivers at once in structure-of-arrays form, the clip to
-//! each lane's tangent plane done inside the lanes with selects. The
-//! source is validated once.
+//! Method: [`LANES`] receivers at once in structure-of-arrays form, the
+//! source validated once. A first pass over each chunk (the scalar
+//! function's survey: frame, side, heights) settles the exact zeros and
+//! sends each other lane to one of three evaluations, each of which is the
+//! scalar function's own (its module documentation has the derivations):
 //!
-//! Each lane follows the scalar function's regrouped path step by step
-//! (the same frame, heights, side test, anchor, crossings, arcs and fan),
-//! with a vectorisable correctly rounded square root and a polynomial
-//! `atan2` within one ulp of `libm`'s. Wherever the scalar function leaves
-//! its plain arithmetic for a careful one, the lane leaves too and that
+//! - sources wholly above the tangent plane, within a third of the
+//!   distance, whose first term does not cancel: a far-field form of
+//!   Lambert's sum (no square root, no `atan`), evaluated in the lanes at
+//!   once;
+//! - sources across the horizon whose highest vertex stays below 30°: the
+//!   crescent sum `2π F = Σ ∫ ẑ² dφ` of `crescent.rs`, step by step (the
+//!   heights from the same compensated dot product, the same arcs,
+//!   Gauss–Legendre rule and acceptance test); where it does not apply the
+//!   lane goes on to
+//! - the regrouped sum with the clip to each lane's tangent plane inside
+//!   the lanes (the same frame, anchor, crossings, arcs and fan).
+//!
+//! Lanes of the last two kinds are queued until they fill a chunk of their
+//! own, so that no lane waits on another kind's work. The lanes use a
+//! vectorisable correctly rounded square root and a polynomial `atan2`
+//! within one ulp of `libm`'s. Wherever the scalar function leaves its
+//! plain arithmetic for a careful one, the lane leaves too and that
 //! receiver is computed by [`point_to_polygon`] itself: a receiver frame
 //! that needs a prescale or a subnormal scale, an edge whose line passes
 //! within 1/64 rad of the receiver (the compensated moment), a length whose
