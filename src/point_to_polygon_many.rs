@@ -78,16 +78,24 @@ use crate::vec3::Vec3;
 /// and exact zeros (receiver behind the source, source wholly behind the
 /// tangent plane) are exactly `0.0`. Measured against a 256-bit reference by
 /// the accuracy report's batch families (`cd examples/accuracy && cargo run
-/// --release --bin batch`; the README has its table): illuminance maps,
-/// generic and clipped form-factor rows at median 1.4–3.2 ulp, tiny far
-/// sources at median 1.2 ulp, every receiver within
-/// `8 × floor + 64 (ulp + 2⁻²⁴)`.
+/// --release --bin batch`; the README has its table), every goal of the
+/// scalar function met: illuminance maps at median 0.89 ulp, generic rows
+/// 1.22, clipped rows 1.49, tiny far sources 1.43 (p99.9 25 ulp), the
+/// report's straddling family 2.29 (the scalar function 2.43), every
+/// receiver within `8 × floor + 64 (ulp + 2⁻²⁴)` (at most 0.50 of it, in
+/// the near-edge family, as the scalar function), and at most `3 · 10⁻⁷`
+/// from [`point_to_polygon`]'s result (`1.8 · 10⁻⁷` on the maps and rows).
 ///
 /// # Cost
 ///
-/// About 16–26 times faster than a plain scalar loop on an illuminance map
-/// (`cd examples/accuracy && cargo run --release --bin throughput`); no
-/// allocation, no panic.
+/// Measured by the `throughput` bin of `examples/accuracy` (wall-clock,
+/// best of 25 interleaved rounds, a loaded machine; the README has the
+/// table): in a default x86-64 build 17× a loop of [`point_to_polygon`] on
+/// a 65 536-point map under four quads (64 M receiver-quads/s, 241
+/// instructions per receiver-quad) and 4.5× on form-factor rows with 13 %
+/// of the pairs clipped (22 M/s, 632 instructions); with
+/// `-C target-cpu=native` on AVX-512 142 M/s and 40 M/s. No allocation,
+/// no panic; the stack holds a few chunks of 8 lanes (16 with AVX-512).
 ///
 /// # Example
 ///

@@ -1,10 +1,11 @@
 #!/usr/bin/env bash
 # Throughput of point_to_polygon_many against the plain scalar yardstick
 # and a loop of point_to_polygon (src/bin/throughput.rs), built three ways:
-# the default target (x86-64: SSE2), x86-64-v3 (AVX2) and -C
-# target-cpu=native. Instructions per receiver-quad from callgrind (the
-# difference between 3 and 1 repetitions of each workload, so set-up
-# cancels) for the first two (valgrind has no AVX-512); then wall-clock.
+# the default target (x86-64: SSE2), x86-64-v3 (AVX2), x86-64-v4
+# (AVX-512, where the CPU has it) and -C target-cpu=native. Instructions
+# per receiver-quad from callgrind (the difference between 3 and 1
+# repetitions of each workload, so set-up cancels) for the first two
+# (valgrind has no AVX-512); then wall-clock.
 # Needs valgrind for the counts. Run from anywhere.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -14,6 +15,7 @@ build() { # name rustflags
 }
 build default ""
 build v3 "-C target-cpu=x86-64-v3"
+grep -q avx512f /proc/cpuinfo && build v4 "-C target-cpu=x86-64-v4"
 build native "-C target-cpu=native"
 
 count() { # binary workload impl reps
@@ -37,7 +39,8 @@ if command -v valgrind >/dev/null; then
   done
   echo
 fi
-for b in default v3 native; do
+for b in default v3 v4 native; do
+  [ -x "target/tp-$b/release/throughput" ] || continue
   echo "--- $b build"
   "target/tp-$b/release/throughput"
 done
