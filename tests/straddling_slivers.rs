@@ -9,7 +9,7 @@
 mod common;
 
 use common::{Rng, V3, oracle, poly64, v32, v64};
-use formfactor::{Vec3, point_to_polygon};
+use formfactor::{Vec3, point_to_polygon, point_to_polygon_many};
 
 /// A convex source of `k` vertices across the receiver's horizon, moved
 /// along the receiver normal so that only `fraction` of its height range
@@ -76,8 +76,10 @@ fn ulps(got: f32, expected: f64) -> f64 {
     (f64::from(got) - expected).abs() / ulp
 }
 
-#[test]
-fn thin_clipped_slivers_are_at_the_rounding_floor() {
+/// 2000 seeded slivers by `form_factor(normal, vertices)` (receiver at the
+/// origin) against the oracle: median at most 6 ulp, each within
+/// 64 (ulp + 2⁻²⁴).
+fn check_slivers(name: &str, form_factor: impl Fn(Vec3, &[Vec3]) -> f32) {
     let mut rng = Rng(20261215);
     let mut errors = Vec::new();
     let mut tries = 0;
@@ -93,7 +95,7 @@ fn thin_clipped_slivers_are_at_the_rounding_floor() {
         if expected.is_nan() || expected <= 1e-30 {
             continue;
         }
-        let got = point_to_polygon(Vec3::ZERO, n, &poly).expect("a valid sliver");
+        let got = form_factor(n, &poly);
         errors.push((ulps(got, expected), got, expected, n, poly));
     }
     assert!(
@@ -105,7 +107,7 @@ fn thin_clipped_slivers_are_at_the_rounding_floor() {
     let median = errors[errors.len() / 2].0;
     let worst = errors.last().expect("cases");
     println!(
-        "{} slivers: median {median:.2} ulp, worst {:.1} ulp (got {}, expected {:e}, n {:?}, {:?})",
+        "{name}: {} slivers: median {median:.2} ulp, worst {:.1} ulp (got {}, expected {:e}, n {:?}, {:?})",
         errors.len(),
         worst.0,
         worst.1,
@@ -129,6 +131,27 @@ fn thin_clipped_slivers_are_at_the_rounding_floor() {
             "{u:.1} ulp: got {got}, expected {expected:e}, n {n:?}, {poly:?}"
         );
     }
+}
+
+#[test]
+fn thin_clipped_slivers_are_at_the_rounding_floor() {
+    check_slivers("point_to_polygon", |n, poly| {
+        point_to_polygon(Vec3::ZERO, n, poly).expect("a valid sliver")
+    });
+}
+
+/// The same slivers through the batch function, in a full chunk of lanes
+/// (the receiver repeated): its crescent sum in the lanes. Routed to the
+/// regrouped sum instead, these slivers have a median of 80 ulp.
+#[test]
+fn thin_clipped_slivers_through_the_batch_are_at_the_rounding_floor() {
+    check_slivers("point_to_polygon_many", |n, poly| {
+        let receivers = [Vec3::ZERO; 16];
+        let mut out = [0.0_f32; 16];
+        point_to_polygon_many(&receivers, &[n], poly, &mut out).expect("a valid sliver");
+        assert!(out.iter().all(|&f| f.to_bits() == out[0].to_bits()));
+        out[0]
+    });
 }
 
 #[test]
