@@ -23,3 +23,6 @@ cargo build --release --bins
 # crate's f64 quadrature oracle.
 cargo test --release --test reference
 ./target/release/report --short
+# The batch function (point_to_polygon_many) on a short run of its own
+# families and of the report's, every goal checked.
+./target/release/batch --groups 50 --cases 5000 --check-goals
