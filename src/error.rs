@@ -66,6 +66,9 @@ pub enum Error {
     /// A range of matrix rows is empty-ended, reversed or reaches past the
     /// last polygon.
     RowRange,
+    /// Slices that must match in length do not (a batch's receivers,
+    /// normals and output).
+    LengthMismatch,
 }
 
 impl fmt::Display for Error {
@@ -92,6 +95,7 @@ impl fmt::Display for Error {
             }
             Error::MatrixSize => "matrix buffer is not N x N for N polygons",
             Error::RowRange => "row range is reversed or out of bounds",
+            Error::LengthMismatch => "slice lengths do not match",
         })
     }
 }

@@ -11,6 +11,7 @@
 //! | [`point_to_disk`] | the point-to-disk approximation `A cos θr cos θs / (π d² + A)` |
 //! | [`point_to_disk_visible`] | the same times the caller's visibility `vis(r, s)` |
 //! | [`point_to_polygon`] | the exact point-to-polygon form factor (Lambert's contour sum), clipped to the receiver's tangent plane |
+//! | [`point_to_polygon_many`] | the same for one source and many receivers (a map or a form-factor row), in vector lanes |
 //! | [`point_to_polygon_disks`] | a polygon as disks sampled over its area, one visibility query each |
 //! | [`polygon_to_polygon`], [`polygon_to_polygon_with`] | the form factor between two polygons (adaptive quadrature of the exact point factor over the receiver), with an error estimate |
 //! | [`view_factor_matrix`], [`view_factor_rows`] | the view-factor matrix of a set of polygons (all rows or a range, with a per-pair visibility hook); [`matrix_report`] checks row sums and reciprocity |
@@ -150,11 +151,13 @@ mod error;
 #[cfg(feature = "micromath")]
 #[cfg_attr(docsrs, doc(cfg(feature = "micromath")))]
 pub mod fast;
+mod lanes;
 mod math;
 mod plane;
 mod point_to_disk;
 mod point_to_point;
 mod point_to_polygon;
+mod point_to_polygon_many;
 mod polygon_normal;
 mod polygon_to_polygon;
 mod scale;
@@ -175,6 +178,7 @@ pub use plane::PLANARITY_TOLERANCE;
 pub use point_to_disk::{point_to_disk, point_to_disk_visible};
 pub use point_to_point::point_to_point;
 pub use point_to_polygon::point_to_polygon;
+pub use point_to_polygon_many::point_to_polygon_many;
 pub use polygon_normal::polygon_normal;
 pub use polygon_to_polygon::{
     Estimate, LEAF_CAPACITY, Tolerance, polygon_to_polygon, polygon_to_polygon_in,
