@@ -21,6 +21,8 @@ pub enum Error {
     CoincidentPoints,
     /// A disk area is negative.
     NegativeArea,
+    /// A disk radius is negative.
+    NegativeRadius,
     /// A polygon has fewer than three vertices.
     TooFewVertices,
     /// A polygon's vertices enclose no area (they are coincident or
@@ -49,6 +51,7 @@ impl fmt::Display for Error {
             Error::ZeroNormal => "normal vector is zero",
             Error::CoincidentPoints => "receiving point coincides with the source point",
             Error::NegativeArea => "area is negative",
+            Error::NegativeRadius => "radius is negative",
             Error::TooFewVertices => "polygon has fewer than three vertices",
             Error::ZeroArea => "polygon has zero area",
             Error::NonPlanar => "polygon is not planar within tolerance",

@@ -9,6 +9,7 @@
 //! |---|---|
 //! | [`point_to_point`] | the differential kernel `cos θr cos θs / (π r²)`, zero when either side faces away |
 //! | [`point_to_disk`] | the point-to-disk approximation `A cos θr cos θs / (π d² + A)` |
+//! | [`point_to_disk_exact`] | the exact point-to-disk form factor, any orientation, clipped to the receiver's tangent plane |
 //! | [`point_to_disk_visible`] | the same times the caller's visibility `vis(r, s)` |
 //! | [`point_to_polygon`] | the exact point-to-polygon form factor (Lambert's contour sum), clipped to the receiver's tangent plane |
 //! | [`point_to_polygon_disks`] | a polygon as disks sampled over its area, one visibility query each |
@@ -96,6 +97,7 @@ pub mod fast;
 mod math;
 mod plane;
 mod point_to_disk;
+mod point_to_disk_exact;
 mod point_to_point;
 mod point_to_polygon;
 mod scale;
@@ -108,6 +110,7 @@ pub use disk_sampling::point_to_polygon_disks;
 pub use error::Error;
 pub use plane::PLANARITY_TOLERANCE;
 pub use point_to_disk::{point_to_disk, point_to_disk_visible};
+pub use point_to_disk_exact::point_to_disk_exact;
 pub use point_to_point::point_to_point;
 pub use point_to_polygon::point_to_polygon;
 pub use vec3::Vec3;

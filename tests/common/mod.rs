@@ -3,6 +3,7 @@
 //! with stated tolerances, and random poses.
 #![allow(dead_code)]
 
+pub mod disk;
 pub mod oracle;
 
 use formfactor::Vec3;
