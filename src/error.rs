@@ -16,8 +16,10 @@ pub enum Error {
     NonFinite,
     /// A normal vector is zero, so it has no direction.
     ZeroNormal,
-    /// The receiving point coincides with the source point or the disk
-    /// centre, where the kernel is singular.
+    /// The receiving point coincides with the source point
+    /// ([`point_to_point`](crate::point_to_point)) or with the disk's
+    /// centre ([`point_to_disk`](crate::point_to_disk)), where the kernel
+    /// is singular.
     CoincidentPoints,
     /// A disk area is negative.
     NegativeArea,
@@ -27,6 +29,15 @@ pub enum Error {
     TooFewVertices,
     /// A polygon's vertices enclose no area (they are coincident or
     /// collinear, or the signed areas of its loops cancel).
+    ///
+    /// The criterion is the rounding of the crate's own computation, not
+    /// an aspect ratio: in a frame scaled by a power of two so that the
+    /// polygon's extent (its largest coordinate difference from the first
+    /// vertex) lies in `[1, 2)`, the length of the Newell vector area
+    /// `Σ qᵢ × qᵢ₊₁` (`qᵢ = vᵢ − v₀`) must exceed both `(n + 3) ε` times the
+    /// sum of its products' magnitudes `Σ (|q_y q'_z| + |q_z q'_y| + …)` and
+    /// `2⁻¹⁰⁰`. Long strips (a 2·10⁷ × 1 rectangle, or 2⁴⁰ × 2⁻²⁰) are
+    /// accepted; so is any polygon whose area the `f32` sum resolves.
     ZeroArea,
     /// A polygon's vertices are farther from their common plane than the
     /// documented tolerance ([`PLANARITY_TOLERANCE`](crate::PLANARITY_TOLERANCE)).
@@ -39,9 +50,24 @@ pub enum Error {
     OutOfRange,
     /// A sampling density of zero was asked for.
     ZeroSubdivisions,
+    /// Two edges of a polygon that are not neighbours cross or touch, or
+    /// two neighbours fold back onto each other
+    /// ([`polygon_normal`](crate::polygon_normal), the checked way in).
+    SelfIntersecting,
+    /// More subdivisions were asked for than
+    /// [`MAX_SUBDIVISIONS`](crate::MAX_SUBDIVISIONS).
+    TooManySubdivisions,
     /// The point kernel is larger than `f32::MAX` (the two points are
     /// closer than about `1e-19` in the caller's units).
     Overflow,
+    /// A quadrature tolerance is zero, negative, NaN or infinite, or its
+    /// evaluation budget is zero.
+    InvalidTolerance,
+    /// A view-factor matrix buffer is not `N × N` for `N` polygons.
+    MatrixSize,
+    /// A range of matrix rows is empty-ended, reversed or reaches past the
+    /// last polygon.
+    RowRange,
 }
 
 impl fmt::Display for Error {
@@ -49,7 +75,9 @@ impl fmt::Display for Error {
         f.write_str(match self {
             Error::NonFinite => "input is NaN or infinite",
             Error::ZeroNormal => "normal vector is zero",
-            Error::CoincidentPoints => "receiving point coincides with the source point",
+            Error::CoincidentPoints => {
+                "receiving point coincides with the source point or the disk centre"
+            }
             Error::NegativeArea => "area is negative",
             Error::NegativeRadius => "radius is negative",
             Error::TooFewVertices => "polygon has fewer than three vertices",
@@ -59,7 +87,14 @@ impl fmt::Display for Error {
             Error::InvalidVisibility => "visible fraction is outside [0, 1]",
             Error::OutOfRange => "form factor is outside [0, 1]",
             Error::ZeroSubdivisions => "zero subdivisions asked for",
+            Error::SelfIntersecting => "polygon edges cross or touch (not a simple polygon)",
+            Error::TooManySubdivisions => "more subdivisions asked for than MAX_SUBDIVISIONS",
             Error::Overflow => "kernel value exceeds f32::MAX",
+            Error::InvalidTolerance => {
+                "tolerance is not positive and finite, or the budget is zero"
+            }
+            Error::MatrixSize => "matrix buffer is not N x N for N polygons",
+            Error::RowRange => "row range is reversed or out of bounds",
         })
     }
 }

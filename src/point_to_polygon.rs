@@ -36,16 +36,22 @@
 //! measures the two paths together; `examples/accuracy/scripts/bench.sh`
 //! measures their cost on one quad, one clipped quad and a mix of the
 //! report's generic poses).
-//! Anything else (clipped, small against its distance, seen edge-on, an
-//! edge near the receiver) takes the regrouped sum.
+//! A source across the horizon whose boundary stays below 30° elevation
+//! takes the crescent sum (`crescent.rs`): `2π F = Σ ∫ ẑ² dφ` over its
+//! edges, measured from the horizon, where a sliver's terms are as small
+//! as the sliver (the regrouped sum's segments are as large as its
+//! angular length and cancel).
+//! Anything else (clipped and steep, small against its distance, seen
+//! edge-on, an edge near the receiver) takes the regrouped sum.
 
 use core::f32::consts::PI;
 
 use crate::compensated::cross_split;
+use crate::crescent::crescent_sum;
 use crate::error::Error;
 use crate::math::{Backend, Libm};
 use crate::plane::{ReceiverFrame, Scan};
-use crate::scale::{frame_length, frame_length_of, unit};
+use crate::scale::{exponent_of, frame_length, frame_length_of, unit};
 use crate::vec3::Vec3;
 
 /// The form factor from a differential area at `receiver` to a planar
@@ -90,9 +96,11 @@ use crate::vec3::Vec3;
 /// coordinate scale (power-of-two prescaling: scaling a scene by `2^k`
 /// gives bit-identical results). Against a 256-bit reference on the same
 /// inputs (the accuracy report, `examples/accuracy`, 600 000 polygon cases; the
-/// README has its table): median error 1.7–3.7 ulp on generic, offset,
-/// straddling, scaled and non-convex sources, every case within
-/// `64 (ulp + 2⁻²⁴)`; 1.2 ulp median and at most 71 ulp on tiny far sources
+/// README has its table): median error 1.4–1.7 ulp on generic, offset,
+/// scaled and non-convex sources, every case within `64 (ulp + 2⁻²⁴)`;
+/// 2.4 ulp median on sources straddling the horizon (thin clipped slivers
+/// included; their rounding floor has a median of 0.5 ulp), every case
+/// within `8 × floor + 64 (ulp + 2⁻²⁴)`; 1.2 ulp median and at most 71 ulp on tiny far sources
 /// facing the receiver; on ill-conditioned poses (receiver near the source
 /// plane, an edge near the receiver, huge close sources) every case within
 /// `8 × floor + 64 (ulp + 2⁻²⁴)`, the floor being the effect of rounding the
@@ -199,6 +207,21 @@ pub(crate) fn form_factor<M: Backend>(
         && let Some(f) = plain_sum::<M>(&frame, n, vertices)
     {
         return Ok(f);
+    }
+    // A source across the horizon: the crescent sum where it applies (a
+    // highest vertex above 30° elevation rules it out at once).
+    if M::RELATIVE_ATAN2
+        && low < 0.0
+        && vertices
+            .get(start)
+            .is_some_and(|&v| 4.0 * top * top <= frame.rel(v).length_squared())
+    {
+        let scaled =
+            receiver_normal.scaled_by_pow2(exponent_of(receiver_normal.max_abs()).saturating_neg());
+        let len = M::sqrt(scaled.length_squared());
+        if let Some(s) = crescent_sum::<M>(&frame, scaled, len, n, vertices, start) {
+            return Ok(unit_interval(s * (0.5 / PI)));
+        }
     }
     let Some((head, tail)) = vertices.split_at_checked(start) else {
         return Ok(0.0);
@@ -527,7 +550,7 @@ impl Sum {
             self.fan += self.n.dot(a.u.cross(b.u));
             return;
         }
-        self.arc::<M>(-self.n.dot(c) / cl, c, M::atan2(s, d), a, b, 0);
+        self.arc::<M>(-self.n.dot(c) / cl, c, M::atan2(s, d), a, b);
     }
 
     /// A horizon edge from `x` to `y`, in the tangent plane: its great
@@ -537,54 +560,88 @@ impl Sum {
         let n = self.n;
         let s = n.dot(x.r.cross(y.r));
         let (w, axis) = if s < 0.0 { (1.0, -n) } else { (-1.0, n) };
-        self.arc::<M>(w, axis, M::atan2(s.abs(), x.r.dot(y.r)), x, y, 0);
+        self.arc::<M>(w, axis, M::atan2(s.abs(), x.r.dot(y.r)), x, y);
     }
 
     /// The arc of angle `theta` from `a` to `b` about `axis` (any length), with weight
     /// `w`: its segment and its chord's fan triangle, halved while longer
-    /// than [`SERIES_LIMIT`].
-    #[inline(always)]
-    fn arc<M: Backend>(
-        &mut self,
-        w: f32,
-        axis: Vec3,
-        theta: f32,
-        a: &Point,
-        b: &Point,
-        depth: u32,
-    ) {
-        if theta <= SERIES_LIMIT || depth >= 3 {
-            self.segments += w * theta_minus_sin(theta);
-            self.fan += self.n.dot(a.u.cross(b.u));
+    /// than [`SERIES_LIMIT`] (at most three times). Out of line: one copy
+    /// for every kind of edge.
+    #[inline(never)]
+    fn arc<M: Backend>(&mut self, w: f32, axis: Vec3, theta: f32, a: &Point, b: &Point) {
+        let (mut piece, mut levels) = (theta, 0_u32);
+        while !(piece <= SERIES_LIMIT) && levels < 3 {
+            piece *= 0.5;
+            levels += 1;
+        }
+        if levels == 0 {
+            self.piece(w, theta, a, b);
         } else {
-            self.halve::<M>(w, axis, theta, a, b, depth);
+            self.halves::<M>(w, axis, piece, levels, a, b);
         }
     }
 
-    /// [`arc`](Self::arc) for an arc longer than [`SERIES_LIMIT`]: its two
-    /// halves.
+    /// One piece of an arc: its segment and its chord's fan triangle.
+    #[inline(always)]
+    fn piece(&mut self, w: f32, theta: f32, a: &Point, b: &Point) {
+        self.segments += w * theta_minus_sin(theta);
+        self.fan += self.n.dot(a.u.cross(b.u));
+    }
+
+    /// [`arc`](Self::arc) for an arc halved `levels` times: its
+    /// `2^levels` pieces of angle `piece`, in order along the arc, each
+    /// split at the midpoint of its parent (the same points and the same
+    /// order of additions as halving it recursively, without recursion:
+    /// the right ends still to visit wait in a fixed array, one per level).
     #[inline(never)]
-    fn halve<M: Backend>(
+    fn halves<M: Backend>(
         &mut self,
         w: f32,
         axis: Vec3,
-        theta: f32,
+        piece: f32,
+        levels: u32,
         a: &Point,
         b: &Point,
-        depth: u32,
     ) {
-        // The arc's midpoint: along the bisector axis × (â − b̂), well
-        // conditioned for long arcs (|â − b̂| > 1.3), also near θ = π.
+        let mut pending = [(*b, 0_u32); 3];
+        let mut waiting = 0_usize;
+        let (mut left, mut right, mut depth) = (*a, *b, 0_u32);
+        loop {
+            if depth < levels {
+                // Down to the left half; its right half waits.
+                let mid = self.midpoint::<M>(axis, &left, &right);
+                depth += 1;
+                if let Some(slot) = pending.get_mut(waiting) {
+                    *slot = (right, depth);
+                    waiting += 1;
+                }
+                right = mid;
+                continue;
+            }
+            self.piece(w, piece, &left, &right);
+            let Some(k) = waiting.checked_sub(1) else {
+                break;
+            };
+            let Some(&(next, d)) = pending.get(k) else {
+                break;
+            };
+            waiting = k;
+            (left, right, depth) = (right, next, d);
+        }
+    }
+
+    /// The midpoint of the arc from `a` to `b` about `axis`: along the
+    /// bisector `axis × (â − b̂)`, well conditioned for long arcs
+    /// (`|â − b̂| > 1.3`), also near `θ = π`.
+    #[inline(always)]
+    fn midpoint<M: Backend>(&self, axis: Vec3, a: &Point, b: &Point) -> Point {
         let m = axis.cross(a.r / a.len - b.r / b.len);
         let r = m / frame_length::<M>(m);
-        let mid = Point {
+        Point {
             r,
             len: 1.0,
             u: r - self.q,
-        };
-        let half = 0.5 * theta;
-        self.arc::<M>(w, axis, half, a, &mid, depth.saturating_add(1));
-        self.arc::<M>(w, axis, half, &mid, b, depth.saturating_add(1));
+        }
     }
 
     #[inline]

@@ -5,6 +5,7 @@
 
 pub mod disk;
 pub mod oracle;
+pub mod surface;
 
 use formfactor::Vec3;
 pub use oracle::V3;
