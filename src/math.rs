@@ -106,10 +106,3 @@ impl Backend for Micromath {
         micromath::F32(y).atan2(micromath::F32(x)).0
     }
 }
-
-/// `ln(1 + x) / x`, with its limit 1 at `x = 0`, for `x > −1` (the exact
-/// disk's logarithmic arc term, which divides by a vanishing `x`).
-#[inline]
-pub(crate) fn log1p_ratio(x: f32) -> f32 {
-    if x == 0.0 { 1.0 } else { libm::log1pf(x) / x }
-}

@@ -26,13 +26,11 @@
 //! element-to-disk closed forms in J. R. Howell's catalogue of
 //! configuration factors (element to parallel coaxial and offset disks).
 
-use core::f32::consts::PI;
+use core::f64::consts::PI;
 
 use crate::error::Error;
-use crate::math::{Backend, Libm, log1p_ratio};
-use crate::point_to_point::Separation;
+use crate::math::{Backend, Libm};
 use crate::point_to_polygon::unit_interval;
-use crate::scale::{direction, mul_pow2};
 use crate::vec3::Vec3;
 
 /// The exact form factor from a differential receiver to a one-sided disk,
@@ -103,113 +101,266 @@ pub fn point_to_disk_exact(
     disk_normal: Vec3,
     radius: f32,
 ) -> Result<f32, Error> {
-    if !(receiver.is_finite()
-        && receiver_normal.is_finite()
-        && center.is_finite()
-        && disk_normal.is_finite()
-        && radius.is_finite())
-    {
+    // Every input finite: `x · 0` is 0 for finite `x`, NaN otherwise.
+    let zero = receiver * 0.0 + receiver_normal * 0.0 + center * 0.0 + disk_normal * 0.0;
+    if !(zero.x + zero.y + zero.z + radius * 0.0 == 0.0) {
         return Err(Error::NonFinite);
     }
     if radius < 0.0 {
         return Err(Error::NegativeRadius);
     }
-    let (nd, ln) = direction::<Libm>(receiver_normal).ok_or(Error::ZeroNormal)?;
-    let (md, lm) = direction::<Libm>(disk_normal).ok_or(Error::ZeroNormal)?;
-    // The receiver at the centre is in the disk's plane: dark.
-    let Ok(sep) = Separation::new(receiver, center) else {
-        return Ok(0.0);
-    };
-    // Heights of the receiver over the disk's plane and of the centre over
-    // the tangent plane, in the frame where |c| ∈ [1, 2√3).
-    let delta = -sep.dot(md) / lm;
-    let zc = sep.dot(nd) / ln;
-    // Radii beyond 2³⁰ |c| change F by less than (|c| / R)² = 2⁻⁶⁰.
-    let r = mul_pow2(radius, sep.k.saturating_neg()).min(1.073_741_8e9);
-    if !(delta > 0.0 && r > 0.0) {
+    if receiver_normal == Vec3::ZERO || disk_normal == Vec3::ZERO {
+        return Err(Error::ZeroNormal);
+    }
+    if radius == 0.0 {
         return Ok(0.0);
     }
-    let disk = Disk::new(&sep, nd / ln, md / lm, delta, zc, r);
-    Ok(unit_interval(disk.form_factor()))
+    match plain(receiver, receiver_normal, center, disk_normal, radius) {
+        Some(f) => Ok(f),
+        None => Ok(careful(
+            receiver,
+            receiver_normal,
+            center,
+            disk_normal,
+            radius,
+        )),
+    }
 }
 
-/// A disk seen from the receiver at the origin of the scaled frame.
+/// Whether a squared length lies in `[2^-2b, 2^2b]`, compared on the bits
+/// (non-negative floats order as their bits).
+#[inline]
+fn in_range(x2: f32, b: u32) -> bool {
+    let bits = x2.to_bits();
+    let lo = (127 - 2 * b) << 23;
+    let hi = (127 + 2 * b) << 23;
+    bits.wrapping_sub(lo) <= hi - lo
+}
+
+/// `a · b` when well conditioned (its terms' magnitudes sum to at most
+/// twice the result, so the rounding of the products, of the sum and of
+/// the separation itself stays a few ε of it), else `None`.
+#[inline]
+fn conditioned_dot(a: Vec3, b: Vec3) -> Option<f32> {
+    let (x, y, z) = (a.x * b.x, a.y * b.y, a.z * b.z);
+    let s = x + y + z;
+    (s.abs() * 2.0 >= x.abs() + y.abs() + z.abs()).then_some(s)
+}
+
+/// The whole disk's closed form in `f32` for the common case: inputs of
+/// ordinary size, the disk clearly in front of or behind the tangent plane,
+/// the receiver clearly off the disk's plane, both heights well
+/// conditioned. `None` hands the case to [`careful`].
+#[inline]
+fn plain(receiver: Vec3, nv: Vec3, center: Vec3, mv: Vec3, r: f32) -> Option<f32> {
+    let c = center - receiver;
+    let (c2, n2, m2, r2) = (
+        c.length_squared(),
+        nv.length_squared(),
+        mv.length_squared(),
+        r * r,
+    );
+    if !(in_range(c2, 15) && in_range(r2, 15) && in_range(n2, 20) && in_range(m2, 20)) {
+        return None;
+    }
+    let dm = conditioned_dot(c, mv)?;
+    if dm >= 0.0 {
+        // The receiver behind the disk's plane or in it (the sign of a
+        // well-conditioned product is exact).
+        return Some(0.0);
+    }
+    let dn = conditioned_dot(c, nv)?;
+    // s² = |n × m|² / (|n|² |m|²), compared as z_c² against R² s².
+    let q2 = nv.cross(mv).length_squared();
+    let zc2 = dn * dn * m2;
+    let rs2 = r2 * q2;
+    // A margin of 2⁻¹⁰ on either side: near-tangent disks go the careful
+    // way, which decides with the exact separation.
+    if zc2 * (1.0 - 1.0 / 1024.0) <= rs2 {
+        return None;
+    }
+    if dn < 0.0 {
+        return Some(0.0);
+    }
+    // The receiver not grazing the disk's plane: δ ≥ 2⁻¹⁰ |c|.
+    let dm2 = dm * dm;
+    if dm2 * 1_048_576.0 < c2 * m2 {
+        return None;
+    }
+    let inv_m = 1.0 / Libm::sqrt(m2);
+    let inv_n = 1.0 / Libm::sqrt(n2);
+    let d = -dm * inv_m;
+    let zc = dn * inv_n;
+    let mu = -nv.dot(mv) * (inv_n * inv_m);
+    let rho = Libm::sqrt(c.cross(mv).length_squared()) * inv_m;
+    Some(unit_interval(whole32(rho, d, zc, mu, r, c2)))
+}
+
+/// The whole disk's closed form in `f32` (see [`point_to_disk_exact`]).
+#[inline]
+fn whole32(rho: f32, d: f32, zc: f32, mu: f32, r: f32, c2: f32) -> f32 {
+    let lm = Libm::sqrt((rho - r) * (rho - r) + d * d);
+    let lp = Libm::sqrt((rho + r) * (rho + r) + d * d);
+    let s = lm * lp;
+    let x = (r - rho) * (r + rho) - d * d;
+    let y = if x >= 0.0 {
+        x + s
+    } else {
+        4.0 * r * r * d * d / (s - x)
+    };
+    r * r * (mu * y + 2.0 * d * zc) / (s * (c2 + r * r + s))
+}
+
+/// Every case the plain path leaves (straddling disks, grazing receivers,
+/// extreme scales, ill-conditioned heights), in `f64`: the separation of
+/// two `f32` points is exact there (or within `2⁻⁵³` of the larger), no
+/// square of an `f32` over- or underflows, and the straddling closed form
+/// keeps about 16 digits less the cancellation between its arc and chord
+/// terms (a factor of about `d / R`), far below `f32` rounding.
+#[cold]
+#[inline(never)]
+fn careful(receiver: Vec3, nv: Vec3, center: Vec3, mv: Vec3, radius: f32) -> f32 {
+    let c = D3::of(center).sub(D3::of(receiver));
+    let n = D3::of(nv);
+    let n = n.scale(1.0 / libm::sqrt(n.dot(n)));
+    let m = D3::of(mv);
+    let m = m.scale(1.0 / libm::sqrt(m.dot(m)));
+    let delta = -c.dot(m);
+    let r = f64::from(radius);
+    if !(delta > 0.0) {
+        return 0.0;
+    }
+    let zc = c.dot(n);
+    let q = n.cross(m);
+    let s = libm::sqrt(q.dot(q));
+    let rs = r * s;
+    let disk = Disk::new(c, n, m, delta, zc, r);
+    let f = if zc >= rs {
+        disk.whole()
+    } else if zc <= -rs {
+        0.0
+    } else {
+        // Straddling (so s > 0): b along the chord, a the steepest ascent
+        // of height in the disk's plane (n·a = s).
+        let b = q.scale(1.0 / s);
+        let a = m.cross(b);
+        let xi0 = -zc / rs;
+        if r * 16.0 <= libm::sqrt(disk.c2) {
+            disk.small_segment(a, b, s, xi0)
+        } else {
+            disk.arc_and_chord(a, b, xi0)
+        }
+    };
+    unit_interval(f as f32)
+}
+
+/// A vector in `f64`, for [`careful`].
+#[derive(Clone, Copy)]
+struct D3 {
+    x: f64,
+    y: f64,
+    z: f64,
+}
+
+impl D3 {
+    #[inline]
+    fn of(v: Vec3) -> D3 {
+        D3 {
+            x: f64::from(v.x),
+            y: f64::from(v.y),
+            z: f64::from(v.z),
+        }
+    }
+    #[inline]
+    fn add(self, o: D3) -> D3 {
+        D3 {
+            x: self.x + o.x,
+            y: self.y + o.y,
+            z: self.z + o.z,
+        }
+    }
+    #[inline]
+    fn sub(self, o: D3) -> D3 {
+        D3 {
+            x: self.x - o.x,
+            y: self.y - o.y,
+            z: self.z - o.z,
+        }
+    }
+    #[inline]
+    fn scale(self, k: f64) -> D3 {
+        D3 {
+            x: self.x * k,
+            y: self.y * k,
+            z: self.z * k,
+        }
+    }
+    #[inline]
+    fn dot(self, o: D3) -> f64 {
+        self.x * o.x + self.y * o.y + self.z * o.z
+    }
+    #[inline]
+    fn cross(self, o: D3) -> D3 {
+        D3 {
+            x: self.y * o.z - self.z * o.y,
+            y: self.z * o.x - self.x * o.z,
+            z: self.x * o.y - self.y * o.x,
+        }
+    }
+}
+
+/// A disk seen from the receiver at the origin, in `f64`.
 struct Disk {
     /// Centre, and its squared distance.
-    c: Vec3,
-    c2: f32,
+    c: D3,
+    c2: f64,
     /// Unit normals of the receiver and the disk.
-    n: Vec3,
-    m: Vec3,
+    n: D3,
+    m: D3,
     /// `δ`, `z_c`, `R`, `μ = −n·m`.
-    delta: f32,
-    zc: f32,
-    r: f32,
-    mu: f32,
-    /// `c − (c·m) m`, the foot-to-centre vector in the disk's plane, and
-    /// its length `ρ`.
-    cp: Vec3,
-    rho: f32,
+    delta: f64,
+    zc: f64,
+    r: f64,
+    mu: f64,
+    /// `c + δ m`, the foot-to-centre vector in the disk's plane, and its
+    /// length `ρ`.
+    cp: D3,
+    rho: f64,
 }
 
 impl Disk {
     #[inline]
-    fn new(sep: &Separation, n: Vec3, m: Vec3, delta: f32, zc: f32, r: f32) -> Disk {
-        let c = sep.hi;
-        let c2 = c.length_squared() + 2.0 * c.dot(sep.lo);
-        let cp = c + m * delta;
-        let rho = Libm::sqrt(cp.length_squared());
+    fn new(c: D3, n: D3, m: D3, delta: f64, zc: f64, r: f64) -> Disk {
+        let cm = c.cross(m);
         Disk {
             c,
-            c2,
+            c2: c.dot(c),
             n,
             m,
             delta,
             zc,
             r,
             mu: -n.dot(m),
-            cp,
-            rho,
+            cp: c.add(m.scale(delta)),
+            rho: libm::sqrt(cm.dot(cm)),
         }
     }
 
     /// `(L₋, L₊, S, A)`.
     #[inline]
-    fn lengths(&self) -> (f32, f32, f32, f32) {
+    fn lengths(&self) -> (f64, f64, f64, f64) {
         let (rho, r, d) = (self.rho, self.r, self.delta);
-        let lm = Libm::sqrt((rho - r) * (rho - r) + d * d);
-        let lp = Libm::sqrt((rho + r) * (rho + r) + d * d);
+        let lm = libm::sqrt((rho - r) * (rho - r) + d * d);
+        let lp = libm::sqrt((rho + r) * (rho + r) + d * d);
         (lm, lp, lm * lp, self.c2 + r * r)
-    }
-
-    fn form_factor(&self) -> f32 {
-        let q = self.n.cross(self.m);
-        let s = Libm::sqrt(q.length_squared());
-        let rs = self.r * s;
-        if self.zc >= rs {
-            return self.whole();
-        }
-        if self.zc <= -rs {
-            return 0.0;
-        }
-        // Straddling (so s > 0): b along the chord, a the steepest ascent
-        // of height in the disk's plane (n·a = s).
-        let b = q / s;
-        let a = self.m.cross(b);
-        let xi0 = -self.zc / rs;
-        if self.r * 16.0 <= Libm::sqrt(self.c2) {
-            self.small_segment(a, b, s, xi0)
-        } else {
-            self.arc_and_chord(a, b, xi0)
-        }
     }
 
     /// The whole disk's signed form factor (its closed form).
     #[inline]
-    fn whole(&self) -> f32 {
+    fn whole(&self) -> f64 {
         let (_, _, s, a) = self.lengths();
-        let (r, d) = (self.r, self.delta);
-        let x = (r - Libm::sqrt(self.c2)) * (r + Libm::sqrt(self.c2));
+        let (r, d, rho) = (self.r, self.delta, self.rho);
+        let x = (r - rho) * (r + rho) - d * d;
         let y = if x >= 0.0 {
             x + s
         } else {
@@ -220,20 +371,23 @@ impl Disk {
 
     /// A straddling disk by Lambert's contour over the visible arc and
     /// the chord.
-    #[inline(never)]
-    fn arc_and_chord(&self, a: Vec3, b: Vec3, xi0: f32) -> f32 {
+    fn arc_and_chord(&self, a: D3, b: D3, xi0: f64) -> f64 {
         let (r, d) = (self.r, self.delta);
         let (lm, lp, s, big_a) = self.lengths();
         // Rim parameter t from e1, the rim point nearest the receiver's
         // foot: |x(t)|² = A − B cos t.
-        let e1 = if self.rho > 0.0 { self.cp * (-1.0 / self.rho) } else { a };
+        let e1 = if self.rho > 0.0 {
+            self.cp.scale(-1.0 / self.rho)
+        } else {
+            a
+        };
         let e2 = self.m.cross(e1);
         let (ct, st) = (a.dot(e1), a.dot(e2));
-        let sp = Libm::sqrt((1.0 - xi0) * (1.0 + xi0));
+        let sp = libm::sqrt((1.0 - xi0) * (1.0 + xi0));
         let bb = 2.0 * r * self.rho;
         // The visible arc is t_n ± ψ₀ with cos t_n = ct, cos ψ₀ = ξ₀.
         // J0 = ∫ dt / (A − B cos t) = Δθ / S (Kepler's anomaly map).
-        let dtheta = 2.0 * Libm::atan2(s * sp, big_a * xi0 - bb * ct);
+        let dtheta = 2.0 * libm::atan2(s * sp, big_a * xi0 - bb * ct);
         let j0 = dtheta / s;
         // J1 = ∫ cos t / (A − B cos t) = (Δθ − Δt) / B + B Δθ / (S (A + S)),
         // with (Δθ − Δt) / 2 = atan2(Im, Re) and Im ∝ B.
@@ -245,41 +399,47 @@ impl Disk {
         let ratio = if im == 0.0 {
             1.0 / re
         } else {
-            Libm::atan2(im, re) / im
+            libm::atan2(im, re) / im
         };
         let j1 = 2.0 * im_b * ratio + bb * dtheta / (s * (big_a + s));
         // J2 = ∫ sin t / (A − B cos t) = ln(|x₂|² / |x₁|²) / B.
         let x1 = big_a - bb * (ct * xi0 + st * sp);
         let g = 2.0 * st * sp / x1;
-        let j2 = g * log1p_ratio(bb * g);
+        let bg = bb * g;
+        let j2 = g * if bg == 0.0 { 1.0 } else { libm::log1p(bg) / bg };
         let (a1, a2) = (self.n.dot(e1), self.n.dot(e2));
         let arc = r * r * self.mu * j0 - r * (self.rho * self.mu + d * a1) * j1 - r * d * a2 * j2;
         // The chord, from x(t_n + ψ₀) back to x(t_n − ψ₀), in the tangent
         // plane: the signed angle it subtends.
-        let mid = self.c + a * (r * xi0);
+        let mid = self.c.add(a.scale(r * xi0));
         let w = r * sp;
-        let chord = Libm::atan2(2.0 * w * self.n.dot(b.cross(mid)), mid.length_squared() - w * w);
+        let chord = libm::atan2(2.0 * w * self.n.dot(b.cross(mid)), mid.dot(mid) - w * w);
         (arc + chord) * (0.5 / PI)
     }
 
     /// A small straddling disk by a Gauss rule on the smaller segment's
-    /// area.
-    #[inline(never)]
-    fn small_segment(&self, a: Vec3, b: Vec3, s: f32, xi0: f32) -> f32 {
+    /// area, whose integrand has one sign: the arc and chord terms would
+    /// each be about `|c| / R` times larger than the result.
+    fn small_segment(&self, a: D3, b: D3, s: f64, xi0: f64) -> f64 {
         // Segment {ξ ≥ ξ₁} along a' (the visible one for ξ₀ ≥ 0, else the
         // hidden one, mirrored).
-        let (ap, xi1) = if xi0 >= 0.0 { (a, xi0) } else { (-a, -xi0) };
+        let (ap, xi1) = if xi0 >= 0.0 {
+            (a, xi0)
+        } else {
+            (a.scale(-1.0), -xi0)
+        };
         let h = 1.0 - xi1;
         let (r, c2) = (self.r, self.c2);
         let alpha = 2.0 * r * self.c.dot(ap) / c2;
         let beta = 2.0 * r * self.c.dot(b) / c2;
         let u00 = r * r / c2;
+        let sh = libm::sqrt(h);
         // ξ = 1 − h w², η = w √h √(2 − h w²) v; the integrand is even in w.
         let mut sum = 0.0;
         for (&wi, &wwi) in W_NODES.iter().zip(W_WEIGHTS.iter()) {
             let hw2 = h * wi * wi;
-            let root = Libm::sqrt(2.0 - hw2);
-            let eta = wi * Libm::sqrt(h) * root;
+            let root = libm::sqrt(2.0 - hw2);
+            let eta = wi * sh * root;
             // |x|² / |c|² = 1 + α ξ + β η + (R / |c|)² (ξ² + η²).
             let xi = 1.0 - hw2;
             let u0 = 1.0 + (alpha + u00 * xi) * xi;
@@ -294,29 +454,29 @@ impl Disk {
             }
             sum += wwi * wi * wi * (1.0 - wi * wi) * root * k;
         }
-        let seg = sum * (2.0 / PI) * s * self.delta * (r / c2) * (r / c2) * r * h * h * Libm::sqrt(h);
+        let seg = sum * (2.0 / PI) * s * self.delta * (r / c2) * (r / c2) * r * h * h * sh;
         if xi0 >= 0.0 { seg } else { self.whole() + seg }
     }
 }
 
 /// Positive nodes and weights of the 12-point Gauss–Legendre rule on
 /// `[−1, 1]` (for an even integrand on `[0, 1]`).
-const W_NODES: [f32; 6] = [
-    0.981_560_634,
-    0.904_117_256,
-    0.769_902_674,
-    0.587_317_954,
-    0.367_831_499,
-    0.125_233_409,
+const W_NODES: [f64; 6] = [
+    0.981_560_634_246_719,
+    0.904_117_256_370_475,
+    0.769_902_674_194_305,
+    0.587_317_954_286_617,
+    0.367_831_498_998_180,
+    0.125_233_408_511_469,
 ];
-const W_WEIGHTS: [f32; 6] = [
-    0.047_175_336_4,
-    0.106_939_326,
-    0.160_078_329,
-    0.203_167_427,
-    0.233_492_537,
-    0.249_147_046,
+const W_WEIGHTS: [f64; 6] = [
+    0.047_175_336_386_512,
+    0.106_939_325_995_318,
+    0.160_078_328_543_346,
+    0.203_167_426_723_066,
+    0.233_492_536_538_355,
+    0.249_147_045_813_403,
 ];
 /// Positive nodes and weights of the 4-point Gauss–Legendre rule.
-const V_NODES: [f32; 2] = [0.861_136_312, 0.339_981_044];
-const V_WEIGHTS: [f32; 2] = [0.347_854_845, 0.652_145_155];
+const V_NODES: [f64; 2] = [0.861_136_311_594_053, 0.339_981_043_584_856];
+const V_WEIGHTS: [f64; 2] = [0.347_854_845_137_454, 0.652_145_154_862_546];

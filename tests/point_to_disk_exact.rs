@@ -133,6 +133,12 @@ fn debug_one() {
     let m = Vec3::new(0.24703102, 0.7236217, 0.6444744);
     let r = 0.038500685;
     println!("{:e}", point_to_disk_exact(p, n, c, m, r).unwrap());
-    println!("{:e}", point_to_disk_exact(Vec3::ZERO, n, c - p, m, r).unwrap());
-    println!("{:e}", point_to_disk_exact(Vec3::ZERO, n, (c - p) * 0.5, m, r * 0.5).unwrap());
+    println!(
+        "{:e}",
+        point_to_disk_exact(Vec3::ZERO, n, c - p, m, r).unwrap()
+    );
+    println!(
+        "{:e}",
+        point_to_disk_exact(Vec3::ZERO, n, (c - p) * 0.5, m, r * 0.5).unwrap()
+    );
 }

@@ -12,15 +12,13 @@ use super::oracle::{V3, gauss_legendre};
 /// `∫ₐᵇ f` by a 10-point Gauss rule, bisected until the two halves agree
 /// with the whole to `tol`.
 fn adapt(f: &dyn Fn(f64) -> f64, a: f64, b: f64, tol: f64, depth: u32, rule: &[(f64, f64)]) -> f64 {
-    let g = |lo: f64, hi: f64| rule.iter().map(|&(x, w)| w * f(lo + (hi - lo) * x)).sum::<f64>() * (hi - lo);
-    fn go(
-        g: &dyn Fn(f64, f64) -> f64,
-        a: f64,
-        b: f64,
-        whole: f64,
-        tol: f64,
-        depth: u32,
-    ) -> f64 {
+    let g = |lo: f64, hi: f64| {
+        rule.iter()
+            .map(|&(x, w)| w * f(lo + (hi - lo) * x))
+            .sum::<f64>()
+            * (hi - lo)
+    };
+    fn go(g: &dyn Fn(f64, f64) -> f64, a: f64, b: f64, whole: f64, tol: f64, depth: u32) -> f64 {
         let m = 0.5 * (a + b);
         let (l, r) = (g(a, m), g(m, b));
         if depth == 0 || (l + r - whole).abs() <= tol.max(1e-12 * (l + r).abs()) {
@@ -44,7 +42,11 @@ pub fn disk_quadrature_tol(p: V3, n: V3, c: V3, m: V3, radius: f64, tol: f64) ->
         return 0.0;
     }
     // An in-plane orthonormal basis, unrelated to the receiver.
-    let t = if m.x.abs() < 0.6 { V3::new(1.0, 0.0, 0.0) } else { V3::new(0.0, 1.0, 0.0) };
+    let t = if m.x.abs() < 0.6 {
+        V3::new(1.0, 0.0, 0.0)
+    } else {
+        V3::new(0.0, 1.0, 0.0)
+    };
     let eu = t.cross(m).unit();
     let ev = m.cross(eu);
     let zc = n.dot(cc);

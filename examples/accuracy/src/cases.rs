@@ -200,6 +200,19 @@ pub enum Case {
         /// Disk area.
         area: f32,
     },
+    /// `point_to_disk_exact(p, n, c, m, radius)`.
+    DiskExact {
+        /// Receiving point.
+        p: [f32; 3],
+        /// Receiver normal.
+        n: [f32; 3],
+        /// Disk centre.
+        c: [f32; 3],
+        /// Disk normal.
+        m: [f32; 3],
+        /// Disk radius.
+        radius: f32,
+    },
     /// `point_to_point(p, n, q, m)`.
     Kernel {
         /// Receiving point.
@@ -234,6 +247,10 @@ pub enum Goal {
     IllConditioned,
     /// Every case within 16 ulp + 2⁻²⁴.
     Formula,
+    /// Median ≤ 2 ulp, every case within 8 · floor + 64 (ulp + 2⁻²⁴).
+    DiskFront,
+    /// Measured only (no NaN, no `Err`, in range, exact zeros).
+    Measured,
 }
 
 /// A family of cases.
@@ -538,6 +555,140 @@ fn disk(rng: &mut Rng) -> Case {
     }
 }
 
+/// The `f64` height of the disk's centre over the tangent plane against
+/// `R s`: `> 1` wholly in front, `< −1` wholly behind, between straddling.
+fn disk_side(p: D3, n: D3, c: D3, m: D3, radius: f64) -> f64 {
+    let s = n.cross(m).dot(n.cross(m)).sqrt();
+    n.dot(c - p) / (radius * s).max(1e-300)
+}
+
+fn exact_case(p: D3, n: D3, c: D3, m: D3, radius: f64) -> Case {
+    Case::DiskExact {
+        p: p.f32(),
+        n: n.f32(),
+        c: c.f32(),
+        m: m.f32(),
+        radius: radius as f32,
+    }
+}
+
+/// A disk wholly in front of the tangent plane: radius 0.1–10, distance
+/// 0.05–100 radii (near field included), any orientation with the front
+/// towards the receiver, the receiver at least 0.05 of the distance off
+/// the disk's plane, the disk at least 1 % clear of the tangent plane.
+fn disk_front(rng: &mut Rng) -> Case {
+    loop {
+        let p = cube(rng, 1.0);
+        let n = sphere(rng);
+        let radius = rng.log_range(0.1, 10.0);
+        let d = radius * rng.log_range(0.05, 100.0);
+        let s = hemisphere(rng, n);
+        let c = p + s * d;
+        let m = hemisphere(rng, -s);
+        let r_off = -m.dot(c - p) / d;
+        if r_off > 0.05 && disk_side(p, n, c, m, radius) > 1.01 {
+            return exact_case(p, n, c, m, radius);
+        }
+    }
+}
+
+/// Wholly in front but grazing: the receiver 1e-6–1e-2 of the distance off
+/// the disk's plane, or the disk within 1e-6–1e-2 of touching the tangent
+/// plane.
+fn disk_grazing(rng: &mut Rng) -> Case {
+    loop {
+        let p = cube(rng, 1.0);
+        let n = sphere(rng);
+        let radius = rng.log_range(0.1, 10.0);
+        let d = radius * rng.log_range(0.05, 100.0);
+        let s = hemisphere(rng, n);
+        let c = p + s * d;
+        let g = rng.log_range(1e-6, 1e-2);
+        let m = if rng.int(0, 1) == 0 {
+            // The receiver at height g·d over the disk's plane.
+            let (u, _) = frame(rng, s);
+            (u * (1.0 - g * g).sqrt() - s * g).unit()
+        } else {
+            hemisphere(rng, -s)
+        };
+        let side = disk_side(p, n, c, m, radius);
+        let r_off = -m.dot(c - p) / d;
+        if r_off > 0.0 && side > 1.0 && (r_off < 0.02 || side < 1.0 + g) {
+            return exact_case(p, n, c, m, radius);
+        }
+        if r_off > 0.0 && side > 1.0 && rng.int(0, 3) == 0 {
+            // Move the disk to touch the tangent plane within g of R s.
+            let sn = n.cross(m).dot(n.cross(m)).sqrt();
+            let h = n.dot(c - p);
+            let c2 = c + n * (radius * sn * (1.0 + g) - h);
+            if -m.dot(c2 - p) > 0.0 {
+                return exact_case(p, n, c2, m, radius);
+            }
+        }
+    }
+}
+
+/// A disk straddling the tangent plane: the chord at `ξ₀ ∈ (−0.999, 0.999)`
+/// of the radius from the centre, the centre at `dist` (in radii) from the
+/// receiver, the receiver clearly in front of the disk's plane.
+fn disk_straddle(rng: &mut Rng, dist: f64, radius: f64) -> Case {
+    loop {
+        let p = cube(rng, 1.0);
+        let n = sphere(rng);
+        let m = sphere(rng);
+        let s = n.cross(m).dot(n.cross(m)).sqrt();
+        let xi0 = rng.range(-0.999, 0.999);
+        let zc = -xi0 * radius * s;
+        let d = dist * radius;
+        let (u, w) = frame(rng, n);
+        let phi = rng.range(0.0, TAU);
+        let l = (d * d - zc * zc).max(0.0).sqrt();
+        let c = p + (u * phi.cos() + w * phi.sin()) * l + n * zc;
+        if -m.dot(c - p) > 0.02 * d && s > 0.02 {
+            return exact_case(p, n, c, m, radius);
+        }
+    }
+}
+
+/// Straddling, near: the centre 0.05–1 radius away.
+fn disk_near(rng: &mut Rng) -> Case {
+    let radius = rng.log_range(0.1, 10.0);
+    let dist = rng.log_range(0.05, 1.0);
+    disk_straddle(rng, dist, radius)
+}
+
+/// Straddling, far: the centre 1–100 radii away.
+fn disk_far(rng: &mut Rng) -> Case {
+    let radius = rng.log_range(0.1, 10.0);
+    let dist = rng.log_range(1.0, 100.0);
+    disk_straddle(rng, dist, radius)
+}
+
+/// Straddling, tiny: radius 1e-6–1e-2 of a distance 0.5–3.
+fn disk_tiny(rng: &mut Rng) -> Case {
+    let ratio = rng.log_range(1e-6, 1e-2);
+    let d = rng.range(0.5, 3.0);
+    disk_straddle(rng, 1.0 / ratio, d * ratio)
+}
+
+/// Dark: the receiver behind the disk's plane (half), or the disk wholly
+/// behind the tangent plane (half), some of them within 1e-6 of the edge.
+fn disk_dark(rng: &mut Rng) -> Case {
+    loop {
+        let p = cube(rng, 1.0);
+        let n = sphere(rng);
+        let radius = rng.log_range(0.01, 10.0);
+        let d = radius * rng.log_range(0.05, 100.0);
+        let c = p + sphere(rng) * d;
+        let m = sphere(rng);
+        let behind = -m.dot(c - p) <= 0.0;
+        let side = disk_side(p, n, c, m, radius);
+        if behind || side < -1.0 {
+            return exact_case(p, n, c, m, radius);
+        }
+    }
+}
+
 fn kernel(rng: &mut Rng) -> Case {
     let p = cube(rng, 1.0);
     let n = sphere(rng);
@@ -641,6 +792,54 @@ pub const FAMILIES: &[Family] = &[
         full: 100_000,
         short: 20_000,
         make: disk,
+    },
+    Family {
+        name: "xdisk-front",
+        about: "point_to_disk_exact, wholly in front, 0.05-100 radii",
+        goal: Goal::DiskFront,
+        full: 50_000,
+        short: 5_000,
+        make: disk_front,
+    },
+    Family {
+        name: "xdisk-graze",
+        about: "point_to_disk_exact, in front, grazing 1e-6..1e-2",
+        goal: Goal::Measured,
+        full: 20_000,
+        short: 2_000,
+        make: disk_grazing,
+    },
+    Family {
+        name: "xdisk-near",
+        about: "point_to_disk_exact, straddling, 0.05-1 radius away",
+        goal: Goal::Straddling,
+        full: 20_000,
+        short: 2_000,
+        make: disk_near,
+    },
+    Family {
+        name: "xdisk-far",
+        about: "point_to_disk_exact, straddling, 1-100 radii away",
+        goal: Goal::Straddling,
+        full: 20_000,
+        short: 2_000,
+        make: disk_far,
+    },
+    Family {
+        name: "xdisk-tiny",
+        about: "point_to_disk_exact, straddling, radius/distance 1e-6..1e-2",
+        goal: Goal::Straddling,
+        full: 20_000,
+        short: 2_000,
+        make: disk_tiny,
+    },
+    Family {
+        name: "xdisk-dark",
+        about: "point_to_disk_exact, behind or wholly behind",
+        goal: Goal::IllConditioned,
+        full: 20_000,
+        short: 2_000,
+        make: disk_dark,
     },
     Family {
         name: "kernel",

@@ -129,6 +129,9 @@ pub fn crate_result(case: &Case) -> Result<f32, Error> {
         Case::Disk { p, n, c, m, area } => {
             formfactor::point_to_disk(v3(*p), v3(*n), v3(*c), v3(*m), *area)
         }
+        Case::DiskExact { p, n, c, m, radius } => {
+            formfactor::point_to_disk_exact(v3(*p), v3(*n), v3(*c), v3(*m), *radius)
+        }
         Case::Kernel { p, n, q, m } => formfactor::point_to_point(v3(*p), v3(*n), v3(*q), v3(*m)),
     }
 }
@@ -143,6 +146,10 @@ pub fn references(case: &Case) -> (Reference, Reference) {
         Case::Disk { p, n, c, m, area } => (
             reference::disk(*p, *n, *c, *m, *area),
             reference::disk_floor(*p, *n, *c, *m, *area),
+        ),
+        Case::DiskExact { p, n, c, m, radius } => (
+            reference::exact_disk(*p, *n, *c, *m, *radius),
+            reference::exact_disk_floor(*p, *n, *c, *m, *radius),
         ),
         Case::Kernel { p, n, q, m } => (
             reference::kernel(*p, *n, *q, *m),

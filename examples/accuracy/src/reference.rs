@@ -315,3 +315,188 @@ pub fn disk(p: [f32; 3], n: [f32; 3], c: [f32; 3], m: [f32; 3], area: f32) -> Re
 pub fn disk_floor(p: [f32; 3], n: [f32; 3], c: [f32; 3], m: [f32; 3], area: f32) -> Reference {
     disk_of(&Hp::from_f32(rounded_difference(c, p)), n, m, area)
 }
+
+/// The exact disk (`point_to_disk_exact`) for the receiver at the origin
+/// with normal `n`, the centre at `d`, front normal `m`, radius `radius`:
+/// Lambert's contour `2π F = −∮ n · (r × dr) / |r|²` over the visible
+/// part of the rim and the chord in the tangent plane, the rim integral in
+/// its plain closed form (an arctangent, an angle and a logarithm) in
+/// polar coordinates about the centre, in 256 bits (its cancellation costs
+/// far fewer bits than it has).
+fn exact_disk_of(d: &Hp, n: [f32; 3], m: [f32; 3], radius: f32) -> Reference {
+    let n = Hp::from_f32(n).unit();
+    let m = Hp::from_f32(m).unit();
+    let r = hp(radius);
+    let dl = d.length().to_f64();
+    let delta = Float::with_val(PREC, -m.dot(d));
+    if delta.cmp0() != Some(Ordering::Greater) || !(radius > 0.0) {
+        let margin = if radius > 0.0 {
+            -delta.to_f64() / dl
+        } else {
+            f64::INFINITY
+        };
+        return Reference::Behind(if margin.is_finite() { margin } else { 0.0 });
+    }
+    // An in-plane basis unrelated to the receiver.
+    let t = if m.x.to_f64().abs() < 0.6 {
+        Hp::from_f32([1.0, 0.0, 0.0])
+    } else {
+        Hp::from_f32([0.0, 1.0, 0.0])
+    };
+    let e1 = t.cross(&m).unit();
+    let e2 = m.cross(&e1);
+    let zc = n.dot(d);
+    let (g1, g2) = (n.dot(&e1), n.dot(&e2));
+    let s = Float::with_val(
+        PREC,
+        Float::with_val(PREC, &g1 * &g1) + Float::with_val(PREC, &g2 * &g2),
+    )
+    .sqrt();
+    let rs = Float::with_val(PREC, &r * &s);
+    let pi = Float::with_val(PREC, Constant::Pi);
+    let rim = |t: &Float| -> Hp {
+        let (sn, cs) = (
+            Float::with_val(PREC, t.sin_ref()),
+            Float::with_val(PREC, t.cos_ref()),
+        );
+        d.add(&e1.scale(&Float::with_val(PREC, &r * &cs)))
+            .add(&e2.scale(&Float::with_val(PREC, &r * &sn)))
+    };
+    // The visible rim t ∈ [t1, t1 + len] and whether a chord closes it.
+    let (t1, len, chord) = if zc >= rs {
+        (Float::with_val(PREC, 0), two_pi(), false)
+    } else if Float::with_val(PREC, -&zc) >= rs {
+        let margin = Float::with_val(PREC, Float::with_val(PREC, -&zc) - &rs).to_f64() / dl;
+        return Reference::WhollyBehind(margin);
+    } else {
+        let phig = Float::with_val(PREC, g2.atan2_ref(&g1));
+        let psi = Float::with_val(
+            PREC,
+            Float::with_val(PREC, Float::with_val(PREC, -&zc) / &rs).acos(),
+        );
+        (
+            Float::with_val(PREC, &phig - &psi),
+            Float::with_val(PREC, &psi * 2u32),
+            true,
+        )
+    };
+    // |r|² = A + P cos t + Q sin t = A + B cos(t − t_f).
+    let a = Float::with_val(PREC, d.dot(d) + Float::with_val(PREC, &r * &r));
+    let p = Float::with_val(PREC, Float::with_val(PREC, &r * d.dot(&e1)) * 2u32);
+    let q = Float::with_val(PREC, Float::with_val(PREC, &r * d.dot(&e2)) * 2u32);
+    let b = Float::with_val(
+        PREC,
+        Float::with_val(PREC, &p * &p) + Float::with_val(PREC, &q * &q),
+    )
+    .sqrt();
+    let tf = Float::with_val(PREC, q.atan2_ref(&p));
+    // n · (r × dr) / dt = α + β cos t + γ sin t.
+    let alpha = Float::with_val(PREC, Float::with_val(PREC, &r * &r) * n.dot(&m));
+    let beta = Float::with_val(PREC, &r * n.dot(&d.cross(&e2)));
+    let gamma = Float::with_val(PREC, -Float::with_val(PREC, &r * n.dot(&d.cross(&e1))));
+    let (sf, cf) = (
+        Float::with_val(PREC, tf.sin_ref()),
+        Float::with_val(PREC, tf.cos_ref()),
+    );
+    let beta_u = Float::with_val(
+        PREC,
+        Float::with_val(PREC, &beta * &cf) + Float::with_val(PREC, &gamma * &sf),
+    );
+    let gamma_u = Float::with_val(
+        PREC,
+        Float::with_val(PREC, &gamma * &cf) - Float::with_val(PREC, &beta * &sf),
+    );
+    let big_s = Float::with_val(
+        PREC,
+        Float::with_val(PREC, &a * &a) - Float::with_val(PREC, &b * &b),
+    )
+    .sqrt();
+    let k = Float::with_val(
+        PREC,
+        Float::with_val(PREC, &a - &b) / Float::with_val(PREC, &a + &b),
+    )
+    .sqrt();
+    // Antiderivatives on u ∈ [−π, π].
+    let i0 = |u: &Float| -> Float {
+        let half = Float::with_val(PREC, u / 2u32);
+        let x = Float::with_val(PREC, &k * Float::with_val(PREC, half.tan_ref()));
+        Float::with_val(PREC, x.atan() * 2u32) / &big_s
+    };
+    let tiny_b = b < Float::with_val(PREC, &a * Float::with_val(PREC, 1e-40));
+    let piece = |u1: &Float, u2: &Float| -> Float {
+        let du = Float::with_val(PREC, u2 - u1);
+        let dsin = Float::with_val(
+            PREC,
+            Float::with_val(PREC, u2.sin_ref()) - Float::with_val(PREC, u1.sin_ref()),
+        );
+        let dcos = Float::with_val(
+            PREC,
+            Float::with_val(PREC, u2.cos_ref()) - Float::with_val(PREC, u1.cos_ref()),
+        );
+        if tiny_b {
+            let num = Float::with_val(PREC, &alpha * &du) + Float::with_val(PREC, &beta_u * &dsin)
+                - Float::with_val(PREC, &gamma_u * &dcos);
+            return Float::with_val(PREC, num / &a);
+        }
+        let j0 = Float::with_val(PREC, i0(u2) - i0(u1));
+        let j1 = Float::with_val(
+            PREC,
+            Float::with_val(PREC, &du - Float::with_val(PREC, &a * &j0)) / &b,
+        );
+        let den = |u: &Float| {
+            Float::with_val(
+                PREC,
+                &a + Float::with_val(PREC, &b * Float::with_val(PREC, u.cos_ref())),
+            )
+        };
+        let j2 = Float::with_val(PREC, -Float::with_val(PREC, den(u2) / den(u1)).ln() / &b);
+        Float::with_val(PREC, &alpha * &j0)
+            + Float::with_val(PREC, &beta_u * &j1)
+            + Float::with_val(PREC, &gamma_u * &j2)
+    };
+    // u1 = t1 − t_f brought into [−π, π); split where u passes π.
+    let tau = two_pi();
+    let mut u1 = Float::with_val(PREC, &t1 - &tf);
+    while u1 >= pi {
+        u1 -= &tau;
+    }
+    while u1 < Float::with_val(PREC, -&pi) {
+        u1 += &tau;
+    }
+    let u2 = Float::with_val(PREC, &u1 + &len);
+    let mut sum = if u2 > pi {
+        let back = Float::with_val(PREC, &u2 - &tau);
+        piece(&u1, &pi) + piece(&Float::with_val(PREC, -&pi), &back)
+    } else {
+        piece(&u1, &u2)
+    };
+    sum = Float::with_val(PREC, -sum);
+    if chord {
+        // From the arc's end back to its start, in the tangent plane.
+        let ra = rim(&Float::with_val(PREC, &t1 + &len));
+        let rb = rim(&t1);
+        let theta = Float::with_val(PREC, n.dot(&ra.cross(&rb)).atan2_ref(&ra.dot(&rb)));
+        sum -= theta;
+    }
+    sum /= two_pi();
+    if sum.is_sign_negative() {
+        sum = Float::with_val(PREC, 0);
+    }
+    Reference::Value(sum)
+}
+
+/// The exact disk on the exact inputs.
+pub fn exact_disk(p: [f32; 3], n: [f32; 3], c: [f32; 3], m: [f32; 3], radius: f32) -> Reference {
+    exact_disk_of(&Hp::from_f32(c).sub(&Hp::from_f32(p)), n, m, radius)
+}
+
+/// The exact disk on `fl32(c − p)`.
+pub fn exact_disk_floor(
+    p: [f32; 3],
+    n: [f32; 3],
+    c: [f32; 3],
+    m: [f32; 3],
+    radius: f32,
+) -> Reference {
+    exact_disk_of(&Hp::from_f32(rounded_difference(c, p)), n, m, radius)
+}

@@ -253,6 +253,15 @@ fn goal_missed(family: &Family, s: &Summary) -> Option<String> {
                 why.push(format!("allowance ratio {:.3} > 1", s.max_ratio));
             }
         }
+        Goal::DiskFront => {
+            if !(s.median <= 2.0) {
+                why.push(format!("median {:.3} ulp > 2", s.median));
+            }
+            if !(s.max_ratio <= 1.0) {
+                why.push(format!("allowance ratio {:.3} > 1", s.max_ratio));
+            }
+        }
+        Goal::Measured => {}
         Goal::Formula => {
             if s.within_16 < 1.0 {
                 why.push(format!(
@@ -304,6 +313,13 @@ fn print_inputs(case: &Case) {
             line("c", *c);
             line("m", *m);
             println!("      A  = {area:e}  bits {:#010x}", area.to_bits());
+        }
+        Case::DiskExact { p, n, c, m, radius } => {
+            line("p", *p);
+            line("n", *n);
+            line("c", *c);
+            line("m", *m);
+            println!("      R  = {radius:e}  bits {:#010x}", radius.to_bits());
         }
         Case::Kernel { p, n, q, m } => {
             line("p", *p);
@@ -464,6 +480,8 @@ fn main() -> ExitCode {
             Goal::Straddling => "median <= 4 ulp, all <= 8 floor + 64 (ulp + 2^-24)",
             Goal::IllConditioned => "all <= 8 floor + 64 (ulp + 2^-24)",
             Goal::Formula => "all <= 16 ulp + 2^-24",
+            Goal::DiskFront => "median <= 2 ulp, all <= 8 floor + 64 (ulp + 2^-24)",
+            Goal::Measured => "measured: no NaN/Err, in range, exact zeros",
         };
         match goal_missed(fam, s) {
             None => println!("  {:<12} met     ({goal})", fam.name),
