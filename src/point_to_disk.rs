@@ -27,6 +27,19 @@ use crate::visibility::{Visibility, checked_fraction};
 /// that are small against their distance, as when each ray of a ray tracer
 /// samples a disk of the source ([`point_to_polygon_disks`](crate::point_to_polygon_disks)).
 ///
+/// # Which disk function to use
+///
+/// For the form factor of a real disk (a round luminaire, port or
+/// opening), use [`point_to_disk_exact`](crate::point_to_disk_exact): exact
+/// at any size, distance and orientation, clipped to the tangent plane, and
+/// cheaper than this function for a disk wholly in front (336 against 800
+/// instructions per call on the accuracy report's `xdisk-front` cases,
+/// `examples/accuracy/scripts/disk_bench.sh`); this approximation is far
+/// off near the disk and off its axis (above) and cannot clip a disk
+/// straddling the tangent plane. Keep this one where
+/// the disk stands for a small piece of a larger source sampled by rays,
+/// with [`point_to_disk_visible`]'s one visibility query per disk.
+///
 /// # Conventions
 ///
 /// `receiver_normal` points into the receiving hemisphere; `disk_normal`

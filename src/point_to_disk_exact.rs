@@ -3,8 +3,11 @@
 //!
 //! A disk wholly in front of the tangent plane has a closed form (the
 //! integral of Lambert's contour around the whole rim), written here
-//! without its cancelling difference. A disk straddling the plane is cut
-//! to a circular segment; its form factor is computed one of two ways:
+//! without its cancelling difference; in the common case (ordinary scales,
+//! well-conditioned heights, the disk clearly clear of the tangent plane)
+//! it is evaluated in `f32`. Every other case goes to one `f64` path: the
+//! whole disk's closed form again, or for a disk straddling the plane the
+//! visible circular segment, one of two ways:
 //!
 //! - for a disk that is not small against its distance, Lambert's contour
 //!   integral over the visible arc in closed form (its three terms — the
@@ -12,14 +15,15 @@
 //!   angle — as an angle, an angle difference and a `log1p`, each written so
 //!   that nothing divides by a vanishing quantity) plus the chord, which
 //!   lies in the tangent plane and contributes exactly the angle it
-//!   subtends;
+//!   subtends. Its arc and chord terms cancel by up to a factor of about
+//!   `|c| / R` (and more in the near field): `f64` keeps that far below
+//!   the `f32` result's rounding;
 //! - for a small disk (radius at most 1/16 of the distance), the area
 //!   integral of the kernel over the smaller of the two segments, whose
 //!   integrand has one sign, by a fixed 6 × 4-point Gauss rule after a
 //!   substitution that removes the rim's square-root singularity; when the
 //!   visible segment is the larger one, the whole disk's closed form plus
-//!   the hidden segment's magnitude. Nothing cancels there: the contour's
-//!   arc and chord terms would each be `R/d` times larger than the result.
+//!   the hidden segment's magnitude. Nothing cancels there.
 //!
 //! Sources: Lambert's contour integral (J. H. Lambert, *Photometria*,
 //! 1760), e.g. in M. F. Modest, *Radiative Heat Transfer*, ch. 4; the
@@ -43,12 +47,12 @@ use crate::vec3::Vec3;
 ///   F = R² (μ Y + 2 δ z_c) / (S (A + S))
 ///   c = center − receiver,  δ = −c·m̂,  z_c = c·n̂,  μ = −n̂·m̂,  s = |n̂ × m̂|
 ///   ρ = |c × m̂|,  L∓ = √((ρ ∓ R)² + δ²),  S = L₋ L₊,  A = |c|² + R²
-///   X = R² − |c|²,  Y = X + S  (X ≥ 0),  Y = 4 R² δ² / (S − X)  (X < 0)
+///   X = (R − ρ)(R + ρ) − δ²,  Y = X + S  (X ≥ 0),  Y = 4 R² δ² / (S − X)  (X < 0)
 ///
 /// straddling (|z_c| < R s): the visible circular segment, by Lambert's
 ///   contour F = (1/2π) ∮ n̂ · (dr × r) / |r|² over its arc and chord
 ///   (the chord, in the tangent plane, gives the angle it subtends), or
-///   for R ≤ |c|/16 by a Gauss rule on the segment's area
+///   for R ≤ |c|/16 by a Gauss rule on the smaller segment's area
 /// ```
 ///
 /// Coaxial and parallel (`ρ = 0`, `μ = 1`) this is Howell's
@@ -56,13 +60,20 @@ use crate::vec3::Vec3;
 ///
 /// # Which disk function to use
 ///
-/// This function is the form factor of a whole disk, any size, distance and
-/// orientation: use it for round luminaires, ports and openings. The seed's
-/// [`point_to_disk`](crate::point_to_disk) approximation (`A cos θr cos θs
-/// / (π d² + A)`) costs about the same when the disk is wholly in front but
-/// is exact only on the axis of a parallel disk and cannot clip; keep it
-/// for disks that are small against their distance, as when each ray of a
-/// ray tracer stands for a small disk of the source.
+/// Use this function for the form factor of a real disk — round
+/// luminaires, ports and openings — at any size, distance and orientation,
+/// a disk straddling the receiver's horizon included. It costs less than
+/// [`point_to_disk`](crate::point_to_disk) for a disk wholly in front (336
+/// against 800 instructions per call, callgrind, on the accuracy report's
+/// `xdisk-front` cases) and about the same for straddling ones (920
+/// against 1182), measured by `examples/accuracy/scripts/disk_bench.sh`.
+/// [`point_to_disk`](crate::point_to_disk) is the seed's approximation
+/// `A cos θr cos θs / (π d² + A)`, exact only on the axis of a parallel
+/// disk and unable to clip: keep it where the disk is a stand-in for a small piece of
+/// a larger source, as when each ray of a ray tracer samples a small disk
+/// ([`point_to_polygon_disks`](crate::point_to_polygon_disks)), and for
+/// [`point_to_disk_visible`](crate::point_to_disk_visible)'s one
+/// visibility query per disk.
 ///
 /// # Conventions
 ///
@@ -75,24 +86,36 @@ use crate::vec3::Vec3;
 /// Any finite input; the result is in `[0, 1]`. It is exactly `0.0` when
 /// the receiver is behind the disk's plane or in it (the receiver at the
 /// disk's centre included), when the disk is wholly behind the tangent
-/// plane (on it counts as behind), and for `radius == 0.0`.
+/// plane (touching it from behind included), and for `radius == 0.0`.
 ///
 /// # Errors
 ///
 /// [`Error::NonFinite`] for a NaN or infinite input (the radius included),
-/// [`Error::NegativeRadius`] for a negative radius, [`Error::ZeroNormal`]
-/// for a zero normal.
+/// then [`Error::NegativeRadius`] for a negative radius, then
+/// [`Error::ZeroNormal`] for a zero normal.
 ///
 /// # Accuracy
 ///
-/// Against a 256-bit reference on the same `f32` inputs (`cargo run
-/// --release --bin report -- --family disk-front` and the other `disk-*`
-/// families in `examples/accuracy`, whose README has the table): the
-/// separation is formed exactly and the two heights `δ`, `z_c` by
-/// compensated dot products, so the error is a few ulp where the pose is
-/// well conditioned. Receivers that graze the disk's plane or see the disk
-/// edge-on lose about `ε / cos` of the grazing angle, as the inputs' own
-/// rounding does (measured in the `disk-grazing` family).
+/// Against a 256-bit reference on the same `f32` inputs (Lambert's contour
+/// in its plain closed form; `examples/accuracy`, families `xdisk-*`,
+/// `cargo run --release --bin report -- --short`): disks wholly in front,
+/// median 0.45 ulp, at most 8.5 ulp (5000 cases); straddling disks
+/// near, far and tiny (radius down to 1e-6 of the distance), median 0.25
+/// ulp, at most 0.5 ulp (2000 cases each; the `f64` path, correctly
+/// rounded to `f32`);
+/// receivers grazing the disk's plane or disks grazing the tangent plane
+/// (1e-6…1e-2), at most 6.2 ulp: the plain path hands grazing poses to the
+/// `f64` one, so the `ε / cos` growth of an `f32` formulation does not
+/// appear. Dark poses give exactly 0. Checked against an `f64` area
+/// quadrature of the clipped disk (itself checked against Howell's coaxial
+/// and offset closed forms) by `tests/point_to_disk_exact.rs`.
+///
+/// # Cost on cores without double precision
+///
+/// The `f64` path (straddling disks, grazing or extreme poses) runs on
+/// software floating point on cores without a double-precision FPU
+/// (Cortex-M0, M4F): correct there, but many times slower than the `f32`
+/// path that disks clearly in front take.
 #[inline]
 pub fn point_to_disk_exact(
     receiver: Vec3,
