@@ -22,6 +22,11 @@ mod cases;
 #[path = "../../tests/common/surface.rs"]
 mod surface;
 
+/// The exact disk's `f64` area quadrature (`tests/common/disk.rs`), which
+/// names the oracle as `super::oracle`.
+#[path = "../../tests/common/disk.rs"]
+mod disk;
+
 mod surfaces_vectors;
 
 use cases::{CLIP_N, Op, evaluate, fingerprint};
@@ -71,12 +76,14 @@ fn main() {
     println!("cargo:rerun-if-changed=../../tests/common/oracle.rs");
     println!("cargo:rerun-if-changed=../../tests/common/surface.rs");
     println!("cargo:rerun-if-changed=surfaces_vectors.rs");
+    println!("cargo:rerun-if-changed=../../tests/common/disk.rs");
 
     let mut t = Table::default();
     published(&mut t);
     random(&mut t);
     errors(&mut t);
     surfaces_vectors::cases(&mut t);
+    exact_disks(&mut t);
     fs::write(out.join("vectors.rs"), t.finish()).expect("write vectors.rs");
 }
 
@@ -184,6 +191,20 @@ fn op_text(op: &Op) -> String {
             vlit(c),
             vlit(nc),
             f32lit(area)
+        ),
+        Op::DiskExact {
+            p,
+            n,
+            c,
+            nc,
+            radius,
+        } => format!(
+            "Op::DiskExact {{ p: {}, n: {}, c: {}, nc: {}, radius: {} }}",
+            vlit(p),
+            vlit(n),
+            vlit(c),
+            vlit(nc),
+            f32lit(radius)
         ),
         Op::DiskVisible {
             p,
@@ -1069,4 +1090,127 @@ fn errors(t: &mut Table) {
         },
         W::Vertices(kept, 1e-6),
     );
+}
+
+// ----------------------------------------------------------- exact disk --
+
+/// `point_to_disk_exact`: Howell's coaxial disk, wholly-in-front and
+/// straddling random poses against the `f64` area quadrature of the clipped
+/// disk (`tests/common/disk.rs`, 1e-9 relative; the vectors allow 4 ulp
+/// plus 1e-8 relative), dark poses (exactly 0) and the errors.
+fn exact_disks(t: &mut Table) {
+    let (o, z) = (v(0.0, 0.0, 0.0), v(0.0, 0.0, 1.0));
+    for (r, h) in [(1.0_f32, 1.0_f32), (0.1, 1.0), (3.0, 1.0)] {
+        t.push(
+            "exact disk: coaxial (Howell)",
+            Op::DiskExact {
+                p: o,
+                n: z,
+                c: v(0.0, 0.0, h),
+                nc: -z,
+                radius: r,
+            },
+            W::Value(
+                oracle::coaxial_disk(f64::from(r), f64::from(h)),
+                PUB_REL,
+                0.0,
+            ),
+        );
+    }
+    let mut rng = Rng(SEED ^ 0xD15C);
+    let mut made = [0; 3];
+    while made.iter().sum::<usize>() < 48 {
+        let p = V3::new(
+            rng.range(-1.0, 1.0),
+            rng.range(-1.0, 1.0),
+            rng.range(-1.0, 1.0),
+        );
+        let n = rng.direction();
+        let m = rng.direction();
+        let radius = 10f64.powf(rng.range(-3.0, 0.5));
+        let dist = radius * 10f64.powf(rng.range(-1.0, 2.0));
+        let c = p.add(rng.direction().scale(dist));
+        let d = c.sub(p);
+        let s = n.cross(m).norm();
+        let delta = -d.dot(m);
+        let zc = n.dot(d);
+        let kind = if delta > 0.05 * dist && zc > radius * s * 1.01 {
+            0
+        } else if delta > 0.05 * dist && zc.abs() < radius * s * 0.99 && s > 0.05 {
+            1
+        } else if delta < -0.01 * dist || zc < -radius * s - 0.01 * dist {
+            2
+        } else {
+            continue;
+        };
+        if made[kind] >= 16 {
+            continue;
+        }
+        made[kind] += 1;
+        let (p3, n3, c3, m3) = (to32(p), to32(n), to32(c), to32(m));
+        let r3 = radius as f32;
+        let (p, n, c, m) = (to64(p3), to64(n3), to64(c3), to64(m3));
+        let want = if kind == 2 {
+            0.0
+        } else {
+            disk::disk_quadrature_tol(p, n, c, m, f64::from(r3), 1e-9)
+        };
+        let ulp = f64::from(f32::EPSILON) * want;
+        t.push(
+            [
+                "exact disk: in front",
+                "exact disk: straddling",
+                "exact disk: dark",
+            ][kind],
+            Op::DiskExact {
+                p: p3,
+                n: n3,
+                c: c3,
+                nc: m3,
+                radius: r3,
+            },
+            W::Value(want, 1e-8, 4.0 * ulp),
+        );
+    }
+    let op = |n: Vec3, c: Vec3, nc: Vec3, radius: f32| Op::DiskExact {
+        p: o,
+        n,
+        c,
+        nc,
+        radius,
+    };
+    t.push(
+        "exact disk: radius 0",
+        op(z, z, -z, 0.0),
+        W::Value(0.0, 0.0, 0.0),
+    );
+    for (name, case, err) in [
+        (
+            "error: exact disk NaN centre",
+            op(z, v(f32::NAN, 0.0, 1.0), -z, 1.0),
+            Error::NonFinite,
+        ),
+        (
+            "error: exact disk infinite radius",
+            op(z, z, -z, f32::INFINITY),
+            Error::NonFinite,
+        ),
+        (
+            "error: exact disk negative radius",
+            op(z, z, -z, -1.0),
+            Error::NegativeRadius,
+        ),
+        (
+            "error: exact disk zero receiver normal",
+            op(o, z, -z, 1.0),
+            Error::ZeroNormal,
+        ),
+        (
+            "error: exact disk zero disk normal",
+            op(z, z, o, 1.0),
+            Error::ZeroNormal,
+        ),
+    ] {
+        t.push(name, case, W::Err(err));
+    }
 }

@@ -23,6 +23,14 @@ pub enum Op {
         nc: Vec3,
         area: f32,
     },
+    /// `point_to_disk_exact(p, n, c, nc, radius)`.
+    DiskExact {
+        p: Vec3,
+        n: Vec3,
+        c: Vec3,
+        nc: Vec3,
+        radius: f32,
+    },
     /// `point_to_disk_visible(p, n, c, nc, area, |_, _| vis)`.
     DiskVisible {
         p: Vec3,
@@ -94,6 +102,7 @@ impl Op {
         match self {
             Op::Kernel { .. } => Function::PointToPoint,
             Op::Disk { .. } => Function::PointToDisk,
+            Op::DiskExact { .. } => Function::PointToDiskExact,
             Op::DiskVisible { .. } => Function::PointToDiskVisible,
             Op::Polygon { .. } => Function::PointToPolygon,
             Op::PolygonDisks { .. } => Function::PointToPolygonDisks,
@@ -123,11 +132,12 @@ pub enum Function {
     ProjectedSolidAngle,
     PolygonToPolygon,
     ViewFactorRows,
+    PointToDiskExact,
 }
 
 impl Function {
     /// Every public function, in report order.
-    pub const ALL: [Function; 12] = [
+    pub const ALL: [Function; 13] = [
         Function::PointToPoint,
         Function::PointToDisk,
         Function::PointToDiskVisible,
@@ -140,6 +150,7 @@ impl Function {
         Function::ProjectedSolidAngle,
         Function::PolygonToPolygon,
         Function::ViewFactorRows,
+        Function::PointToDiskExact,
     ];
 
     /// The function's name in the crate.
@@ -157,6 +168,7 @@ impl Function {
             Function::ProjectedSolidAngle => "projected_solid_angle",
             Function::PolygonToPolygon => "polygon_to_polygon",
             Function::ViewFactorRows => "view_factor_rows",
+            Function::PointToDiskExact => "point_to_disk_exact",
         }
     }
 
@@ -189,6 +201,13 @@ pub fn evaluate(op: &Op) -> Outcome {
     match *op {
         Op::Kernel { p, n, q, nq } => call::kernel(p, n, q, nq),
         Op::Disk { p, n, c, nc, area } => call::disk(p, n, c, nc, area),
+        Op::DiskExact {
+            p,
+            n,
+            c,
+            nc,
+            radius,
+        } => call::disk_exact(p, n, c, nc, radius),
         Op::DiskVisible {
             p,
             n,
@@ -236,9 +255,9 @@ pub mod call {
     use super::{CLIP_N, MATRIX_N, Outcome, copy};
     use formfactor::{
         Error, Tolerance, Unoccluded, Vec3, clip_polygon, is_wholly_behind, pair_is_culled,
-        point_to_disk, point_to_disk_visible, point_to_point, point_to_polygon,
-        point_to_polygon_disks, polygon_to_polygon_with, projected_solid_angle, view_factor_rows,
-        with_visibility,
+        point_to_disk, point_to_disk_exact, point_to_disk_visible, point_to_point,
+        point_to_polygon, point_to_polygon_disks, polygon_to_polygon_with, projected_solid_angle,
+        view_factor_rows, with_visibility,
     };
 
     fn value(r: Result<f32, Error>) -> Outcome {
@@ -263,6 +282,11 @@ pub mod call {
     #[inline(never)]
     pub fn disk(p: Vec3, n: Vec3, c: Vec3, nc: Vec3, area: f32) -> Outcome {
         value(point_to_disk(p, n, c, nc, area))
+    }
+
+    #[inline(never)]
+    pub fn disk_exact(p: Vec3, n: Vec3, c: Vec3, nc: Vec3, radius: f32) -> Outcome {
+        value(point_to_disk_exact(p, n, c, nc, radius))
     }
 
     #[inline(never)]

@@ -5,8 +5,9 @@
 
 use formfactor::{
     Tolerance, Unoccluded, Vec3, clip_polygon, is_wholly_behind, pair_is_culled, point_to_disk,
-    point_to_disk_visible, point_to_point, point_to_polygon, point_to_polygon_disks,
-    polygon_to_polygon_with, projected_solid_angle, view_factor_rows, with_visibility,
+    point_to_disk_exact, point_to_disk_visible, point_to_point, point_to_polygon,
+    point_to_polygon_disks, polygon_to_polygon_with, projected_solid_angle, view_factor_rows,
+    with_visibility,
 };
 
 use crate::volatile::{input, polygon, sink, sink_bool, sink_result, sink_vec3};
@@ -39,6 +40,7 @@ pub const FUNCTIONS: &[&str] = &[
     "self_test_panic",
     "polygon_to_polygon",
     "view_factor_rows",
+    "point_to_disk_exact",
 ];
 
 /// The functions the probe calls: `FORMFACTOR_PROBE_ONLY`, a
@@ -164,6 +166,10 @@ pub fn exercise<const EMPTY: bool>() {
     }
     if !EMPTY && const { on("point_to_disk") } {
         sink_result(point_to_disk(p, n, q, nq, area));
+    }
+    if !EMPTY && const { on("point_to_disk_exact") } {
+        // The radius from the area input.
+        sink_result(point_to_disk_exact(p, n, q, nq, area));
     }
     if !EMPTY && const { on("point_to_disk_visible") } {
         sink_result(point_to_disk_visible(p, n, q, nq, area, &mut hook));
