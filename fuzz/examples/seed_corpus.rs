@@ -105,6 +105,44 @@ fn main() {
     };
     write(&d, "nan", &input);
 
+    // The exact disk: the published disks by radius, a straddling tilted
+    // disk, radius 0, and a NaN.
+    let d = dir("point_to_disk_exact");
+    for (i, c) in DISK_CASES.iter().enumerate() {
+        let input = DiskInput {
+            receiver: zero,
+            receiver_normal: z,
+            center: bits(Vec3::new(c.offset, 0.0, c.h)),
+            disk_normal: bits(-Vec3::Z),
+            area: c.r.to_bits(),
+            visible: HALF,
+            form_factor: 0,
+            share: 0,
+        };
+        write(&d, &format!("case_{i}"), &input);
+    }
+    let tilted = DiskInput {
+        receiver: zero,
+        receiver_normal: z,
+        center: bits(Vec3::new(2.0, 0.0, 0.1)),
+        disk_normal: bits(Vec3::new(-0.8, 0.0, -0.6)),
+        area: 1.0_f32.to_bits(),
+        visible: HALF,
+        form_factor: 0,
+        share: 0,
+    };
+    write(&d, "straddling", &tilted);
+    let zero_radius = DiskInput {
+        area: 0,
+        ..tilted.clone()
+    };
+    write(&d, "radius_0", &zero_radius);
+    let nan_radius = DiskInput {
+        area: f32::NAN.to_bits(),
+        ..tilted
+    };
+    write(&d, "nan", &nan_radius);
+
     // The published polygons, as raw input (receiver 0, normal +z).
     let raw = |case: usize| RawPolygon::from_vertices(&polygon(case));
     let d = dir("point_to_polygon");
