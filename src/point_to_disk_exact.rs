@@ -99,10 +99,12 @@ use crate::vec3::Vec3;
 /// Against a 256-bit reference on the same `f32` inputs (Lambert's contour
 /// in its plain closed form; `examples/accuracy`, families `xdisk-*`,
 /// `cargo run --release --bin report -- --short`): disks wholly in front,
-/// median 0.45 ulp, at most 8.5 ulp (5000 cases); straddling disks
+/// median 0.45 ulp, at most 8.5 ulp (5000 cases; the full report's
+/// 50 000: median 0.44, at most 15.4 ulp, every case within a twentieth of
+/// `8 floor + 64 (ulp + 2⁻²⁴)`); straddling disks
 /// near, far and tiny (radius down to 1e-6 of the distance), median 0.25
 /// ulp, at most 0.5 ulp (2000 cases each; the `f64` path, correctly
-/// rounded to `f32`);
+/// rounded to `f32`; 20 000 each in the full report: at most 5.3 ulp);
 /// receivers grazing the disk's plane or disks grazing the tangent plane
 /// (1e-6…1e-2), at most 6.2 ulp: the plain path hands grazing poses to the
 /// `f64` one, so the `ε / cos` growth of an `f32` formulation does not

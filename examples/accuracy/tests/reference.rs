@@ -5,6 +5,11 @@
 #[path = "../../../tests/common/oracle.rs"]
 mod oracle;
 
+/// The crate's `f64` area quadrature of the clipped disk (it names the
+/// oracle as `super::oracle`).
+#[path = "../../../tests/common/disk.rs"]
+mod disk;
+
 use formfactor_accuracy::cases::{Case, FAMILIES};
 use formfactor_accuracy::reference::{self, Reference};
 use formfactor_accuracy::rng::Rng;
@@ -227,6 +232,60 @@ fn ill_conditioned_sources_are_exactly_planar() {
                     fam.name
                 );
             }
+        }
+    }
+}
+
+#[test]
+fn exact_disk_against_howell_and_area_quadrature() {
+    let z = [0.0_f32, 0.0, 1.0];
+    let down = [0.0_f32, 0.0, -1.0];
+    let o = [0.0_f32; 3];
+    for (r, h) in [(1.0_f32, 1.0_f32), (0.1, 1.0), (3.0, 1.0)] {
+        close(
+            value(reference::exact_disk(o, z, [0.0, 0.0, h], down, r)),
+            oracle::coaxial_disk(f64::from(r), f64::from(h)),
+            1e-14,
+            "coaxial disk",
+        );
+    }
+    for (r, h, a) in [
+        (1.0_f32, 1.0_f32, 1.0_f32),
+        (0.1, 1.0, 5.0),
+        (2.0, 0.5, 1.0),
+    ] {
+        let want = oracle::offset_disk(f64::from(r), f64::from(h), f64::from(a));
+        close(
+            value(reference::exact_disk(o, z, [a, 0.0, h], down, r)),
+            want,
+            1e-12 * want.max(1e-3),
+            "offset disk",
+        );
+    }
+    // The xdisk families, sampled (grazing poses left out: the quadrature
+    // is slow there): the 256-bit contour against the f64 area quadrature
+    // (its target 1e-10; asserted 1e-8 of the result, plus 1e-15).
+    let v = |a: [f32; 3]| oracle::V3::new(f64::from(a[0]), f64::from(a[1]), f64::from(a[2]));
+    for (fi, fam) in FAMILIES.iter().enumerate() {
+        if !fam.name.starts_with("xdisk") || fam.name == "xdisk-graze" {
+            continue;
+        }
+        for i in 0..8 {
+            let Case::DiskExact { p, n, c, m, radius } =
+                (fam.make)(&mut Rng::for_case(20_250_505, fi, i))
+            else {
+                panic!("{} makes no exact disk", fam.name);
+            };
+            let r = value(reference::exact_disk(p, n, c, m, radius));
+            // The quadrature does not converge in reasonable time for disks
+            // below 1e-4 of their distance (the 256-bit contour has no such
+            // limit; those are left to the crate's agreement with it).
+            let d = v(c).sub(v(p)).norm();
+            if f64::from(radius) < 1e-4 * d {
+                continue;
+            }
+            let q = disk::disk_quadrature_tol(v(p), v(n), v(c), v(m), f64::from(radius), 1e-10);
+            close(r, q, 1e-8 * q + 1e-15, &format!("{} case {i}", fam.name));
         }
     }
 }
