@@ -159,6 +159,9 @@ fn agrees_with_quadrature() {
         if matches!(fam.name, "disk" | "kernel" | "tiny-far" | "huge-close") {
             continue; // tiny or huge sources are beyond the quadrature's reach
         }
+        if fam.name.starts_with("xdisk") {
+            continue; // exact disks: exact_disk_against_howell_and_area_quadrature
+        }
         for i in 0..40 {
             let Case::Polygon { p, n, v } = (fam.make)(&mut Rng::for_case(7, f, i)) else {
                 panic!("{} is not a polygon family", fam.name);
