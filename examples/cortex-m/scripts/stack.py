@@ -150,6 +150,7 @@ WRAPPERS = [
     ("kernel", "point_to_point"),
     ("disk", "point_to_disk"),
     ("disk_visible", "point_to_disk_visible"),
+    ("disk_exact", "point_to_disk_exact"),
     ("polygon", "point_to_polygon"),
     ("polygon_disks", "point_to_polygon_disks"),
     ("clip", "clip_polygon"),
