@@ -9,6 +9,7 @@
 //! |---|---|
 //! | [`point_to_point`] | the differential kernel `cos θr cos θs / (π r²)`, zero when either side faces away |
 //! | [`point_to_disk`] | the point-to-disk approximation `A cos θr cos θs / (π d² + A)` |
+//! | [`point_to_disk_exact`] | the exact point-to-disk form factor, any orientation, clipped to the receiver's tangent plane |
 //! | [`point_to_disk_visible`] | the same times the caller's visibility `vis(r, s)` |
 //! | [`point_to_polygon`] | the exact point-to-polygon form factor (Lambert's contour sum), clipped to the receiver's tangent plane |
 //! | [`point_to_polygon_many`] | the same for one source and many receivers (a map or a form-factor row), in vector lanes |
@@ -155,6 +156,7 @@ mod lanes;
 mod math;
 mod plane;
 mod point_to_disk;
+mod point_to_disk_exact;
 mod point_to_point;
 mod point_to_polygon;
 mod point_to_polygon_many;
@@ -176,6 +178,7 @@ pub use error::Error;
 pub use heapless;
 pub use plane::PLANARITY_TOLERANCE;
 pub use point_to_disk::{point_to_disk, point_to_disk_visible};
+pub use point_to_disk_exact::point_to_disk_exact;
 pub use point_to_point::point_to_point;
 pub use point_to_polygon::point_to_polygon;
 pub use point_to_polygon_many::point_to_polygon_many;

@@ -1,0 +1,507 @@
+//! The exact form factor from a differential area to a disk, clipped to
+//! the receiver's tangent plane.
+//!
+//! A disk wholly in front of the tangent plane has a closed form (the
+//! integral of Lambert's contour around the whole rim), written here
+//! without its cancelling difference; in the common case (ordinary scales,
+//! well-conditioned heights, the disk clearly clear of the tangent plane)
+//! it is evaluated in `f32`. Every other case goes to one `f64` path: the
+//! whole disk's closed form again, or for a disk straddling the plane the
+//! visible circular segment, one of two ways:
+//!
+//! - for a disk that is not small against its distance, Lambert's contour
+//!   integral over the visible arc in closed form (its three terms — the
+//!   constant, `cos` and `sin` parts of a rational function of the rim
+//!   angle — as an angle, an angle difference and a `log1p`, each written so
+//!   that nothing divides by a vanishing quantity) plus the chord, which
+//!   lies in the tangent plane and contributes exactly the angle it
+//!   subtends. Its arc and chord terms cancel by up to a factor of about
+//!   `|c| / R` (and more in the near field): `f64` keeps that far below
+//!   the `f32` result's rounding;
+//! - for a small disk (radius at most 1/16 of the distance), the area
+//!   integral of the kernel over the smaller of the two segments, whose
+//!   integrand has one sign, by a fixed 6 × 4-point Gauss rule after a
+//!   substitution that removes the rim's square-root singularity; when the
+//!   visible segment is the larger one, the whole disk's closed form plus
+//!   the hidden segment's magnitude. Nothing cancels there.
+//!
+//! Sources: Lambert's contour integral (J. H. Lambert, *Photometria*,
+//! 1760), e.g. in M. F. Modest, *Radiative Heat Transfer*, ch. 4; the
+//! element-to-disk closed forms in J. R. Howell's catalogue of
+//! configuration factors (element to parallel coaxial and offset disks).
+
+use core::f64::consts::PI;
+
+use crate::error::Error;
+use crate::math::{Backend, Libm};
+use crate::point_to_polygon::unit_interval;
+use crate::vec3::Vec3;
+
+/// The exact form factor from a differential receiver to a one-sided disk,
+/// clipped to the receiver's tangent plane.
+///
+/// ```text
+/// F = (1/π) ∫_disk max(0, cos θr) · cos θs / r² dA
+///
+/// wholly in front (z_c ≥ R s):
+///   F = R² (μ Y + 2 δ z_c) / (S (A + S))
+///   c = center − receiver,  δ = −c·m̂,  z_c = c·n̂,  μ = −n̂·m̂,  s = |n̂ × m̂|
+///   ρ = |c × m̂|,  L∓ = √((ρ ∓ R)² + δ²),  S = L₋ L₊,  A = |c|² + R²
+///   X = (R − ρ)(R + ρ) − δ²,  Y = X + S  (X ≥ 0),  Y = 4 R² δ² / (S − X)  (X < 0)
+///
+/// straddling (|z_c| < R s): the visible circular segment, by Lambert's
+///   contour F = (1/2π) ∮ n̂ · (dr × r) / |r|² over its arc and chord
+///   (the chord, in the tangent plane, gives the angle it subtends), or
+///   for R ≤ |c|/16 by a Gauss rule on the smaller segment's area
+/// ```
+///
+/// Coaxial and parallel (`ρ = 0`, `μ = 1`) this is Howell's
+/// `R² / (R² + h²)`.
+///
+/// # Which disk function to use
+///
+/// Use this function for the form factor of a real disk — round
+/// luminaires, ports and openings — at any size, distance and orientation,
+/// a disk straddling the receiver's horizon included. It costs less than
+/// [`point_to_disk`](crate::point_to_disk) for a disk wholly in front (336
+/// against 800 instructions per call, callgrind, on the accuracy report's
+/// `xdisk-front` cases) and about the same for straddling ones (920
+/// against 1182), measured by `examples/accuracy/scripts/disk_bench.sh`.
+/// [`point_to_disk`](crate::point_to_disk) is the seed's approximation
+/// `A cos θr cos θs / (π d² + A)`, exact only on the axis of a parallel
+/// disk and unable to clip: keep it where the disk is a stand-in for a small piece of
+/// a larger source, as when each ray of a ray tracer samples a small disk
+/// ([`point_to_polygon_disks`](crate::point_to_polygon_disks)), and for
+/// [`point_to_disk_visible`](crate::point_to_disk_visible)'s one
+/// visibility query per disk.
+///
+/// # Conventions
+///
+/// `receiver_normal` points into the receiving hemisphere; `disk_normal`
+/// points out of the disk's emitting face (the disk is one-sided); neither
+/// needs unit length. `radius` is in the units of the positions.
+///
+/// # Domain and range
+///
+/// Any finite input; the result is in `[0, 1]`. It is exactly `0.0` when
+/// the receiver is behind the disk's plane or in it (the receiver at the
+/// disk's centre included), when the disk is wholly behind the tangent
+/// plane (touching it from behind included), and for `radius == 0.0`.
+///
+/// # Errors
+///
+/// [`Error::NonFinite`] for a NaN or infinite input (the radius included),
+/// then [`Error::NegativeRadius`] for a negative radius, then
+/// [`Error::ZeroNormal`] for a zero normal.
+///
+/// # Accuracy
+///
+/// Against a 256-bit reference on the same `f32` inputs (Lambert's contour
+/// in its plain closed form; `examples/accuracy`, families `xdisk-*`,
+/// `cargo run --release --bin report -- --short`): disks wholly in front,
+/// median 0.45 ulp, at most 8.5 ulp (5000 cases; the full report's
+/// 50 000: median 0.44, at most 15.4 ulp, every case within a twentieth of
+/// `8 floor + 64 (ulp + 2⁻²⁴)`); straddling disks
+/// near, far and tiny (radius down to 1e-6 of the distance), median 0.25
+/// ulp, at most 0.5 ulp (2000 cases each; the `f64` path, correctly
+/// rounded to `f32`; 20 000 each in the full report: at most 5.3 ulp);
+/// receivers grazing the disk's plane or disks grazing the tangent plane
+/// (1e-6…1e-2), at most 6.2 ulp: the plain path hands grazing poses to the
+/// `f64` one, so the `ε / cos` growth of an `f32` formulation does not
+/// appear. Dark poses give exactly 0. Checked against an `f64` area
+/// quadrature of the clipped disk (itself checked against Howell's coaxial
+/// and offset closed forms) by `tests/point_to_disk_exact.rs`.
+///
+/// # Cost on cores without double precision
+///
+/// The `f64` path (straddling disks, grazing or extreme poses) runs on
+/// software floating point on cores without a double-precision FPU
+/// (Cortex-M0, M4F): correct there, but many times slower than the `f32`
+/// path that disks clearly in front take.
+#[inline]
+pub fn point_to_disk_exact(
+    receiver: Vec3,
+    receiver_normal: Vec3,
+    center: Vec3,
+    disk_normal: Vec3,
+    radius: f32,
+) -> Result<f32, Error> {
+    // Every input finite: `x · 0` is 0 for finite `x`, NaN otherwise.
+    let zero = receiver * 0.0 + receiver_normal * 0.0 + center * 0.0 + disk_normal * 0.0;
+    if !(zero.x + zero.y + zero.z + radius * 0.0 == 0.0) {
+        return Err(Error::NonFinite);
+    }
+    if radius < 0.0 {
+        return Err(Error::NegativeRadius);
+    }
+    if receiver_normal == Vec3::ZERO || disk_normal == Vec3::ZERO {
+        return Err(Error::ZeroNormal);
+    }
+    if radius == 0.0 {
+        return Ok(0.0);
+    }
+    match plain(receiver, receiver_normal, center, disk_normal, radius) {
+        Some(f) => Ok(f),
+        None => Ok(careful(
+            receiver,
+            receiver_normal,
+            center,
+            disk_normal,
+            radius,
+        )),
+    }
+}
+
+/// Whether a squared length lies in `[2^-2b, 2^2b]`, compared on the bits
+/// (non-negative floats order as their bits).
+#[inline]
+fn in_range(x2: f32, b: u32) -> bool {
+    let bits = x2.to_bits();
+    let lo = (127 - 2 * b) << 23;
+    let hi = (127 + 2 * b) << 23;
+    bits.wrapping_sub(lo) <= hi - lo
+}
+
+/// `a · b` when well conditioned (its terms' magnitudes sum to at most
+/// twice the result, so the rounding of the products, of the sum and of
+/// the separation itself stays a few ε of it), else `None`.
+#[inline]
+fn conditioned_dot(a: Vec3, b: Vec3) -> Option<f32> {
+    let (x, y, z) = (a.x * b.x, a.y * b.y, a.z * b.z);
+    let s = x + y + z;
+    (s.abs() * 2.0 >= x.abs() + y.abs() + z.abs()).then_some(s)
+}
+
+/// The whole disk's closed form in `f32` for the common case: inputs of
+/// ordinary size, the disk clearly in front of or behind the tangent plane,
+/// the receiver clearly off the disk's plane, both heights well
+/// conditioned. `None` hands the case to [`careful`].
+#[inline]
+fn plain(receiver: Vec3, nv: Vec3, center: Vec3, mv: Vec3, r: f32) -> Option<f32> {
+    let c = center - receiver;
+    let (c2, n2, m2, r2) = (
+        c.length_squared(),
+        nv.length_squared(),
+        mv.length_squared(),
+        r * r,
+    );
+    if !(in_range(c2, 15) && in_range(r2, 15) && in_range(n2, 20) && in_range(m2, 20)) {
+        return None;
+    }
+    let dm = conditioned_dot(c, mv)?;
+    if dm >= 0.0 {
+        // The receiver behind the disk's plane or in it (the sign of a
+        // well-conditioned product is exact).
+        return Some(0.0);
+    }
+    let dn = conditioned_dot(c, nv)?;
+    // s² = |n × m|² / (|n|² |m|²), compared as z_c² against R² s².
+    let q2 = nv.cross(mv).length_squared();
+    let zc2 = dn * dn * m2;
+    let rs2 = r2 * q2;
+    // A margin of 2⁻¹⁰ on either side: near-tangent disks go the careful
+    // way, which decides with the exact separation.
+    if zc2 * (1.0 - 1.0 / 1024.0) <= rs2 {
+        return None;
+    }
+    if dn < 0.0 {
+        return Some(0.0);
+    }
+    // The receiver not grazing the disk's plane: δ ≥ 2⁻¹⁰ |c|.
+    let dm2 = dm * dm;
+    if dm2 * 1_048_576.0 < c2 * m2 {
+        return None;
+    }
+    let inv_m = 1.0 / Libm::sqrt(m2);
+    let inv_n = 1.0 / Libm::sqrt(n2);
+    let d = -dm * inv_m;
+    let zc = dn * inv_n;
+    let mu = -nv.dot(mv) * (inv_n * inv_m);
+    let rho = Libm::sqrt(c.cross(mv).length_squared()) * inv_m;
+    Some(unit_interval(whole32(rho, d, zc, mu, r, c2)))
+}
+
+/// The whole disk's closed form in `f32` (see [`point_to_disk_exact`]).
+#[inline]
+fn whole32(rho: f32, d: f32, zc: f32, mu: f32, r: f32, c2: f32) -> f32 {
+    let lm = Libm::sqrt((rho - r) * (rho - r) + d * d);
+    let lp = Libm::sqrt((rho + r) * (rho + r) + d * d);
+    let s = lm * lp;
+    let x = (r - rho) * (r + rho) - d * d;
+    let y = if x >= 0.0 {
+        x + s
+    } else {
+        4.0 * r * r * d * d / (s - x)
+    };
+    r * r * (mu * y + 2.0 * d * zc) / (s * (c2 + r * r + s))
+}
+
+/// Every case the plain path leaves (straddling disks, grazing receivers,
+/// extreme scales, ill-conditioned heights), in `f64`: the separation of
+/// two `f32` points is exact there (or within `2⁻⁵³` of the larger), no
+/// square of an `f32` over- or underflows, and the straddling closed form
+/// keeps about 16 digits less the cancellation between its arc and chord
+/// terms (a factor of about `d / R`), far below `f32` rounding.
+#[cold]
+#[inline(never)]
+fn careful(receiver: Vec3, nv: Vec3, center: Vec3, mv: Vec3, radius: f32) -> f32 {
+    let c = D3::of(center).sub(D3::of(receiver));
+    let n = D3::of(nv);
+    let n = n.scale(1.0 / libm::sqrt(n.dot(n)));
+    let m = D3::of(mv);
+    let m = m.scale(1.0 / libm::sqrt(m.dot(m)));
+    let delta = -c.dot(m);
+    let r = f64::from(radius);
+    if !(delta > 0.0) {
+        return 0.0;
+    }
+    let zc = c.dot(n);
+    let q = n.cross(m);
+    let s = libm::sqrt(q.dot(q));
+    let rs = r * s;
+    let disk = Disk::new(c, n, m, delta, zc, r);
+    let f = if zc >= rs {
+        disk.whole()
+    } else if zc <= -rs {
+        0.0
+    } else {
+        // Straddling (so s > 0): b along the chord, a the steepest ascent
+        // of height in the disk's plane (n·a = s).
+        let b = q.scale(1.0 / s);
+        let a = m.cross(b);
+        let xi0 = -zc / rs;
+        if r * 16.0 <= libm::sqrt(disk.c2) {
+            disk.small_segment(a, b, s, xi0)
+        } else {
+            disk.arc_and_chord(a, b, xi0)
+        }
+    };
+    unit_interval(f as f32)
+}
+
+/// A vector in `f64`, for [`careful`].
+#[derive(Clone, Copy)]
+struct D3 {
+    x: f64,
+    y: f64,
+    z: f64,
+}
+
+impl D3 {
+    #[inline]
+    fn of(v: Vec3) -> D3 {
+        D3 {
+            x: f64::from(v.x),
+            y: f64::from(v.y),
+            z: f64::from(v.z),
+        }
+    }
+    #[inline]
+    fn add(self, o: D3) -> D3 {
+        D3 {
+            x: self.x + o.x,
+            y: self.y + o.y,
+            z: self.z + o.z,
+        }
+    }
+    #[inline]
+    fn sub(self, o: D3) -> D3 {
+        D3 {
+            x: self.x - o.x,
+            y: self.y - o.y,
+            z: self.z - o.z,
+        }
+    }
+    #[inline]
+    fn scale(self, k: f64) -> D3 {
+        D3 {
+            x: self.x * k,
+            y: self.y * k,
+            z: self.z * k,
+        }
+    }
+    #[inline]
+    fn dot(self, o: D3) -> f64 {
+        self.x * o.x + self.y * o.y + self.z * o.z
+    }
+    #[inline]
+    fn cross(self, o: D3) -> D3 {
+        D3 {
+            x: self.y * o.z - self.z * o.y,
+            y: self.z * o.x - self.x * o.z,
+            z: self.x * o.y - self.y * o.x,
+        }
+    }
+}
+
+/// A disk seen from the receiver at the origin, in `f64`.
+struct Disk {
+    /// Centre, and its squared distance.
+    c: D3,
+    c2: f64,
+    /// Unit normals of the receiver and the disk.
+    n: D3,
+    m: D3,
+    /// `δ`, `z_c`, `R`, `μ = −n·m`.
+    delta: f64,
+    zc: f64,
+    r: f64,
+    mu: f64,
+    /// `c + δ m`, the foot-to-centre vector in the disk's plane, and its
+    /// length `ρ`.
+    cp: D3,
+    rho: f64,
+}
+
+impl Disk {
+    #[inline]
+    fn new(c: D3, n: D3, m: D3, delta: f64, zc: f64, r: f64) -> Disk {
+        let cm = c.cross(m);
+        Disk {
+            c,
+            c2: c.dot(c),
+            n,
+            m,
+            delta,
+            zc,
+            r,
+            mu: -n.dot(m),
+            cp: c.add(m.scale(delta)),
+            rho: libm::sqrt(cm.dot(cm)),
+        }
+    }
+
+    /// `(L₋, L₊, S, A)`.
+    #[inline]
+    fn lengths(&self) -> (f64, f64, f64, f64) {
+        let (rho, r, d) = (self.rho, self.r, self.delta);
+        let lm = libm::sqrt((rho - r) * (rho - r) + d * d);
+        let lp = libm::sqrt((rho + r) * (rho + r) + d * d);
+        (lm, lp, lm * lp, self.c2 + r * r)
+    }
+
+    /// The whole disk's signed form factor (its closed form).
+    #[inline]
+    fn whole(&self) -> f64 {
+        let (_, _, s, a) = self.lengths();
+        let (r, d, rho) = (self.r, self.delta, self.rho);
+        let x = (r - rho) * (r + rho) - d * d;
+        let y = if x >= 0.0 {
+            x + s
+        } else {
+            4.0 * r * r * d * d / (s - x)
+        };
+        r * r * (self.mu * y + 2.0 * d * self.zc) / (s * (a + s))
+    }
+
+    /// A straddling disk by Lambert's contour over the visible arc and
+    /// the chord.
+    fn arc_and_chord(&self, a: D3, b: D3, xi0: f64) -> f64 {
+        let (r, d) = (self.r, self.delta);
+        let (lm, lp, s, big_a) = self.lengths();
+        // Rim parameter t from e1, the rim point nearest the receiver's
+        // foot: |x(t)|² = A − B cos t.
+        let e1 = if self.rho > 0.0 {
+            self.cp.scale(-1.0 / self.rho)
+        } else {
+            a
+        };
+        let e2 = self.m.cross(e1);
+        let (ct, st) = (a.dot(e1), a.dot(e2));
+        let sp = libm::sqrt((1.0 - xi0) * (1.0 + xi0));
+        let bb = 2.0 * r * self.rho;
+        // The visible arc is t_n ± ψ₀ with cos t_n = ct, cos ψ₀ = ξ₀.
+        // J0 = ∫ dt / (A − B cos t) = Δθ / S (Kepler's anomaly map).
+        let dtheta = 2.0 * libm::atan2(s * sp, big_a * xi0 - bb * ct);
+        let j0 = dtheta / s;
+        // J1 = ∫ cos t / (A − B cos t) = (Δθ − Δt) / B + B Δθ / (S (A + S)),
+        // with (Δθ − Δt) / 2 = atan2(Im, Re) and Im ∝ B.
+        let dl = 2.0 * bb / (lp + lm);
+        let ss = 0.5 * (xi0 - ct);
+        let im_b = sp * (lm * ct - dl * ss) * (2.0 / (lp + lm));
+        let im = im_b * bb;
+        let re = lm * lm + lm * dl * (1.0 - ct * xi0) + dl * dl * ss * xi0;
+        let ratio = if im == 0.0 {
+            1.0 / re
+        } else {
+            libm::atan2(im, re) / im
+        };
+        let j1 = 2.0 * im_b * ratio + bb * dtheta / (s * (big_a + s));
+        // J2 = ∫ sin t / (A − B cos t) = ln(|x₂|² / |x₁|²) / B.
+        let x1 = big_a - bb * (ct * xi0 + st * sp);
+        let g = 2.0 * st * sp / x1;
+        let bg = bb * g;
+        let j2 = g * if bg == 0.0 { 1.0 } else { libm::log1p(bg) / bg };
+        let (a1, a2) = (self.n.dot(e1), self.n.dot(e2));
+        let arc = r * r * self.mu * j0 - r * (self.rho * self.mu + d * a1) * j1 - r * d * a2 * j2;
+        // The chord, from x(t_n + ψ₀) back to x(t_n − ψ₀), in the tangent
+        // plane: the signed angle it subtends.
+        let mid = self.c.add(a.scale(r * xi0));
+        let w = r * sp;
+        let chord = libm::atan2(2.0 * w * self.n.dot(b.cross(mid)), mid.dot(mid) - w * w);
+        (arc + chord) * (0.5 / PI)
+    }
+
+    /// A small straddling disk by a Gauss rule on the smaller segment's
+    /// area, whose integrand has one sign: the arc and chord terms would
+    /// each be about `|c| / R` times larger than the result.
+    fn small_segment(&self, a: D3, b: D3, s: f64, xi0: f64) -> f64 {
+        // Segment {ξ ≥ ξ₁} along a' (the visible one for ξ₀ ≥ 0, else the
+        // hidden one, mirrored).
+        let (ap, xi1) = if xi0 >= 0.0 {
+            (a, xi0)
+        } else {
+            (a.scale(-1.0), -xi0)
+        };
+        let h = 1.0 - xi1;
+        let (r, c2) = (self.r, self.c2);
+        let alpha = 2.0 * r * self.c.dot(ap) / c2;
+        let beta = 2.0 * r * self.c.dot(b) / c2;
+        let u00 = r * r / c2;
+        let sh = libm::sqrt(h);
+        // ξ = 1 − h w², η = w √h √(2 − h w²) v; the integrand is even in w.
+        let mut sum = 0.0;
+        for (&wi, &wwi) in W_NODES.iter().zip(W_WEIGHTS.iter()) {
+            let hw2 = h * wi * wi;
+            let root = libm::sqrt(2.0 - hw2);
+            let eta = wi * sh * root;
+            // |x|² / |c|² = 1 + α ξ + β η + (R / |c|)² (ξ² + η²).
+            let xi = 1.0 - hw2;
+            let u0 = 1.0 + (alpha + u00 * xi) * xi;
+            let u1 = beta * eta;
+            let u2 = u00 * eta * eta;
+            let mut k = 0.0;
+            for (&vj, &wvj) in V_NODES.iter().zip(V_WEIGHTS.iter()) {
+                let even = u0 + u2 * vj * vj;
+                let p = even + u1 * vj;
+                let m = even - u1 * vj;
+                k += wvj * (1.0 / (p * p) + 1.0 / (m * m));
+            }
+            sum += wwi * wi * wi * (1.0 - wi * wi) * root * k;
+        }
+        let seg = sum * (2.0 / PI) * s * self.delta * (r / c2) * (r / c2) * r * h * h * sh;
+        if xi0 >= 0.0 { seg } else { self.whole() + seg }
+    }
+}
+
+/// Positive nodes and weights of the 12-point Gauss–Legendre rule on
+/// `[−1, 1]` (for an even integrand on `[0, 1]`).
+const W_NODES: [f64; 6] = [
+    0.981_560_634_246_719,
+    0.904_117_256_370_475,
+    0.769_902_674_194_305,
+    0.587_317_954_286_617,
+    0.367_831_498_998_180,
+    0.125_233_408_511_469,
+];
+const W_WEIGHTS: [f64; 6] = [
+    0.047_175_336_386_512,
+    0.106_939_325_995_318,
+    0.160_078_328_543_346,
+    0.203_167_426_723_066,
+    0.233_492_536_538_355,
+    0.249_147_045_813_403,
+];
+/// Positive nodes and weights of the 4-point Gauss–Legendre rule.
+const V_NODES: [f64; 2] = [0.861_136_311_594_053, 0.339_981_043_584_856];
+const V_WEIGHTS: [f64; 2] = [0.347_854_845_137_454, 0.652_145_154_862_546];
