@@ -11,7 +11,9 @@ mod common;
 use common::oracle::{V3, area2};
 use common::surface::{self, c11, c14, c41};
 use common::{Rng, frame, poly64, v32};
-use formfactor::{Error, Tolerance, Vec3, polygon_to_polygon, polygon_to_polygon_with};
+use formfactor::{
+    Error, Tolerance, Vec3, polygon_to_polygon, polygon_to_polygon_in, polygon_to_polygon_with,
+};
 
 fn v(x: f32, y: f32, z: f32) -> Vec3 {
     Vec3::new(x, y, z)
@@ -360,6 +362,25 @@ fn sliver(r: &[Vec3], s: &[Vec3]) -> bool {
     front(&r, &s) < 1e-2 || front(&s, &r) < 1e-2
 }
 
+/// The estimate at the default tolerance; where the default leaf array
+/// runs out (pairs nearly touching along a line), the unconverged estimate
+/// must still bound the error, and 256 leaves must converge.
+fn solve(r: &[Vec3], s: &[Vec3], want: f64) -> (formfactor::Estimate, bool) {
+    let e = polygon_to_polygon_with(r, s, &Tolerance::DEFAULT).unwrap();
+    if e.converged {
+        return (e, false);
+    }
+    let err = (e.value as f64 - want).abs();
+    assert!(
+        err <= e.error as f64,
+        "unconverged estimate {:e} below {err:e}: r {r:?} s {s:?}",
+        e.error
+    );
+    let e = polygon_to_polygon_in::<256>(r, s, &Tolerance::DEFAULT).unwrap();
+    assert!(e.converged, "256 leaves: r {r:?} s {s:?}");
+    (e, true)
+}
+
 fn median(mut x: Vec<f64>) -> f64 {
     x.sort_by(|a, b| a.partial_cmp(b).unwrap());
     x.get(x.len() / 2).copied().unwrap_or(0.0)
@@ -397,6 +418,7 @@ fn random_pairs_against_the_reference() {
         let (mut errs, mut ratios, mut evals, mut recips) =
             (Vec::new(), Vec::new(), Vec::new(), Vec::new());
         let mut slivers = Vec::new();
+        let mut unconverged = 0;
         let mut tried = 0;
         while errs.len() < per_family && tried < 20 * per_family {
             tried += 1;
@@ -405,7 +427,8 @@ fn random_pairs_against_the_reference() {
                 continue;
             }
             let want = reference(&r, &s);
-            let e = polygon_to_polygon_with(&r, &s, &Tolerance::DEFAULT).unwrap();
+            let (e, redone) = solve(&r, &s, want);
+            unconverged += usize::from(redone);
             if want < 1e-12 {
                 continue;
             }
@@ -432,8 +455,9 @@ fn random_pairs_against_the_reference() {
                 "{ctx}: estimate {:e} below the error {err:e}",
                 e.error
             );
-            let back = polygon_to_polygon_with(&s, &r, &Tolerance::DEFAULT).unwrap();
             let want_back = reference(&s, &r);
+            let (back, redone) = solve(&s, &r, want_back);
+            unconverged += usize::from(redone);
             let err_back = (back.value as f64 - want_back).abs();
             assert!(
                 err_back <= 3e-6 * want_back,
@@ -474,6 +498,13 @@ fn random_pairs_against_the_reference() {
             evals.iter().cloned().fold(0.0, f64::max),
             recips.iter().cloned().fold(0.0, f64::max),
         );
+        if unconverged > 0 {
+            println!(
+                "{:10} {unconverged} pairs did not converge with the default {} leaves (estimate checked) and were redone with 256",
+                "",
+                formfactor::LEAF_CAPACITY
+            );
+        }
         if !slivers.is_empty() {
             println!(
                 "{:10} {} sliver pairs (estimate checked only): rel err max {:.1e}",
