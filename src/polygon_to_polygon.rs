@@ -16,12 +16,21 @@
 //! shared with the source, where the integrand is singular; global
 //! refinement spends its evaluations there only as far as they pay.
 //!
+//! Two checks keep the estimate honest where the rule has not yet reached
+//! its asymptotic range: a split compares how far its children moved the
+//! value with what the parent's estimate predicted (and scales the
+//! children's estimates up where it moved further), and a triangle whose
+//! longest side exceeds 4 times its distance to the source counts as
+//! unresolved and is split first (the point factor varies there on a
+//! scale the nodes can miss).
+//!
 //! Memory: the leaves live in a fixed array on the stack
-//! ([`LEAF_CAPACITY`] of 40 bytes each, 2.5 KiB). When it is full, the
-//! leaves with the smallest estimates are retired (their values and
-//! estimates summed, no longer refinable) to make room, so the capacity
-//! bounds the stack, not the accuracy; what was retired stays counted in
-//! the returned estimate.
+//! ([`LEAF_CAPACITY`] of 48 bytes each; [`polygon_to_polygon_in`] takes
+//! another count). When it is full, the leaves with the smallest estimates
+//! are retired (their values and estimates summed, no longer refinable)
+//! to make room; what was retired stays counted in the returned estimate,
+//! and the refinement stops, not converged, when the retired estimates
+//! alone pass the tolerance.
 
 use crate::clip::clip_polygon;
 use crate::cull::pair_is_culled;
@@ -124,8 +133,9 @@ impl Estimate {
     };
 }
 
-/// How many leaves the refinement keeps on the stack (40 bytes each);
-/// beyond it the leaves with the smallest error estimates are retired.
+/// How many leaves [`polygon_to_polygon_with`] keeps on the stack (48
+/// bytes each, 2.25 KiB); beyond it the leaves with the smallest error
+/// estimates are retired.
 pub const LEAF_CAPACITY: usize = 48;
 
 /// Leaves are not split below `2⁻¹⁶` of their root triangle's side: below
@@ -193,10 +203,21 @@ const ROUNDING: f32 = 1.0 / 524_288.0;
 ///
 /// # Accuracy
 ///
-/// Within `1e-6` relative on the published cases and `3e-6` relative
-/// (median below `3e-7`) on random pairs against an independent `f64`
-/// reference (`cargo test --release --test polygon_to_polygon --
-/// --nocapture` prints the figures; the README has the table).
+/// Against an independent `f64` reference (nested quadrature, itself
+/// checked against Howell's C-11, C-14 and C-41): the published cases
+/// within `2.2e-7` relative; 360 seeded random pairs (general position,
+/// straddling each other's planes, sharing an edge, far, tiny, large)
+/// within `1.9e-6`, median `7.7e-8`; reciprocity within `1.5e-6`
+/// (`cargo test --release --test polygon_to_polygon -- --nocapture`
+/// prints the figures; the README has the table). Pairs where less than
+/// 1 % of a polygon is in front of the other (slivers) are
+/// ill-conditioned: only the estimate is asserted there. Polygons that
+/// cross each other are not covered by the tests.
+///
+/// Cost, in [`point_to_polygon`] calls on a quad (`bash
+/// examples/surfaces_cost.sh`): about 660 for unit squares 1 apart, 4 650
+/// for perpendicular squares sharing an edge, 4 700 for squares 0.1
+/// apart.
 ///
 /// # Example
 ///
@@ -247,7 +268,15 @@ pub fn polygon_to_polygon(receiver: &[Vec3], source: &[Vec3]) -> Result<f32, Err
 ///
 /// The estimate bounded the true error on every case of the tests
 /// (`tests/polygon_to_polygon.rs`, which print how conservative it is).
-/// Stack: about 3 KiB (the [`LEAF_CAPACITY`] leaves and the evaluation's).
+/// The tests measure it at [`Tolerance::DEFAULT`] on 360 seeded pairs in
+/// six families: errors median `7.7e-8`, at most `1.9e-6` relative
+/// (pairs of which one straddles the other's plane), the estimate from
+/// 1.7 to a few hundred times the error (median 30–70).
+///
+/// Stack: [`LEAF_CAPACITY`] leaves of 48 bytes and the frames, 5.0 KiB on
+/// a Cortex-M4F and 5.3 KiB on a Cortex-M0 (painted under QEMU by
+/// `examples/cortex-m`'s `vectors`, with its `stack::WINDOW` raised to
+/// 16 KiB); [`polygon_to_polygon_in`] trades leaves for stack.
 ///
 /// # Example
 ///
@@ -283,8 +312,7 @@ pub fn polygon_to_polygon_with(
 /// each) on the stack instead of [`LEAF_CAPACITY`].
 ///
 /// ```text
-/// stack ≈ 48 N bytes + about 2 KiB (the point factor's and the
-/// quadrature's frames; 1.3 KiB more on a Cortex-M0)
+/// stack ≈ 48 N bytes + 2.8 KiB on a Cortex-M4F (3.1 KiB on a Cortex-M0)
 /// ```
 ///
 /// Fewer leaves save stack (firmware); more let a pair whose integrand
@@ -315,7 +343,7 @@ pub fn polygon_to_polygon_with(
 ///     Vec3::new(1.0, 1.0, 1.0),
 ///     Vec3::new(1.0, 0.0, 1.0),
 /// ];
-/// // 16 leaves: under 3 KiB of stack.
+/// // 16 leaves: about 3.6 KiB of stack on a Cortex-M4F.
 /// let e = polygon_to_polygon_in::<16>(&floor, &ceiling, &Tolerance::DEFAULT)?;
 /// assert!(e.converged && (e.value - 0.199_824_9).abs() < 1e-6);
 /// # Ok::<(), formfactor::Error>(())
