@@ -20,7 +20,7 @@
 //! its asymptotic range: a split compares how far its children moved the
 //! value with what the parent's estimate predicted (and scales the
 //! children's estimates up where it moved further), and a triangle whose
-//! longest side exceeds 4 times its distance to the source counts as
+//! longest side exceeds twice its distance to the source counts as
 //! unresolved and is split first (the point factor varies there on a
 //! scale the nodes can miss).
 //!
@@ -151,7 +151,7 @@ const LOCAL_MIN: f32 = 1.0 / 64.0;
 
 /// A triangle counts as resolved when its longest side is at most this
 /// times its distance to the source.
-const RESOLVED_RATIO: f32 = 4.0;
+const RESOLVED_RATIO: f32 = 2.0;
 
 /// The estimate of an unresolved triangle is at least this fraction of
 /// its value, so that the refinement splits it first.

@@ -321,28 +321,10 @@ fn pair(rng: &mut Rng, family: Family) -> (Vec<Vec3>, Vec<Vec3>) {
     (round(&place(&r)), round(&place(&s)))
 }
 
-/// Whether an edge of `a` passes through the inside of the convex `b`.
-fn edge_pierces(a: &[V3], b: &[V3]) -> bool {
-    let m = area2(b).unit();
-    (0..a.len()).any(|i| {
-        let (p, q) = (a[i], a[(i + 1) % a.len()]);
-        let (hp, hq) = (m.dot(p.sub(b[0])), m.dot(q.sub(b[0])));
-        if (hp > 0.0) == (hq > 0.0) || hp == hq {
-            return false;
-        }
-        let x = p.add(q.sub(p).scale(hp / (hp - hq)));
-        (0..b.len()).all(|j| {
-            let (u, w) = (b[j], b[(j + 1) % b.len()]);
-            w.sub(u).cross(x.sub(u)).dot(m) > 0.0
-        })
-    })
-}
-
 /// Whether two convex polygons cross each other (interpenetrate): then
 /// the integrand is singular along their line of intersection.
 fn crossing(r: &[Vec3], s: &[Vec3]) -> bool {
-    let (r, s) = (poly64(r), poly64(s));
-    edge_pierces(&r, &s) || edge_pierces(&s, &r)
+    surface::crossing(&poly64(r), &poly64(s))
 }
 
 /// Whether either polygon has less than 1 % of its area in front of the

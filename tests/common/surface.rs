@@ -141,3 +141,29 @@ pub fn c41(r1: f64, r2: f64, h: f64) -> f64 {
     let x = 1.0 + (1.0 + b * b) / (a * a);
     0.5 * (x - (x * x - 4.0 * (b / a).powi(2)).sqrt())
 }
+
+/// Whether an edge of `a` passes through the inside of the convex `b`
+/// (counter-clockwise about its normal).
+pub fn edge_pierces(a: &[V3], b: &[V3]) -> bool {
+    let m = area2(b).unit();
+    (0..a.len()).any(|i| {
+        let (p, q) = (a[i], a[(i + 1) % a.len()]);
+        let (hp, hq) = (m.dot(p.sub(b[0])), m.dot(q.sub(b[0])));
+        if (hp > 0.0) == (hq > 0.0) || hp == hq {
+            return false;
+        }
+        let x = p.add(q.sub(p).scale(hp / (hp - hq)));
+        (0..b.len()).all(|j| {
+            let (u, w) = (b[j], b[(j + 1) % b.len()]);
+            w.sub(u).cross(x.sub(u)).dot(m) > 0.0
+        })
+    })
+}
+
+/// Whether two convex polygons cross each other (each pierced by an edge
+/// of the other, or one by an edge of the other): the form factor's
+/// integrand is then singular along their line of intersection, which the
+/// reference's local refinement does not resolve.
+pub fn crossing(a: &[V3], b: &[V3]) -> bool {
+    edge_pierces(a, b) || edge_pierces(b, a)
+}
