@@ -740,7 +740,8 @@ impl<const N: usize> Refinement<'_, N> {
             return true;
         }
         let d2 = triangle_polygon_squared(&t, self.fan.normal, self.source, self.fan.plane_normal);
-        !(h2 > ratio2 * d2 && d2 > h2 * (1.0 / 1_048_576.0)) || !h2.is_finite()
+        let unresolved = h2.is_finite() && h2 > ratio2 * d2 && d2 > h2 * (1.0 / 1_048_576.0);
+        !unresolved
     }
 
     /// The four children of `leaf`, each with its own children evaluated.

@@ -26,7 +26,6 @@ mod oracle {
     pub use formfactor_fuzz::oracle::*;
 }
 #[path = "../../tests/common/surface.rs"]
-#[allow(dead_code)]
 mod surface;
 
 #[derive(Arbitrary, Debug)]
