@@ -409,15 +409,15 @@ fn random_pairs_against_the_reference() {
                 continue;
             }
             let want = reference(&r, &s);
-            let (e, redone) = solve(&r, &s, want);
-            unconverged += usize::from(redone);
             if want < 1e-12 {
                 continue;
             }
-            let err = (e.value as f64 - want).abs();
             let ctx = format!("{family:?} seed {seed:#x} case {tried}: r {r:?} s {s:?}");
             if sliver(&r, &s) {
-                // Ill-conditioned: the estimate must still hold.
+                // Ill-conditioned (and often unconverged): the estimate
+                // must still hold.
+                let e = polygon_to_polygon_with(&r, &s, &Tolerance::DEFAULT).unwrap();
+                let err = (e.value as f64 - want).abs();
                 assert!(
                     err <= e.error as f64,
                     "{ctx}: sliver estimate {:e} below {err:e}",
@@ -426,6 +426,9 @@ fn random_pairs_against_the_reference() {
                 slivers.push(err / want);
                 continue;
             }
+            let (e, redone) = solve(&r, &s, want);
+            unconverged += usize::from(redone);
+            let err = (e.value as f64 - want).abs();
             assert!(
                 err <= 3e-6 * want,
                 "{ctx}: {} vs {want} ({:.1e} rel)",
