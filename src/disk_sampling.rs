@@ -3,8 +3,7 @@
 use crate::error::Error;
 use crate::math::{Backend, Libm};
 use crate::plane::{ReceiverFrame, check_vertices, polygon_normal};
-use crate::point_to_disk::disk_term;
-use crate::point_to_point::Separation;
+use crate::point_to_point::{HEADROOM, Separation, pair};
 use crate::point_to_polygon::unit_interval;
 use crate::scale::{exponent_of, length, unit};
 use crate::vec3::Vec3;
@@ -47,9 +46,17 @@ use crate::visibility::{Visibility, checked_fraction};
 /// # Errors
 ///
 /// Those of [`point_to_polygon`](crate::point_to_polygon), plus
-/// [`Error::ZeroSubdivisions`] for `subdivisions == 0` and
+/// [`Error::ZeroSubdivisions`] for `subdivisions == 0`,
+/// [`Error::TooManySubdivisions`] above [`MAX_SUBDIVISIONS`], and
 /// [`Error::InvalidVisibility`] when the hook returns NaN or a value outside
-/// `[0, 1]`. The cost is `(n − 2) · subdivisions²` disk evaluations.
+/// `[0, 1]`.
+///
+/// # Cost
+///
+/// `(n − 2) · subdivisions²` disk evaluations and as many visibility
+/// queries, each disk about one [`point_to_disk`](crate::point_to_disk)
+/// (the README's Cortex-M table gives its instruction count). At the cap,
+/// a quad is 131 072 disks: bound `subdivisions` by what a watchdog allows.
 pub fn point_to_polygon_disks<V: Visibility + ?Sized>(
     receiver: Vec3,
     receiver_normal: Vec3,
@@ -57,14 +64,33 @@ pub fn point_to_polygon_disks<V: Visibility + ?Sized>(
     subdivisions: u16,
     visibility: &mut V,
 ) -> Result<f32, Error> {
-    sampled::<Libm, V>(
+    sampled::<Libm>(
         receiver,
         receiver_normal,
         vertices,
         subdivisions,
-        visibility,
+        &mut Hook(visibility),
     )
 }
+
+/// The caller's hook behind a `dyn Visibility`: the sampling is compiled
+/// once, not once per hook type (a second instance cost 4.3 KB on a
+/// Cortex-M4F); the price is one indirect call per queried disk.
+pub(crate) struct Hook<'a, V: Visibility + ?Sized>(pub(crate) &'a mut V);
+
+impl<V: Visibility + ?Sized> Visibility for Hook<'_, V> {
+    #[inline]
+    fn visible_fraction(&mut self, receiver: Vec3, source: Vec3) -> f32 {
+        self.0.visible_fraction(receiver, source)
+    }
+}
+
+/// The largest `subdivisions` that [`point_to_polygon_disks`] accepts:
+/// `256² = 65 536` disks per triangle of the fan. The disk sum's error
+/// falls as `1 / subdivisions²`, so beyond this the visibility hook, not
+/// the sampling, limits the accuracy, and the time per call (tens of
+/// milliseconds on a host) becomes a watchdog risk on firmware.
+pub const MAX_SUBDIVISIONS: u16 = 256;
 
 /// The world-space point `w0 + a (w1 − w0) + b (w2 − w0)` of a triangle,
 /// finite for any finite corners: formed from halved coordinates as
@@ -87,12 +113,13 @@ fn barycentric(w0: Vec3, w1: Vec3, w2: Vec3, a: f32, b: f32) -> Vec3 {
 }
 
 /// The disk sampling, generic over the math backend.
-pub(crate) fn sampled<M: Backend, V: Visibility + ?Sized>(
+#[inline(never)]
+pub(crate) fn sampled<M: Backend>(
     receiver: Vec3,
     receiver_normal: Vec3,
     vertices: &[Vec3],
     subdivisions: u16,
-    visibility: &mut V,
+    visibility: &mut dyn Visibility,
 ) -> Result<f32, Error> {
     check_vertices(vertices)?;
     if !receiver.is_finite() || !receiver_normal.is_finite() {
@@ -102,6 +129,9 @@ pub(crate) fn sampled<M: Backend, V: Visibility + ?Sized>(
     let ns = polygon_normal::<M>(vertices)?;
     if subdivisions == 0 {
         return Err(Error::ZeroSubdivisions);
+    }
+    if subdivisions > MAX_SUBDIVISIONS {
+        return Err(Error::TooManySubdivisions);
     }
     let frame = ReceiverFrame::new(receiver, vertices);
     let rel = |v: Vec3| frame.rel(v);
@@ -135,7 +165,10 @@ pub(crate) fn sampled<M: Backend, V: Visibility + ?Sized>(
                 lo: Vec3::ZERO,
                 k: e,
             };
-            let g = disk_term::<M>((nr, 1.0), (ns, 1.0), &sep, area);
+            // The unit normals with the scaled path's headroom (exact).
+            let g = pair::<M>(nr * HEADROOM, ns * HEADROOM, sep.hi, Some(&sep.lo))
+                .at(sep.k)
+                .disk(area);
             if g == 0.0 {
                 return Ok(0.0);
             }
