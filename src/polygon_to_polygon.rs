@@ -20,9 +20,9 @@
 //! its asymptotic range: a split compares how far its children moved the
 //! value with what the parent's estimate predicted (and scales the
 //! children's estimates up where it moved further), and a triangle whose
-//! longest side exceeds twice its distance to the source counts as
-//! unresolved and is split first (the point factor varies there on a
-//! scale the nodes can miss).
+//! longest side exceeds twice its distance to the source has its estimate
+//! scaled up by the square of the excess and is split first (the point
+//! factor varies there on a scale the nodes can miss).
 //!
 //! Memory: the leaves live in a fixed array on the stack
 //! ([`LEAF_CAPACITY`] of 48 bytes each; [`polygon_to_polygon_in`] takes
@@ -149,13 +149,10 @@ const LOCAL_DEPTH: usize = 4;
 /// retired leaf's.
 const LOCAL_MIN: f32 = 1.0 / 64.0;
 
-/// A triangle counts as resolved when its longest side is at most this
-/// times its distance to the source.
+/// A triangle's estimate is taken as it is when its longest side is at
+/// most this times its distance to the source (see
+/// [`Refinement::proximity`]).
 const RESOLVED_RATIO: f32 = 2.0;
-
-/// The estimate of an unresolved triangle is at least this fraction of
-/// its value, so that the refinement splits it first.
-const UNRESOLVED: f32 = 1.0 / 256.0;
 
 /// The factor on the estimate of a root triangle, not yet checked by a
 /// split.
@@ -541,11 +538,10 @@ struct Leaf {
     /// `|coarse − fine|`.
     raw: f32,
     /// The estimate: `raw` times the leaf's trust factor (see
-    /// [`Refinement::split`]), at least `floor`.
+    /// [`Refinement::split`]) and its proximity factor.
     error: f32,
-    /// `UNRESOLVED · |fine|` for a triangle large against its distance to
-    /// the source (see [`Refinement::leaf`]), else 0.
-    floor: f32,
+    /// The proximity factor ([`Refinement::proximity`]), at least 1.
+    near: f32,
     children: [f32; 4],
 }
 
@@ -558,7 +554,7 @@ impl Leaf {
         fine: 0.0,
         raw: 0.0,
         error: 0.0,
-        floor: 0.0,
+        near: 1.0,
         children: [0.0; 4],
     };
 }
@@ -696,11 +692,7 @@ impl<const N: usize> Refinement<'_, N> {
         let [k0, k1, k2, k3] = kids;
         let fine = (k0 + k1) + (k2 + k3);
         let raw = (coarse - fine).abs();
-        let floor = if self.resolved(root, (u, v, s)) {
-            0.0
-        } else {
-            UNRESOLVED * fine.abs()
-        };
+        let near = self.proximity(root, (u, v, s));
         Ok(Leaf {
             root: index,
             u,
@@ -708,21 +700,23 @@ impl<const N: usize> Refinement<'_, N> {
             s,
             fine,
             raw,
-            error: (raw * UNVERIFIED).max(floor),
-            floor,
+            error: raw * UNVERIFIED * near,
+            near,
             children: kids,
         })
     }
 
-    /// Whether the sub-triangle is small enough against its distance `d`
-    /// to the source for its estimate to be trusted: its longest side `h`
-    /// at most `RESOLVED_RATIO · d`. Nearer, the point factor varies on the
-    /// scale `d` and the rule's nodes may all miss where it does. Touching
-    /// (`d = 0`) is exempt: the integrand is then continuous up to the
-    /// contact, which lies on the triangle's boundary, and the estimate
-    /// follows it as the triangles shrink towards it; so is `d` below
-    /// `2⁻¹⁰ h`, where what varies covers at most `2⁻²⁰` of the triangle.
-    fn resolved(&self, root: &Root, (u, v, s): (f32, f32, f32)) -> bool {
+    /// The proximity factor of a sub-triangle: `(h / (RESOLVED_RATIO ·
+    /// d))²` (at most [`MAX_TRUST`]) where its longest side `h` exceeds
+    /// `RESOLVED_RATIO` times its distance `d` to the source, else 1.
+    /// Nearer than that the point factor varies on the scale `d`, finer
+    /// than the rule's nodes, and the four-children estimate was measured
+    /// to fall short by up to 2× there; the factor makes such triangles
+    /// split first. Touching (`d = 0`) is exempt: the contact then lies on
+    /// the triangle's boundary, and the estimate follows it as the
+    /// triangles shrink towards it; so is `d` below `2⁻¹⁰ h`, where what
+    /// varies covers at most `2⁻²⁰` of the triangle.
+    fn proximity(&self, root: &Root, (u, v, s): (f32, f32, f32)) -> f32 {
         let p0 = root.a + root.e1 * u + root.e2 * v;
         let t = [p0, p0 + root.e1 * s, p0 + root.e2 * s];
         let [a, b, c] = t;
@@ -736,12 +730,15 @@ impl<const N: usize> Refinement<'_, N> {
             m.min(self.fan.plane_normal.dot(p - self.fan.plane_point))
         });
         let ratio2 = RESOLVED_RATIO * RESOLVED_RATIO;
-        if low > 0.0 && h2 <= ratio2 * low * low {
-            return true;
+        if !h2.is_finite() || (low > 0.0 && h2 <= ratio2 * low * low) {
+            return 1.0;
         }
         let d2 = triangle_polygon_squared(&t, self.fan.normal, self.source, self.fan.plane_normal);
-        let unresolved = h2.is_finite() && h2 > ratio2 * d2 && d2 > h2 * (1.0 / 1_048_576.0);
-        !unresolved
+        if h2 > ratio2 * d2 && d2 > h2 * (1.0 / 1_048_576.0) {
+            (h2 / (ratio2 * d2)).min(MAX_TRUST)
+        } else {
+            1.0
+        }
     }
 
     /// The four children of `leaf`, each with its own children evaluated.
@@ -774,7 +771,7 @@ impl<const N: usize> Refinement<'_, N> {
             MAX_TRUST
         };
         for l in out.iter_mut() {
-            l.error = (l.raw * trust).max(l.floor);
+            l.error = l.raw * trust * l.near;
         }
         Ok(out)
     }
