@@ -202,9 +202,9 @@ const ROUNDING: f32 = 1.0 / 524_288.0;
 ///
 /// Against an independent `f64` reference (nested quadrature, itself
 /// checked against Howell's C-11, C-14 and C-41): the published cases
-/// within `3.6e-7` relative; 360 seeded random pairs (general position,
+/// within `2.2e-7` relative; 360 seeded random pairs (general position,
 /// straddling each other's planes, sharing an edge, far, tiny, large)
-/// within `1.9e-6`, median `7.3e-8`; reciprocity within `1.2e-6`
+/// within `1.2e-6`, median `7.3e-8`; reciprocity within `1.2e-6`
 /// (`cargo test --release --test polygon_to_polygon -- --nocapture`
 /// prints the figures; the README has the table). Pairs where less than
 /// 1 % of a polygon is in front of the other (slivers) are
@@ -212,8 +212,8 @@ const ROUNDING: f32 = 1.0 / 524_288.0;
 /// cross each other are not covered by the tests.
 ///
 /// Cost, in [`point_to_polygon`] calls on a quad (`bash
-/// examples/surfaces_cost.sh`): about 660 for unit squares 1 apart, 4 650
-/// for perpendicular squares sharing an edge, 11 200 for squares 0.1
+/// examples/surfaces_cost.sh`): about 660 for unit squares 1 apart, 4 770
+/// for perpendicular squares sharing an edge, 6 000 for squares 0.1
 /// apart.
 ///
 /// # Example
@@ -266,9 +266,9 @@ pub fn polygon_to_polygon(receiver: &[Vec3], source: &[Vec3]) -> Result<f32, Err
 /// The estimate bounded the true error on every case of the tests
 /// (`tests/polygon_to_polygon.rs`, which print how conservative it is).
 /// The tests measure it at [`Tolerance::DEFAULT`] on 360 seeded pairs in
-/// six families: errors median `7.3e-8`, at most `1.9e-6` relative
+/// six families: errors median `7.3e-8`, at most `1.2e-6` relative
 /// (pairs of which one straddles the other's plane), the estimate from
-/// 1.7 to a few hundred times the error (median 30–70).
+/// 2.6 to a few hundred times the error (median 33–71).
 ///
 /// Stack: [`LEAF_CAPACITY`] leaves of 48 bytes and the frames, 5.0 KiB on
 /// a Cortex-M4F and 5.3 KiB on a Cortex-M0 (painted under QEMU by
