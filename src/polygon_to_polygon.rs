@@ -22,7 +22,10 @@
 //! children's estimates up where it moved further), and a triangle whose
 //! longest side exceeds twice its distance to the source has its estimate
 //! scaled up by the square of the excess and is split first (the point
-//! factor varies there on a scale the nodes can miss).
+//! factor varies there on a scale the nodes can miss). The estimate also
+//! counts what rounding the nodes and the heights to `f32` can do, in
+//! proportion to the pair's conditioning (see [`Estimate::error`]): large
+//! where only a sliver of one polygon is in front of the other.
 //!
 //! Memory: the leaves live in a fixed array on the stack
 //! ([`LEAF_CAPACITY`] of 48 bytes each; [`polygon_to_polygon_in`] takes
@@ -53,6 +56,9 @@ use crate::vec3::Vec3;
 ///
 /// `relative` must be a positive finite number; below about `1e-7` (the
 /// `f32` resolution of `F`) it can only end by the budget.
+/// The rounding allowance in [`Estimate::error`] is left out of the
+/// test (no refinement reduces it), so a converged estimate can exceed
+/// `relative · F` by that allowance.
 /// `max_evaluations` counts [`point_to_polygon`] calls and must be
 /// positive. The first pass always runs in full: 35 evaluations per
 /// triangle of the receiver's fan (one or two per receiver edge), so a
@@ -113,8 +119,15 @@ pub struct Estimate {
     /// The form factor, in `[0, 1]`.
     pub value: f32,
     /// The estimated absolute error of `value`: the sum over the leaves of
-    /// `|Q(T) − Σ Q(children)|` plus an allowance for `f32` rounding, `2⁻¹⁹ · value`.
-    /// Finite and non-negative; 0 for an exact 0.
+    /// `|Q(T) − Σ Q(children)|` (scaled where a split or the distance to
+    /// the source calls for it) plus an allowance for `f32` rounding,
+    /// `(2⁻¹⁹ + 16 κ) · value`. `κ = 2⁻²⁴ (M / t_r + M / t_s)` is the
+    /// pair's conditioning: `M` the largest coordinate magnitude of either
+    /// polygon, `t_r` the greatest height of a receiver vertex in front of
+    /// the source's plane, `t_s` that of a source vertex in front of the
+    /// receiver's (about `1e-7` in general position; large for slivers,
+    /// where F is a small remainder). Finite and non-negative; 0 for an
+    /// exact 0.
     pub error: f32,
     /// The number of [`point_to_polygon`] evaluations spent.
     pub evaluations: u32,
@@ -170,6 +183,51 @@ const SPLIT_COST: u32 = 16 * POINTS;
 /// of nodes near the source's plane, seen nearly edge-on, carry more than
 /// a few ulp each).
 const ROUNDING: f32 = 1.0 / 524_288.0;
+
+/// The factor on the pair's conditioning ([`conditioning`]) in the
+/// rounding allowance: 16, against a measured worst error of `2.3 κ F`
+/// on seeded sliver pairs (`cargo test --release --test
+/// polygon_to_polygon estimates_hold -- --nocapture`; `P2P_SCAN=n` for
+/// more pairs).
+const CONDITIONING: f32 = 16.0;
+
+/// The relative error that rounding the pair's coordinates to `f32` puts
+/// into `F`, up to a factor of order 1:
+///
+/// ```text
+/// κ = 2⁻²⁴ (M / t_r + M / t_s)   (at most 1)
+/// ```
+///
+/// where `M` is the largest coordinate magnitude of either polygon, `t_r`
+/// the greatest height of a receiver vertex in front of the source's
+/// plane and `t_s` that of a source vertex in front of the receiver's.
+/// The quadrature nodes are rounded to `f32` (an absolute `2⁻²⁴ M`), and
+/// where only a sliver of one polygon is in front of the other (`t` small
+/// against its size) `F` varies with the heights in proportion to
+/// `1 / t`: the sliver's part is a small remainder. For pairs in general
+/// position `κ` is about `1e-7`.
+fn conditioning(receiver: &[Vec3], source: &[Vec3], nr: Vec3, ns: Vec3) -> f32 {
+    let m = receiver
+        .iter()
+        .chain(source)
+        .fold(0.0_f32, |m, v| m.max(v.max_abs()));
+    // Scaled by a power of two to below 1/2: differences cannot overflow.
+    let k = exponent_of(m).saturating_add(2).saturating_neg();
+    let q = |v: Vec3| v.scaled_by_pow2(k);
+    let (Some(&r0), Some(&s0)) = (receiver.first(), source.first()) else {
+        return 1.0;
+    };
+    let (r0, s0) = (q(r0), q(s0));
+    let tr = receiver
+        .iter()
+        .fold(0.0_f32, |t, &v| t.max(ns.dot(q(v) - s0)));
+    let ts = source
+        .iter()
+        .fold(0.0_f32, |t, &v| t.max(nr.dot(q(v) - r0)));
+    let m = crate::scale::mul_pow2(m, k);
+    let kappa = (1.0 / 16_777_216.0) * (m / tr + m / ts);
+    if kappa < 1.0 { kappa } else { 1.0 }
+}
 
 /// The form factor from one polygon to another.
 ///
@@ -268,7 +326,9 @@ pub fn polygon_to_polygon(receiver: &[Vec3], source: &[Vec3]) -> Result<f32, Err
 /// The tests measure it at [`Tolerance::DEFAULT`] on 360 seeded pairs in
 /// six families: errors median `7.3e-8`, at most `1.2e-6` relative
 /// (pairs of which one straddles the other's plane), the estimate from
-/// 2.6 to a few hundred times the error (median 33–71).
+/// 12 to a few thousand times the error (median 74–166, most of it the
+/// rounding allowance); and at every tolerance from `1e-2` to `1e-6` on
+/// seven families, slivers included, at least 2.2 times the error.
 ///
 /// Stack: [`LEAF_CAPACITY`] leaves of 48 bytes and the frames, 5.0 KiB on
 /// a Cortex-M4F and 5.3 KiB on a Cortex-M0 (painted under QEMU by
@@ -364,6 +424,8 @@ pub fn polygon_to_polygon_in<const N: usize>(
     };
     // The leaves in a local array, borrowed: built in place, never moved.
     let mut leaves = [Leaf::EMPTY; N];
+    let rounding =
+        ROUNDING + CONDITIONING * conditioning(receiver, source, receiver_normal, source_normal);
     let mut run = Refinement {
         fan,
         source,
@@ -374,6 +436,7 @@ pub fn polygon_to_polygon_in<const N: usize>(
         evaluations: 0,
         relative: tolerance.relative,
         budget: tolerance.max_evaluations,
+        rounding,
     };
     run.integrate(tolerance)
 }
@@ -603,6 +666,9 @@ struct Refinement<'a, const N: usize> {
     evaluations: u32,
     relative: f32,
     budget: u32,
+    /// The rounding allowance, relative to the value: [`ROUNDING`] plus
+    /// [`CONDITIONING`] times the pair's [`conditioning`].
+    rounding: f32,
 }
 
 impl<const N: usize> Refinement<'_, N> {
@@ -616,7 +682,7 @@ impl<const N: usize> Refinement<'_, N> {
         }
         loop {
             let (value, error) = self.totals();
-            if error - ROUNDING * value.abs() <= tolerance.relative * value.abs() {
+            if error - self.rounding * value.abs() <= tolerance.relative * value.abs() {
                 return Ok(self.estimate(value, error, true));
             }
             if self.evaluations.saturating_add(SPLIT_COST) > tolerance.max_evaluations
@@ -651,7 +717,7 @@ impl<const N: usize> Refinement<'_, N> {
             error += leaf.error;
         }
         let value = value.total();
-        (value, error + ROUNDING * value.abs())
+        (value, error + self.rounding * value.abs())
     }
 
     fn estimate(&self, value: f32, error: f32, converged: bool) -> Estimate {

@@ -251,6 +251,9 @@ enum Family {
     Far,
     Tiny,
     Large,
+    /// The source's highest vertex `10⁻⁴`–`10⁻²` of its size above the
+    /// receiver's plane: F a small remainder (only the estimate checked).
+    Sliver,
 }
 
 /// A random pair of the family, in `f32`.
@@ -261,6 +264,21 @@ fn pair(rng: &mut Rng, family: Family) -> (Vec<Vec3>, Vec<Vec3>) {
     let tilt =
         |rng: &mut Rng, towards: V3, amount: f64| towards.add(rng.direction().scale(amount)).unit();
     let (r, s): (Vec<V3>, Vec<V3>) = match family {
+        Family::Sliver => {
+            let size = rng.range(0.5, 1.2);
+            let r = ellipse(rng, V3::default(), z, size, k1);
+            let along = V3::new(rng.range(-1.0, 1.0), rng.range(0.8, 1.5), 0.0);
+            let m = tilt(rng, along.scale(-1.0).add(z.scale(0.3)), 0.4);
+            let size2 = rng.range(0.5, 1.5);
+            let s = ellipse(rng, along, m, size2, k2);
+            let top = s.iter().map(|p| p.z).fold(f64::MIN, f64::max);
+            let t = size2 * 10f64.powf(rng.range(-4.0, -2.0));
+            let s = s
+                .iter()
+                .map(|p| p.add(V3::new(0.0, 0.0, t - top)))
+                .collect();
+            (r, s)
+        }
         Family::Generic | Family::Far | Family::Tiny | Family::Large => {
             let (dist, size) = match family {
                 Family::Far => (rng.range(10.0, 300.0), rng.range(0.3, 1.0)),
@@ -693,4 +711,130 @@ fn near_source_estimates_hold() {
             );
         }
     }
+}
+
+/// A pair of which each has a sliver in front of the other (F = 1.2e-8):
+/// the quadrature converges, but rounding the nodes to `f32` moves F by
+/// 1.7e-5 relative, 3.6 times the estimate without the conditioning term.
+#[test]
+fn sliver_estimates_cover_rounding() {
+    let r = vec![
+        v(1.528781, -0.36273152, -0.2181466),
+        v(2.0531406, -0.42822564, -0.054725364),
+        v(2.0514853, -0.631211, 0.28047258),
+        v(1.6099087, -0.7402177, 0.41407803),
+        v(1.3120154, -0.7379882, 0.37902814),
+        v(1.0115058, -0.65120965, 0.20401092),
+    ];
+    let s = vec![
+        v(2.1502998, 0.3501191, 0.5380541),
+        v(2.548387, 0.026172003, -0.14995266),
+        v(2.776197, -0.244633, -0.29384023),
+        v(2.529682, -0.27595064, 0.81050074),
+        v(2.2309344, 0.1529292, 0.7835014),
+    ];
+    assert!(sliver(&r, &s) && !crossing(&r, &s));
+    for (a, b) in [(&r, &s), (&s, &r)] {
+        let want = reference(a, b);
+        for tol in [1e-4, 1e-5, 3e-6] {
+            let e = polygon_to_polygon_with(a, b, &Tolerance::new(tol, 200_000)).unwrap();
+            let err = (e.value as f64 - want).abs();
+            println!(
+                "tol {tol:e}: F {want:.3e}, rel err {:.1e}, error / estimate {:.2}",
+                err / want,
+                err / e.error as f64
+            );
+            assert!(
+                err <= e.error as f64,
+                "tol {tol:e}: estimate {:e} below the error {err:e}",
+                e.error
+            );
+        }
+    }
+}
+
+/// `2⁻²⁴ (M / t_r + M / t_s)`, the pair's conditioning as the crate
+/// documents it (in `f64`, from the `f32` inputs).
+fn kappa(r: &[Vec3], s: &[Vec3]) -> f64 {
+    let (r, s) = (poly64(r), poly64(s));
+    let m = r
+        .iter()
+        .chain(&s)
+        .map(|p| p.x.abs().max(p.y.abs()).max(p.z.abs()))
+        .fold(0.0, f64::max);
+    let (nr, ns) = (area2(&r).unit(), area2(&s).unit());
+    let tr = r.iter().map(|p| ns.dot(p.sub(s[0]))).fold(0.0, f64::max);
+    let ts = s.iter().map(|p| nr.dot(p.sub(r[0]))).fold(0.0, f64::max);
+    2f64.powi(-24) * (m / tr + m / ts)
+}
+
+/// The estimate at every tolerance from 1e-2 to 1e-6 and two budgets, in
+/// seven families (slivers included), both ways round: at least the
+/// error. Prints, per family, the smallest ratio of estimate to error, the
+/// evaluations, and the largest error at `1e-6` in units of `κ F` (the
+/// pair's conditioning, which the estimate counts 16 times). `P2P_SCAN=n` sets
+/// the pairs per family (default 3 in debug builds, 12 in release).
+#[test]
+fn estimates_hold_at_every_tolerance() {
+    let per_family: usize = std::env::var("P2P_SCAN")
+        .ok()
+        .and_then(|n| n.parse().ok())
+        .unwrap_or(if cfg!(debug_assertions) { 3 } else { 12 });
+    let mut worst = f64::INFINITY;
+    for (fi, family) in [
+        Family::Generic,
+        Family::Clipped,
+        Family::Touching,
+        Family::Far,
+        Family::Tiny,
+        Family::Large,
+        Family::Sliver,
+    ]
+    .into_iter()
+    .enumerate()
+    {
+        let mut rng = Rng(0xABCD_0000 + fi as u64);
+        let (mut n, mut fam_worst, mut in_kappa) = (0, f64::INFINITY, 0.0_f64);
+        let mut evals = [0_u64; 5];
+        while n < per_family {
+            let (r, s) = pair(&mut rng, family);
+            if crossing(&r, &s) {
+                continue;
+            }
+            n += 1;
+            for (a, b) in [(&r, &s), (&s, &r)] {
+                let want = reference(a, b);
+                if want < 1e-12 {
+                    continue;
+                }
+                for (ti, tol) in [1e-2_f32, 1e-3, 1e-4, 1e-5, 1e-6].into_iter().enumerate() {
+                    for budget in [20_000_u32, 200_000] {
+                        let e =
+                            polygon_to_polygon_with(a, b, &Tolerance::new(tol, budget)).unwrap();
+                        let err = (e.value as f64 - want).abs();
+                        if budget == 200_000 {
+                            evals[ti] += u64::from(e.evaluations);
+                        }
+                        if budget == 200_000 && ti == 4 {
+                            in_kappa = in_kappa.max(err / (want * kappa(a, b)));
+                        }
+                        fam_worst = fam_worst.min(e.error as f64 / err.max(1e-300));
+                        assert!(
+                            err <= e.error as f64,
+                            "{family:?} tol {tol:e} budget {budget}: estimate {:e} below the error {err:e} (converged {}): r {a:?} s {b:?}",
+                            e.error,
+                            e.converged
+                        );
+                    }
+                }
+            }
+        }
+        worst = worst.min(fam_worst);
+        println!(
+            "{:8} {n} pairs both ways: estimate / error min {fam_worst:.2}; error at most {in_kappa:.2} kappa F; evaluations per pair at 1e-2..1e-6 {:?}",
+            format!("{family:?}"),
+            evals.map(|e| e / (2 * n as u64))
+        );
+    }
+    println!("estimate / error min {worst:.2}");
 }
