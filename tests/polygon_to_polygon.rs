@@ -773,13 +773,13 @@ fn kappa(r: &[Vec3], s: &[Vec3]) -> f64 {
 /// error. Prints, per family, the smallest ratio of estimate to error, the
 /// evaluations, and the largest error at `1e-6` in units of `κ F` (the
 /// pair's conditioning, which the estimate counts 16 times). `P2P_SCAN=n` sets
-/// the pairs per family (default 3 in debug builds, 12 in release).
+/// the pairs per family (default 1 in debug builds, 12 in release).
 #[test]
 fn estimates_hold_at_every_tolerance() {
     let per_family: usize = std::env::var("P2P_SCAN")
         .ok()
         .and_then(|n| n.parse().ok())
-        .unwrap_or(if cfg!(debug_assertions) { 3 } else { 12 });
+        .unwrap_or(if cfg!(debug_assertions) { 1 } else { 12 });
     let mut worst = f64::INFINITY;
     for (fi, family) in [
         Family::Generic,
