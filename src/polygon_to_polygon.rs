@@ -16,12 +16,24 @@
 //! shared with the source, where the integrand is singular; global
 //! refinement spends its evaluations there only as far as they pay.
 //!
+//! Two checks keep the estimate honest where the rule has not yet reached
+//! its asymptotic range: a split compares how far its children moved the
+//! value with what the parent's estimate predicted (and scales the
+//! children's estimates up where it moved further), and a triangle whose
+//! longest side exceeds twice its distance to the source has its estimate
+//! scaled up by the square of the excess and is split first (the point
+//! factor varies there on a scale the nodes can miss). The estimate also
+//! counts what rounding the nodes and the heights to `f32` can do, in
+//! proportion to the pair's conditioning (see [`Estimate::error`]): large
+//! where only a sliver of one polygon is in front of the other.
+//!
 //! Memory: the leaves live in a fixed array on the stack
-//! ([`LEAF_CAPACITY`] of 40 bytes each, 2.5 KiB). When it is full, the
-//! leaves with the smallest estimates are retired (their values and
-//! estimates summed, no longer refinable) to make room, so the capacity
-//! bounds the stack, not the accuracy; what was retired stays counted in
-//! the returned estimate.
+//! ([`LEAF_CAPACITY`] of 48 bytes each; [`polygon_to_polygon_in`] takes
+//! another count). When it is full, the leaves with the smallest estimates
+//! are retired (their values and estimates summed, no longer refinable)
+//! to make room; what was retired stays counted in the returned estimate,
+//! and the refinement stops, not converged, when the retired estimates
+//! alone pass the tolerance.
 
 use crate::clip::clip_polygon;
 use crate::cull::pair_is_culled;
@@ -44,6 +56,9 @@ use crate::vec3::Vec3;
 ///
 /// `relative` must be a positive finite number; below about `1e-7` (the
 /// `f32` resolution of `F`) it can only end by the budget.
+/// The rounding allowance in [`Estimate::error`] is left out of the
+/// test (no refinement reduces it), so a converged estimate can exceed
+/// `relative · F` by that allowance.
 /// `max_evaluations` counts [`point_to_polygon`] calls and must be
 /// positive. The first pass always runs in full: 35 evaluations per
 /// triangle of the receiver's fan (one or two per receiver edge), so a
@@ -104,8 +119,15 @@ pub struct Estimate {
     /// The form factor, in `[0, 1]`.
     pub value: f32,
     /// The estimated absolute error of `value`: the sum over the leaves of
-    /// `|Q(T) − Σ Q(children)|` plus an allowance for `f32` rounding, `2⁻¹⁹ · value`.
-    /// Finite and non-negative; 0 for an exact 0.
+    /// `|Q(T) − Σ Q(children)|` (scaled where a split or the distance to
+    /// the source calls for it) plus an allowance for `f32` rounding,
+    /// `(2⁻¹⁹ + 16 κ) · value`. `κ = 2⁻²⁴ (M / t_r + M / t_s)` is the
+    /// pair's conditioning: `M` the largest coordinate magnitude of either
+    /// polygon, `t_r` the greatest height of a receiver vertex in front of
+    /// the source's plane, `t_s` that of a source vertex in front of the
+    /// receiver's (about `1e-7` in general position; large for slivers,
+    /// where F is a small remainder). Finite and non-negative; 0 for an
+    /// exact 0.
     pub error: f32,
     /// The number of [`point_to_polygon`] evaluations spent.
     pub evaluations: u32,
@@ -124,8 +146,9 @@ impl Estimate {
     };
 }
 
-/// How many leaves the refinement keeps on the stack (40 bytes each);
-/// beyond it the leaves with the smallest error estimates are retired.
+/// How many leaves [`polygon_to_polygon_with`] keeps on the stack (48
+/// bytes each, 2.25 KiB); beyond it the leaves with the smallest error
+/// estimates are retired.
 pub const LEAF_CAPACITY: usize = 48;
 
 /// Leaves are not split below `2⁻¹⁶` of their root triangle's side: below
@@ -139,13 +162,10 @@ const LOCAL_DEPTH: usize = 4;
 /// retired leaf's.
 const LOCAL_MIN: f32 = 1.0 / 64.0;
 
-/// A triangle counts as resolved when its longest side is at most this
-/// times its distance to the source.
-const RESOLVED_RATIO: f32 = 4.0;
-
-/// The estimate of an unresolved triangle is at least this fraction of
-/// its value, so that the refinement splits it first.
-const UNRESOLVED: f32 = 1.0 / 256.0;
+/// A triangle's estimate is taken as it is when its longest side is at
+/// most this times its distance to the source (see
+/// [`Refinement::proximity`]).
+const RESOLVED_RATIO: f32 = 2.0;
 
 /// The factor on the estimate of a root triangle, not yet checked by a
 /// split.
@@ -163,6 +183,51 @@ const SPLIT_COST: u32 = 16 * POINTS;
 /// of nodes near the source's plane, seen nearly edge-on, carry more than
 /// a few ulp each).
 const ROUNDING: f32 = 1.0 / 524_288.0;
+
+/// The factor on the pair's conditioning ([`conditioning`]) in the
+/// rounding allowance: 16, against a measured worst error of `2.3 κ F`
+/// on seeded sliver pairs (`cargo test --release --test
+/// polygon_to_polygon estimates_hold -- --nocapture`; `P2P_SCAN=n` for
+/// more pairs).
+const CONDITIONING: f32 = 16.0;
+
+/// The relative error that rounding the pair's coordinates to `f32` puts
+/// into `F`, up to a factor of order 1:
+///
+/// ```text
+/// κ = 2⁻²⁴ (M / t_r + M / t_s)   (at most 1)
+/// ```
+///
+/// where `M` is the largest coordinate magnitude of either polygon, `t_r`
+/// the greatest height of a receiver vertex in front of the source's
+/// plane and `t_s` that of a source vertex in front of the receiver's.
+/// The quadrature nodes are rounded to `f32` (an absolute `2⁻²⁴ M`), and
+/// where only a sliver of one polygon is in front of the other (`t` small
+/// against its size) `F` varies with the heights in proportion to
+/// `1 / t`: the sliver's part is a small remainder. For pairs in general
+/// position `κ` is about `1e-7`.
+fn conditioning(receiver: &[Vec3], source: &[Vec3], nr: Vec3, ns: Vec3) -> f32 {
+    let m = receiver
+        .iter()
+        .chain(source)
+        .fold(0.0_f32, |m, v| m.max(v.max_abs()));
+    // Scaled by a power of two to below 1/2: differences cannot overflow.
+    let k = exponent_of(m).saturating_add(2).saturating_neg();
+    let q = |v: Vec3| v.scaled_by_pow2(k);
+    let (Some(&r0), Some(&s0)) = (receiver.first(), source.first()) else {
+        return 1.0;
+    };
+    let (r0, s0) = (q(r0), q(s0));
+    let tr = receiver
+        .iter()
+        .fold(0.0_f32, |t, &v| t.max(ns.dot(q(v) - s0)));
+    let ts = source
+        .iter()
+        .fold(0.0_f32, |t, &v| t.max(nr.dot(q(v) - r0)));
+    let m = crate::scale::mul_pow2(m, k);
+    let kappa = (1.0 / 16_777_216.0) * (m / tr + m / ts);
+    if kappa < 1.0 { kappa } else { 1.0 }
+}
 
 /// The form factor from one polygon to another.
 ///
@@ -193,10 +258,21 @@ const ROUNDING: f32 = 1.0 / 524_288.0;
 ///
 /// # Accuracy
 ///
-/// Within `1e-6` relative on the published cases and `3e-6` relative
-/// (median below `3e-7`) on random pairs against an independent `f64`
-/// reference (`cargo test --release --test polygon_to_polygon --
-/// --nocapture` prints the figures; the README has the table).
+/// Against an independent `f64` reference (nested quadrature, itself
+/// checked against Howell's C-11, C-14 and C-41): the published cases
+/// within `2.2e-7` relative; 360 seeded random pairs (general position,
+/// straddling each other's planes, sharing an edge, far, tiny, large)
+/// within `1.2e-6`, median `7.3e-8`; reciprocity within `1.2e-6`
+/// (`cargo test --release --test polygon_to_polygon -- --nocapture`
+/// prints the figures; the README has the table). Pairs where less than
+/// 1 % of a polygon is in front of the other (slivers) are
+/// ill-conditioned: only the estimate is asserted there. Polygons that
+/// cross each other are not covered by the tests.
+///
+/// Cost, in [`point_to_polygon`] calls on a quad (`bash
+/// examples/surfaces_cost.sh`): about 660 for unit squares 1 apart, 4 770
+/// for perpendicular squares sharing an edge, 6 000 for squares 0.1
+/// apart.
 ///
 /// # Example
 ///
@@ -247,7 +323,17 @@ pub fn polygon_to_polygon(receiver: &[Vec3], source: &[Vec3]) -> Result<f32, Err
 ///
 /// The estimate bounded the true error on every case of the tests
 /// (`tests/polygon_to_polygon.rs`, which print how conservative it is).
-/// Stack: about 3 KiB (the [`LEAF_CAPACITY`] leaves and the evaluation's).
+/// The tests measure it at [`Tolerance::DEFAULT`] on 360 seeded pairs in
+/// six families: errors median `7.3e-8`, at most `1.2e-6` relative
+/// (pairs of which one straddles the other's plane), the estimate from
+/// 12 to a few thousand times the error (median 74–166, most of it the
+/// rounding allowance); and at every tolerance from `1e-2` to `1e-6` on
+/// seven families, slivers included, at least 2.2 times the error.
+///
+/// Stack: [`LEAF_CAPACITY`] leaves of 48 bytes and the frames, 5.0 KiB on
+/// a Cortex-M4F and 5.3 KiB on a Cortex-M0 (painted under QEMU by
+/// `examples/cortex-m`'s `vectors`, with its `stack::WINDOW` raised to
+/// 16 KiB); [`polygon_to_polygon_in`] trades leaves for stack.
 ///
 /// # Example
 ///
@@ -283,8 +369,7 @@ pub fn polygon_to_polygon_with(
 /// each) on the stack instead of [`LEAF_CAPACITY`].
 ///
 /// ```text
-/// stack ≈ 48 N bytes + about 2 KiB (the point factor's and the
-/// quadrature's frames; 1.3 KiB more on a Cortex-M0)
+/// stack ≈ 48 N bytes + 2.8 KiB on a Cortex-M4F (3.1 KiB on a Cortex-M0)
 /// ```
 ///
 /// Fewer leaves save stack (firmware); more let a pair whose integrand
@@ -315,7 +400,7 @@ pub fn polygon_to_polygon_with(
 ///     Vec3::new(1.0, 1.0, 1.0),
 ///     Vec3::new(1.0, 0.0, 1.0),
 /// ];
-/// // 16 leaves: under 3 KiB of stack.
+/// // 16 leaves: about 3.6 KiB of stack on a Cortex-M4F.
 /// let e = polygon_to_polygon_in::<16>(&floor, &ceiling, &Tolerance::DEFAULT)?;
 /// assert!(e.converged && (e.value - 0.199_824_9).abs() < 1e-6);
 /// # Ok::<(), formfactor::Error>(())
@@ -339,6 +424,8 @@ pub fn polygon_to_polygon_in<const N: usize>(
     };
     // The leaves in a local array, borrowed: built in place, never moved.
     let mut leaves = [Leaf::EMPTY; N];
+    let rounding =
+        ROUNDING + CONDITIONING * conditioning(receiver, source, receiver_normal, source_normal);
     let mut run = Refinement {
         fan,
         source,
@@ -349,6 +436,7 @@ pub fn polygon_to_polygon_in<const N: usize>(
         evaluations: 0,
         relative: tolerance.relative,
         budget: tolerance.max_evaluations,
+        rounding,
     };
     run.integrate(tolerance)
 }
@@ -513,11 +601,10 @@ struct Leaf {
     /// `|coarse − fine|`.
     raw: f32,
     /// The estimate: `raw` times the leaf's trust factor (see
-    /// [`Refinement::split`]), at least `floor`.
+    /// [`Refinement::split`]) and its proximity factor.
     error: f32,
-    /// `UNRESOLVED · |fine|` for a triangle large against its distance to
-    /// the source (see [`Refinement::leaf`]), else 0.
-    floor: f32,
+    /// The proximity factor ([`Refinement::proximity`]), at least 1.
+    near: f32,
     children: [f32; 4],
 }
 
@@ -530,7 +617,7 @@ impl Leaf {
         fine: 0.0,
         raw: 0.0,
         error: 0.0,
-        floor: 0.0,
+        near: 1.0,
         children: [0.0; 4],
     };
 }
@@ -579,6 +666,9 @@ struct Refinement<'a, const N: usize> {
     evaluations: u32,
     relative: f32,
     budget: u32,
+    /// The rounding allowance, relative to the value: [`ROUNDING`] plus
+    /// [`CONDITIONING`] times the pair's [`conditioning`].
+    rounding: f32,
 }
 
 impl<const N: usize> Refinement<'_, N> {
@@ -592,7 +682,7 @@ impl<const N: usize> Refinement<'_, N> {
         }
         loop {
             let (value, error) = self.totals();
-            if error - ROUNDING * value.abs() <= tolerance.relative * value.abs() {
+            if error - self.rounding * value.abs() <= tolerance.relative * value.abs() {
                 return Ok(self.estimate(value, error, true));
             }
             if self.evaluations.saturating_add(SPLIT_COST) > tolerance.max_evaluations
@@ -627,7 +717,7 @@ impl<const N: usize> Refinement<'_, N> {
             error += leaf.error;
         }
         let value = value.total();
-        (value, error + ROUNDING * value.abs())
+        (value, error + self.rounding * value.abs())
     }
 
     fn estimate(&self, value: f32, error: f32, converged: bool) -> Estimate {
@@ -668,11 +758,7 @@ impl<const N: usize> Refinement<'_, N> {
         let [k0, k1, k2, k3] = kids;
         let fine = (k0 + k1) + (k2 + k3);
         let raw = (coarse - fine).abs();
-        let floor = if self.resolved(root, (u, v, s)) {
-            0.0
-        } else {
-            UNRESOLVED * fine.abs()
-        };
+        let near = self.proximity(root, (u, v, s));
         Ok(Leaf {
             root: index,
             u,
@@ -680,21 +766,23 @@ impl<const N: usize> Refinement<'_, N> {
             s,
             fine,
             raw,
-            error: (raw * UNVERIFIED).max(floor),
-            floor,
+            error: raw * UNVERIFIED * near,
+            near,
             children: kids,
         })
     }
 
-    /// Whether the sub-triangle is small enough against its distance `d`
-    /// to the source for its estimate to be trusted: its longest side `h`
-    /// at most `RESOLVED_RATIO · d`. Nearer, the point factor varies on the
-    /// scale `d` and the rule's nodes may all miss where it does. Touching
-    /// (`d = 0`) is exempt: the integrand is then continuous up to the
-    /// contact, which lies on the triangle's boundary, and the estimate
-    /// follows it as the triangles shrink towards it; so is `d` below
-    /// `2⁻¹⁰ h`, where what varies covers at most `2⁻²⁰` of the triangle.
-    fn resolved(&self, root: &Root, (u, v, s): (f32, f32, f32)) -> bool {
+    /// The proximity factor of a sub-triangle: `(h / (RESOLVED_RATIO ·
+    /// d))²` (at most [`MAX_TRUST`]) where its longest side `h` exceeds
+    /// `RESOLVED_RATIO` times its distance `d` to the source, else 1.
+    /// Nearer than that the point factor varies on the scale `d`, finer
+    /// than the rule's nodes, and the four-children estimate was measured
+    /// to fall short by up to 2× there; the factor makes such triangles
+    /// split first. Touching (`d = 0`) is exempt: the contact then lies on
+    /// the triangle's boundary, and the estimate follows it as the
+    /// triangles shrink towards it; so is `d` below `2⁻¹⁰ h`, where what
+    /// varies covers at most `2⁻²⁰` of the triangle.
+    fn proximity(&self, root: &Root, (u, v, s): (f32, f32, f32)) -> f32 {
         let p0 = root.a + root.e1 * u + root.e2 * v;
         let t = [p0, p0 + root.e1 * s, p0 + root.e2 * s];
         let [a, b, c] = t;
@@ -708,11 +796,15 @@ impl<const N: usize> Refinement<'_, N> {
             m.min(self.fan.plane_normal.dot(p - self.fan.plane_point))
         });
         let ratio2 = RESOLVED_RATIO * RESOLVED_RATIO;
-        if low > 0.0 && h2 <= ratio2 * low * low {
-            return true;
+        if !h2.is_finite() || (low > 0.0 && h2 <= ratio2 * low * low) {
+            return 1.0;
         }
         let d2 = triangle_polygon_squared(&t, self.fan.normal, self.source, self.fan.plane_normal);
-        !(h2 > ratio2 * d2 && d2 > h2 * (1.0 / 1_048_576.0) && h2.is_finite())
+        if h2 > ratio2 * d2 && d2 > h2 * (1.0 / 1_048_576.0) {
+            (h2 / (ratio2 * d2)).min(MAX_TRUST)
+        } else {
+            1.0
+        }
     }
 
     /// The four children of `leaf`, each with its own children evaluated.
@@ -745,7 +837,7 @@ impl<const N: usize> Refinement<'_, N> {
             MAX_TRUST
         };
         for l in out.iter_mut() {
-            l.error = (l.raw * trust).max(l.floor);
+            l.error = l.raw * trust * l.near;
         }
         Ok(out)
     }

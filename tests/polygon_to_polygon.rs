@@ -11,7 +11,9 @@ mod common;
 use common::oracle::{V3, area2};
 use common::surface::{self, c11, c14, c41};
 use common::{Rng, frame, poly64, v32};
-use formfactor::{Error, Tolerance, Vec3, polygon_to_polygon, polygon_to_polygon_with};
+use formfactor::{
+    Error, Tolerance, Vec3, polygon_to_polygon, polygon_to_polygon_in, polygon_to_polygon_with,
+};
 
 fn v(x: f32, y: f32, z: f32) -> Vec3 {
     Vec3::new(x, y, z)
@@ -249,6 +251,9 @@ enum Family {
     Far,
     Tiny,
     Large,
+    /// The source's highest vertex `10⁻⁴`–`10⁻²` of its size above the
+    /// receiver's plane: F a small remainder (only the estimate checked).
+    Sliver,
 }
 
 /// A random pair of the family, in `f32`.
@@ -259,6 +264,21 @@ fn pair(rng: &mut Rng, family: Family) -> (Vec<Vec3>, Vec<Vec3>) {
     let tilt =
         |rng: &mut Rng, towards: V3, amount: f64| towards.add(rng.direction().scale(amount)).unit();
     let (r, s): (Vec<V3>, Vec<V3>) = match family {
+        Family::Sliver => {
+            let size = rng.range(0.5, 1.2);
+            let r = ellipse(rng, V3::default(), z, size, k1);
+            let along = V3::new(rng.range(-1.0, 1.0), rng.range(0.8, 1.5), 0.0);
+            let m = tilt(rng, along.scale(-1.0).add(z.scale(0.3)), 0.4);
+            let size2 = rng.range(0.5, 1.5);
+            let s = ellipse(rng, along, m, size2, k2);
+            let top = s.iter().map(|p| p.z).fold(f64::MIN, f64::max);
+            let t = size2 * 10f64.powf(rng.range(-4.0, -2.0));
+            let s = s
+                .iter()
+                .map(|p| p.add(V3::new(0.0, 0.0, t - top)))
+                .collect();
+            (r, s)
+        }
         Family::Generic | Family::Far | Family::Tiny | Family::Large => {
             let (dist, size) = match family {
                 Family::Far => (rng.range(10.0, 300.0), rng.range(0.3, 1.0)),
@@ -319,28 +339,10 @@ fn pair(rng: &mut Rng, family: Family) -> (Vec<Vec3>, Vec<Vec3>) {
     (round(&place(&r)), round(&place(&s)))
 }
 
-/// Whether an edge of `a` passes through the inside of the convex `b`.
-fn edge_pierces(a: &[V3], b: &[V3]) -> bool {
-    let m = area2(b).unit();
-    (0..a.len()).any(|i| {
-        let (p, q) = (a[i], a[(i + 1) % a.len()]);
-        let (hp, hq) = (m.dot(p.sub(b[0])), m.dot(q.sub(b[0])));
-        if (hp > 0.0) == (hq > 0.0) || hp == hq {
-            return false;
-        }
-        let x = p.add(q.sub(p).scale(hp / (hp - hq)));
-        (0..b.len()).all(|j| {
-            let (u, w) = (b[j], b[(j + 1) % b.len()]);
-            w.sub(u).cross(x.sub(u)).dot(m) > 0.0
-        })
-    })
-}
-
 /// Whether two convex polygons cross each other (interpenetrate): then
 /// the integrand is singular along their line of intersection.
 fn crossing(r: &[Vec3], s: &[Vec3]) -> bool {
-    let (r, s) = (poly64(r), poly64(s));
-    edge_pierces(&r, &s) || edge_pierces(&s, &r)
+    surface::crossing(&poly64(r), &poly64(s))
 }
 
 /// Whether either polygon has less than 1 % of its area in front of the
@@ -358,6 +360,25 @@ fn sliver(r: &[Vec3], s: &[Vec3]) -> bool {
         }
     };
     front(&r, &s) < 1e-2 || front(&s, &r) < 1e-2
+}
+
+/// The estimate at the default tolerance; where the default leaf array
+/// runs out (pairs nearly touching along a line), the unconverged estimate
+/// must still bound the error, and 256 leaves must converge.
+fn solve(r: &[Vec3], s: &[Vec3], want: f64) -> (formfactor::Estimate, bool) {
+    let e = polygon_to_polygon_with(r, s, &Tolerance::DEFAULT).unwrap();
+    if e.converged {
+        return (e, false);
+    }
+    let err = (e.value as f64 - want).abs();
+    assert!(
+        err <= e.error as f64,
+        "unconverged estimate {:e} below {err:e}: r {r:?} s {s:?}",
+        e.error
+    );
+    let e = polygon_to_polygon_in::<256>(r, s, &Tolerance::DEFAULT).unwrap();
+    assert!(e.converged, "256 leaves: r {r:?} s {s:?}");
+    (e, true)
 }
 
 fn median(mut x: Vec<f64>) -> f64 {
@@ -397,6 +418,7 @@ fn random_pairs_against_the_reference() {
         let (mut errs, mut ratios, mut evals, mut recips) =
             (Vec::new(), Vec::new(), Vec::new(), Vec::new());
         let mut slivers = Vec::new();
+        let mut unconverged = 0;
         let mut tried = 0;
         while errs.len() < per_family && tried < 20 * per_family {
             tried += 1;
@@ -405,14 +427,15 @@ fn random_pairs_against_the_reference() {
                 continue;
             }
             let want = reference(&r, &s);
-            let e = polygon_to_polygon_with(&r, &s, &Tolerance::DEFAULT).unwrap();
             if want < 1e-12 {
                 continue;
             }
-            let err = (e.value as f64 - want).abs();
             let ctx = format!("{family:?} seed {seed:#x} case {tried}: r {r:?} s {s:?}");
             if sliver(&r, &s) {
-                // Ill-conditioned: the estimate must still hold.
+                // Ill-conditioned (and often unconverged): the estimate
+                // must still hold.
+                let e = polygon_to_polygon_with(&r, &s, &Tolerance::DEFAULT).unwrap();
+                let err = (e.value as f64 - want).abs();
                 assert!(
                     err <= e.error as f64,
                     "{ctx}: sliver estimate {:e} below {err:e}",
@@ -421,6 +444,9 @@ fn random_pairs_against_the_reference() {
                 slivers.push(err / want);
                 continue;
             }
+            let (e, redone) = solve(&r, &s, want);
+            unconverged += usize::from(redone);
+            let err = (e.value as f64 - want).abs();
             assert!(
                 err <= 3e-6 * want,
                 "{ctx}: {} vs {want} ({:.1e} rel)",
@@ -432,8 +458,9 @@ fn random_pairs_against_the_reference() {
                 "{ctx}: estimate {:e} below the error {err:e}",
                 e.error
             );
-            let back = polygon_to_polygon_with(&s, &r, &Tolerance::DEFAULT).unwrap();
             let want_back = reference(&s, &r);
+            let (back, redone) = solve(&s, &r, want_back);
+            unconverged += usize::from(redone);
             let err_back = (back.value as f64 - want_back).abs();
             assert!(
                 err_back <= 3e-6 * want_back,
@@ -474,6 +501,13 @@ fn random_pairs_against_the_reference() {
             evals.iter().cloned().fold(0.0, f64::max),
             recips.iter().cloned().fold(0.0, f64::max),
         );
+        if unconverged > 0 {
+            println!(
+                "{:10} {unconverged} pairs did not converge with the default {} leaves (estimate checked) and were redone with 256",
+                "",
+                formfactor::LEAF_CAPACITY
+            );
+        }
         if !slivers.is_empty() {
             println!(
                 "{:10} {} sliver pairs (estimate checked only): rel err max {:.1e}",
@@ -606,4 +640,201 @@ fn budget_ends_refinement_honestly() {
         "{loose:?}"
     );
     assert!((loose.value as f64 - want).abs() <= loose.error as f64);
+}
+
+/// Triangles near the source but large against their distance to it
+/// (found by fuzzing): a small source close to a large receiver, and two
+/// large polygons a fraction of their size apart. The four-children
+/// estimate of such a triangle was up to 2x low (err / estimate 1.95 at
+/// `1e-4`, 1.73 at `3e-6` with the proximity factor taken as 1); the
+/// proximity factor `(h / 2d)²` scales it up. Checked at four tolerances.
+#[test]
+fn near_source_estimates_hold() {
+    let cases: Vec<(Vec<Vec3>, Vec<Vec3>)> = vec![
+        (
+            vec![
+                v(-0.2116117, -1.2102755, 0.80192256),
+                v(0.29534268, 0.03517008, -1.3148106),
+                v(-0.71865046, 1.0676547, -0.115865946),
+            ],
+            vec![
+                v(0.0, 0.14364804, -0.13915904),
+                v(0.09847542, -0.121036924, 0.018779105),
+                v(-0.09847542, -0.022611119, 0.12037994),
+            ],
+        ),
+        (
+            vec![
+                v(-312.48996, 576.8307, -2253.1042),
+                v(-1832.7104, -942.57526, -2531.7065),
+                v(-1986.6776, -2673.4595, -1013.1212),
+                v(-1646.4375, -2827.6082, -466.0241),
+            ],
+            vec![
+                v(-2195.2913, -730.3507, -2338.171),
+                v(-628.4073, 453.21533, -1176.5325),
+                v(-339.80518, -1027.0968, 79.90556),
+                v(-2168.4973, -1827.8276, -1632.2169),
+            ],
+        ),
+        (
+            vec![
+                v(-0.6137731, 0.12366021, 1.3820397),
+                v(-0.34729528, 0.82785714, 1.5734191),
+                v(-0.5329478, 1.4231468, 0.13595106),
+            ],
+            vec![
+                v(0.51325417, 1.428145, 1.0024348),
+                v(0.4759695, 1.3709592, 1.2491314),
+                v(0.26284224, 1.3726827, 1.6388403),
+                v(0.021701863, 1.4870844, 1.7305661),
+                v(-0.35753223, 2.0520682, 0.679034),
+                v(0.47230148, 1.5787218, 0.61074674),
+            ],
+        ),
+    ];
+    for (r, s) in cases {
+        let want = reference(&r, &s);
+        for tol in [1e-3, 1e-4, 1e-5, 3e-6] {
+            let e = polygon_to_polygon_with(&r, &s, &Tolerance::new(tol, 200_000)).unwrap();
+            let err = (e.value as f64 - want).abs();
+            println!(
+                "tol {tol:e}: {} evaluations, converged {}, error / estimate {:.2}",
+                e.evaluations,
+                e.converged,
+                err / e.error as f64
+            );
+            assert!(
+                e.converged && err <= e.error as f64,
+                "tol {tol:e}: estimate {:e} below the error {err:e}: r {r:?} s {s:?}",
+                e.error
+            );
+        }
+    }
+}
+
+/// A pair of which each has a sliver in front of the other (F = 1.2e-8):
+/// the quadrature converges, but rounding the nodes to `f32` moves F by
+/// 1.7e-5 relative, 3.6 times the estimate without the conditioning term.
+#[test]
+fn sliver_estimates_cover_rounding() {
+    let r = vec![
+        v(1.528781, -0.36273152, -0.2181466),
+        v(2.0531406, -0.42822564, -0.054725364),
+        v(2.0514853, -0.631211, 0.28047258),
+        v(1.6099087, -0.7402177, 0.41407803),
+        v(1.3120154, -0.7379882, 0.37902814),
+        v(1.0115058, -0.65120965, 0.20401092),
+    ];
+    let s = vec![
+        v(2.1502998, 0.3501191, 0.5380541),
+        v(2.548387, 0.026172003, -0.14995266),
+        v(2.776197, -0.244633, -0.29384023),
+        v(2.529682, -0.27595064, 0.81050074),
+        v(2.2309344, 0.1529292, 0.7835014),
+    ];
+    assert!(sliver(&r, &s) && !crossing(&r, &s));
+    for (a, b) in [(&r, &s), (&s, &r)] {
+        let want = reference(a, b);
+        for tol in [1e-4, 1e-5, 3e-6] {
+            let e = polygon_to_polygon_with(a, b, &Tolerance::new(tol, 200_000)).unwrap();
+            let err = (e.value as f64 - want).abs();
+            println!(
+                "tol {tol:e}: F {want:.3e}, rel err {:.1e}, error / estimate {:.2}",
+                err / want,
+                err / e.error as f64
+            );
+            assert!(
+                err <= e.error as f64,
+                "tol {tol:e}: estimate {:e} below the error {err:e}",
+                e.error
+            );
+        }
+    }
+}
+
+/// `2⁻²⁴ (M / t_r + M / t_s)`, the pair's conditioning as the crate
+/// documents it (in `f64`, from the `f32` inputs).
+fn kappa(r: &[Vec3], s: &[Vec3]) -> f64 {
+    let (r, s) = (poly64(r), poly64(s));
+    let m = r
+        .iter()
+        .chain(&s)
+        .map(|p| p.x.abs().max(p.y.abs()).max(p.z.abs()))
+        .fold(0.0, f64::max);
+    let (nr, ns) = (area2(&r).unit(), area2(&s).unit());
+    let tr = r.iter().map(|p| ns.dot(p.sub(s[0]))).fold(0.0, f64::max);
+    let ts = s.iter().map(|p| nr.dot(p.sub(r[0]))).fold(0.0, f64::max);
+    2f64.powi(-24) * (m / tr + m / ts)
+}
+
+/// The estimate at every tolerance from 1e-2 to 1e-6 and two budgets, in
+/// seven families (slivers included), both ways round: at least the
+/// error. Prints, per family, the smallest ratio of estimate to error, the
+/// evaluations, and the largest error at `1e-6` in units of `κ F` (the
+/// pair's conditioning, which the estimate counts 16 times). `P2P_SCAN=n` sets
+/// the pairs per family (default 1 in debug builds, 12 in release).
+#[test]
+fn estimates_hold_at_every_tolerance() {
+    let per_family: usize = std::env::var("P2P_SCAN")
+        .ok()
+        .and_then(|n| n.parse().ok())
+        .unwrap_or(if cfg!(debug_assertions) { 1 } else { 12 });
+    let mut worst = f64::INFINITY;
+    for (fi, family) in [
+        Family::Generic,
+        Family::Clipped,
+        Family::Touching,
+        Family::Far,
+        Family::Tiny,
+        Family::Large,
+        Family::Sliver,
+    ]
+    .into_iter()
+    .enumerate()
+    {
+        let mut rng = Rng(0xABCD_0000 + fi as u64);
+        let (mut n, mut fam_worst, mut in_kappa) = (0, f64::INFINITY, 0.0_f64);
+        let mut evals = [0_u64; 5];
+        while n < per_family {
+            let (r, s) = pair(&mut rng, family);
+            if crossing(&r, &s) {
+                continue;
+            }
+            n += 1;
+            for (a, b) in [(&r, &s), (&s, &r)] {
+                let want = reference(a, b);
+                if want < 1e-12 {
+                    continue;
+                }
+                for (ti, tol) in [1e-2_f32, 1e-3, 1e-4, 1e-5, 1e-6].into_iter().enumerate() {
+                    for budget in [20_000_u32, 200_000] {
+                        let e =
+                            polygon_to_polygon_with(a, b, &Tolerance::new(tol, budget)).unwrap();
+                        let err = (e.value as f64 - want).abs();
+                        if budget == 200_000 {
+                            evals[ti] += u64::from(e.evaluations);
+                        }
+                        if budget == 200_000 && ti == 4 {
+                            in_kappa = in_kappa.max(err / (want * kappa(a, b)));
+                        }
+                        fam_worst = fam_worst.min(e.error as f64 / err.max(1e-300));
+                        assert!(
+                            err <= e.error as f64,
+                            "{family:?} tol {tol:e} budget {budget}: estimate {:e} below the error {err:e} (converged {}): r {a:?} s {b:?}",
+                            e.error,
+                            e.converged
+                        );
+                    }
+                }
+            }
+        }
+        worst = worst.min(fam_worst);
+        println!(
+            "{:8} {n} pairs both ways: estimate / error min {fam_worst:.2}; error at most {in_kappa:.2} kappa F; evaluations per pair at 1e-2..1e-6 {:?}",
+            format!("{family:?}"),
+            evals.map(|e| e / (2 * n as u64))
+        );
+    }
+    println!("estimate / error min {worst:.2}");
 }
