@@ -195,6 +195,10 @@ pub(crate) fn pair<M: Backend>(nr: Vec3, ns: Vec3, d: Vec3, lo: Option<&Vec3>) -
     } else {
         (1.0, 0)
     };
+    // The numerators first (the only calls): fewer values then live across
+    // them, a smaller frame. They are pure, so an input out of range only
+    // costs their work before the check below discards it.
+    let (cr, cs) = (numerator(nr, d, lo), numerator(-ns, d, lo));
     let (nr2, ns2, d2) = (
         (nr * f).length_squared(),
         (ns * f).length_squared(),
@@ -207,7 +211,7 @@ pub(crate) fn pair<M: Backend>(nr: Vec3, ns: Vec3, d: Vec3, lo: Option<&Vec3>) -
     if lo.is_none() && !(in_range(nr2, 20) && in_range(ns2, 20) && in_range(d2, 15)) {
         return undecided;
     }
-    let (Some(cr), Some(cs)) = (numerator(nr, d, lo), numerator(-ns, d, lo)) else {
+    let (Some(cr), Some(cs)) = (cr, cs) else {
         return undecided;
     };
     if !(cr > 0.0 && cs > 0.0) {
