@@ -45,27 +45,29 @@ pub(crate) fn difference(a: Vec3, b: Vec3) -> (Vec3, Vec3) {
     (Vec3::new(x, y, z), Vec3::new(ex, ey, ez))
 }
 
-/// `a · (hi + lo)` for the exact difference that [`difference`] returns,
-/// accurate to about `ε |r| + ε³ Σ |aᵢ hiᵢ|` however much the terms cancel
-/// (a direction almost in a surface's plane): the twelve exact partial
-/// products summed after three error-free distillation passes. For scaled
-/// vectors (components below 4), where no product under- or overflows.
-/// Out of line, and compact (one loop over the components): it serves
-/// the ill-conditioned inputs only.
-#[inline(never)]
-pub(crate) fn dot_split(a: Vec3, hi: Vec3, lo: Vec3) -> f32 {
-    let (a, hi, lo): ([f32; 3], [f32; 3], [f32; 3]) = (a.into(), hi.into(), lo.into());
-    let mut t = [[0.0_f32; 4]; 3];
-    for (row, (&x, (&h, &l))) in t.iter_mut().zip(a.iter().zip(hi.iter().zip(lo.iter()))) {
-        let (p, e) = two_product(x, h);
-        let (q, f) = two_product(x, l);
-        *row = [p, e, q, f];
+hf_abi! {
+    /// `a · (hi + lo)` for the exact difference that [`difference`] returns,
+    /// accurate to about `ε |r| + ε³ Σ |aᵢ hiᵢ|` however much the terms cancel
+    /// (a direction almost in a surface's plane): the twelve exact partial
+    /// products summed after three error-free distillation passes. For scaled
+    /// vectors (components below 4), where no product under- or overflows.
+    /// Out of line, and compact (one loop over the components): it serves
+    /// the ill-conditioned inputs only.
+    #[inline(never)]
+    pub(crate) fn dot_split(a: Vec3, hi: Vec3, lo: Vec3) -> f32 {
+        let (a, hi, lo): ([f32; 3], [f32; 3], [f32; 3]) = (a.into(), hi.into(), lo.into());
+        let mut t = [[0.0_f32; 4]; 3];
+        for (row, (&x, (&h, &l))) in t.iter_mut().zip(a.iter().zip(hi.iter().zip(lo.iter()))) {
+            let (p, e) = two_product(x, h);
+            let (q, f) = two_product(x, l);
+            *row = [p, e, q, f];
+        }
+        let t = t.as_flattened_mut();
+        for _ in 0..3 {
+            distill(t);
+        }
+        t.iter().sum::<f32>()
     }
-    let t = t.as_flattened_mut();
-    for _ in 0..3 {
-        distill(t);
-    }
-    t.iter().sum::<f32>()
 }
 
 /// `a · b` as accurate as if computed in twice the precision and then

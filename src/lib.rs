@@ -140,6 +140,24 @@
 // NaN takes the same branch as the degenerate case it would come from.
 #![allow(clippy::neg_cmp_op_on_partial_ord)]
 
+/// Declares an out-of-line helper with the C calling convention on
+/// hard-float ARM and the Rust one elsewhere. On hard-float ARM the C
+/// convention passes a `Vec3` (three `f32`, `#[repr(C)]`) in three FPU
+/// registers, where the Rust one passes it through a stack copy. Measured
+/// on the Cortex-M4F `point_to_point` probe of `examples/cortex-m`: the
+/// frames of its scaled path (`scaled_pair`, `pair`, `dot_split`) 176 +
+/// 80 + 108 -> 128 + 88 + 92 B, flash 2264 -> 2236 B. On soft-float ARM
+/// (Cortex-M0) the C convention costs flash (that probe 5400 -> 5528 B), so
+/// there the Rust one stays.
+macro_rules! hf_abi {
+    ($(#[$m:meta])* $v:vis fn $($rest:tt)*) => {
+        #[cfg(all(target_arch = "arm", target_abi = "eabihf"))]
+        $(#[$m])* $v extern "C" fn $($rest)*
+        #[cfg(not(all(target_arch = "arm", target_abi = "eabihf")))]
+        $(#[$m])* $v fn $($rest)*
+    };
+}
+
 mod clip;
 mod compensated;
 mod crescent;

@@ -128,22 +128,27 @@ pub(crate) fn scaled_pair(
     Ok(())
 }
 
-/// A cosine numerator `n · d` from the plain dot product where the product
-/// is well conditioned: its terms' magnitudes sum to at most
-/// [`CONDITION`] times the result, so the rounding of the products, of the
-/// sum and of `d` itself (about `3 ε` of that sum) stays a few ε of the
-/// result; and the result is far from the subnormal range. Elsewhere the
-/// compensated product with the separation's low part `lo`, or `None`
-/// when there is none (the plain path then gives way to the scaled one).
-/// Out of line: one copy for both cosines.
-#[inline(never)]
-fn numerator(n: Vec3, d: Vec3, lo: Option<&Vec3>) -> Option<f32> {
-    let (x, y, z) = (n.x * d.x, n.y * d.y, n.z * d.z);
-    let s = x + y + z;
-    if s.abs() >= TINY && s.abs() * CONDITION >= x.abs() + y.abs() + z.abs() {
-        return Some(s);
+hf_abi! {
+    /// A cosine numerator `n · d` from the plain dot product where the product
+    /// is well conditioned: its terms' magnitudes sum to at most
+    /// [`CONDITION`] times the result, so the rounding of the products, of the
+    /// sum and of `d` itself (about `3 ε` of that sum) stays a few ε of the
+    /// result; and the result is far from the subnormal range. Elsewhere the
+    /// compensated product with the separation's low part `lo`, or NaN
+    /// when there is none (the plain path then gives way to the scaled one).
+    /// Out of line: one copy for both cosines.
+    #[inline(never)]
+    fn numerator(n: Vec3, d: Vec3, lo: Option<&Vec3>) -> f32 {
+        let (x, y, z) = (n.x * d.x, n.y * d.y, n.z * d.z);
+        let s = x + y + z;
+        if s.abs() >= TINY && s.abs() * CONDITION >= x.abs() + y.abs() + z.abs() {
+            return s;
+        }
+        match lo {
+            Some(lo) => dot_split(n, d, *lo),
+            None => f32::NAN,
+        }
     }
-    lo.map(|lo| dot_split(n, d, *lo))
 }
 
 /// `2¹⁰⁰`, the headroom of the scaled path's normals.
@@ -172,6 +177,7 @@ fn in_range(x2: f32, b: u32) -> bool {
 /// when the plain path (no `lo`) cannot decide: an input out of
 /// range (also NaN, infinity, zero) or a cosine that cancels.
 #[derive(Clone, Copy)]
+#[repr(C)]
 pub(crate) struct Pair {
     pub(crate) m: f32,
     pub(crate) e: i32,
@@ -180,57 +186,59 @@ pub(crate) struct Pair {
     pub(crate) k: i32,
 }
 
-/// The cosine pair (see [`Pair`]). Without `lo`, the plain path on the
-/// inputs as given, which requires `|nr|, |ns|` in `[2⁻²⁰, 2²⁰]` and `|d|`
-/// in `[2⁻¹⁵, 2¹⁵]`: then no step below under- or overflows, and the
-/// result is bit for bit that of the scaled path (whose inputs differ by
-/// powers of two only). With `lo`, the scaled inputs of [`Scaled`].
-#[inline(never)]
-pub(crate) fn pair<M: Backend>(nr: Vec3, ns: Vec3, d: Vec3, lo: Option<&Vec3>) -> Pair {
-    // The scaled path's normals carry 2¹⁰⁰ of headroom (so that a component
-    // 2²²⁶ times smaller than the largest, which may be all that meets the
-    // separation, stays normal); their lengths are taken without it.
-    let (f, headroom) = if lo.is_some() {
-        (1.0 / HEADROOM, 200)
-    } else {
-        (1.0, 0)
-    };
-    // The numerators first (the only calls): fewer values then live across
-    // them, a smaller frame. They are pure, so an input out of range only
-    // costs their work before the check below discards it.
-    let (cr, cs) = (numerator(nr, d, lo), numerator(-ns, d, lo));
-    let (nr2, ns2, d2) = (
-        (nr * f).length_squared(),
-        (ns * f).length_squared(),
-        d.length_squared(),
-    );
-    let undecided = Pair {
-        d2,
-        ..Pair::UNDECIDED
-    };
-    if lo.is_none() && !(in_range(nr2, 20) && in_range(ns2, 20) && in_range(d2, 15)) {
-        return undecided;
-    }
-    let (Some(cr), Some(cs)) = (cr, cs) else {
-        return undecided;
-    };
-    if !(cr > 0.0 && cs > 0.0) {
-        return Pair {
-            m: 0.0,
-            e: 0,
+hf_abi! {
+    /// The cosine pair (see [`Pair`]). Without `lo`, the plain path on the
+    /// inputs as given, which requires `|nr|, |ns|` in `[2⁻²⁰, 2²⁰]` and `|d|`
+    /// in `[2⁻¹⁵, 2¹⁵]`: then no step below under- or overflows, and the
+    /// result is bit for bit that of the scaled path (whose inputs differ by
+    /// powers of two only). With `lo`, the scaled inputs of [`Scaled`].
+    #[inline(never)]
+    pub(crate) fn pair<M: Backend>(nr: Vec3, ns: Vec3, d: Vec3, lo: Option<&Vec3>) -> Pair {
+        // The scaled path's normals carry 2¹⁰⁰ of headroom (so that a component
+        // 2²²⁶ times smaller than the largest, which may be all that meets the
+        // separation, stays normal); their lengths are taken without it.
+        let (f, headroom) = if lo.is_some() {
+            (1.0 / HEADROOM, 200)
+        } else {
+            (1.0, 0)
+        };
+        // The numerators first (the only calls): fewer values then live across
+        // them, a smaller frame. They are pure, so an input out of range only
+        // costs their work before the check below discards it.
+        let (cr, cs) = (numerator(nr, d, lo), numerator(-ns, d, lo));
+        let (nr2, ns2, d2) = (
+            (nr * f).length_squared(),
+            (ns * f).length_squared(),
+            d.length_squared(),
+        );
+        let undecided = Pair {
+            d2,
+            ..Pair::UNDECIDED
+        };
+        if lo.is_none() && !(in_range(nr2, 20) && in_range(ns2, 20) && in_range(d2, 15)) {
+            return undecided;
+        }
+        if cr.is_nan() || cs.is_nan() {
+            return undecided;
+        }
+        if !(cr > 0.0 && cs > 0.0) {
+            return Pair {
+                m: 0.0,
+                e: 0,
+                d2,
+                k: 0,
+            };
+        }
+        // Mantissas in [1, 2) and exponents apart: the product of two tiny
+        // cosines does not underflow before the caller's scaling.
+        let (mr, er) = split_exponent(cr);
+        let (ms, es) = split_exponent(cs);
+        Pair {
+            m: mr * ms / M::sqrt(nr2 * ns2) / d2,
+            e: er.saturating_add(es).saturating_sub(headroom),
             d2,
             k: 0,
-        };
-    }
-    // Mantissas in [1, 2) and exponents apart: the product of two tiny
-    // cosines does not underflow before the caller's scaling.
-    let (mr, er) = split_exponent(cr);
-    let (ms, es) = split_exponent(cs);
-    Pair {
-        m: mr * ms / M::sqrt(nr2 * ns2) / d2,
-        e: er.saturating_add(es).saturating_sub(headroom),
-        d2,
-        k: 0,
+        }
     }
 }
 

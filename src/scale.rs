@@ -49,34 +49,38 @@ pub(crate) fn mul_pow2(x: f32, e: i32) -> f32 {
     }
 }
 
-/// [`mul_pow2`] for `e` beyond one normal power of two. Out of line: one
-/// copy serves every caller.
-#[inline(never)]
-fn mul_pow2_steps(x: f32, e: i32) -> f32 {
-    // Beyond ±300 every finite non-zero f32 overflows or flushes anyway.
-    let mut e = e.clamp(-300, 300);
-    let mut x = x;
-    // At most two large steps, then the remainder.
-    while e > 127 {
-        x *= pow2(127);
-        e = e.saturating_sub(127);
+hf_abi! {
+    /// [`mul_pow2`] for `e` beyond one normal power of two. Out of line: one
+    /// copy serves every caller.
+    #[inline(never)]
+    fn mul_pow2_steps(x: f32, e: i32) -> f32 {
+        // Beyond ±300 every finite non-zero f32 overflows or flushes anyway.
+        let mut e = e.clamp(-300, 300);
+        let mut x = x;
+        // At most two large steps, then the remainder.
+        while e > 127 {
+            x *= pow2(127);
+            e = e.saturating_sub(127);
+        }
+        while e < -126 {
+            x *= pow2(-126);
+            e = e.saturating_add(126);
+        }
+        x * pow2(e)
     }
-    while e < -126 {
-        x *= pow2(-126);
-        e = e.saturating_add(126);
-    }
-    x * pow2(e)
 }
 
-/// The exponent `e` of the largest component of a finite `v` (the one
-/// that `v · 2^-e` brings into `[1, 2)`), or [`ZERO`] for the zero vector.
-/// Out of line: one copy serves every caller.
-#[inline(never)]
-pub(crate) fn max_exponent(v: Vec3) -> i32 {
-    let (x, y, z) = (v.x.abs(), v.y.abs(), v.z.abs());
-    let m = if x > y { x } else { y };
-    let m = if z > m { z } else { m };
-    if m == 0.0 { ZERO } else { split_exponent(m).1 }
+hf_abi! {
+    /// The exponent `e` of the largest component of a finite `v` (the one
+    /// that `v · 2^-e` brings into `[1, 2)`), or [`ZERO`] for the zero vector.
+    /// Out of line: one copy serves every caller.
+    #[inline(never)]
+    pub(crate) fn max_exponent(v: Vec3) -> i32 {
+        let (x, y, z) = (v.x.abs(), v.y.abs(), v.z.abs());
+        let m = if x > y { x } else { y };
+        let m = if z > m { z } else { m };
+        if m == 0.0 { ZERO } else { split_exponent(m).1 }
+    }
 }
 
 /// The exponent [`max_exponent`] gives the zero vector.

@@ -11,8 +11,12 @@ use crate::math::Libm;
 /// the scene, so metres, millimetres or any other length unit give the same
 /// result (the point kernel, [`point_to_point`](crate::point_to_point), is
 /// per unit area and scales with `1/length²`).
+///
+/// `#[repr(C)]`: the three components `x`, `y`, `z` in that order, no
+/// padding (12 bytes), as a C `struct { float x, y, z; }`.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 #[cfg_attr(feature = "defmt", derive(defmt::Format))]
+#[repr(C)]
 pub struct Vec3 {
     /// The x component.
     pub x: f32,
@@ -117,17 +121,19 @@ impl Vec3 {
         self.x.is_finite() && self.y.is_finite() && self.z.is_finite()
     }
 
-    /// Multiplies every component by `2^e`, exactly unless the result
-    /// overflows or falls into the subnormal range. Out of line: one copy
-    /// serves every caller.
-    #[inline(never)]
-    #[must_use]
-    pub(crate) fn scaled_by_pow2(self, e: i32) -> Vec3 {
-        Vec3::new(
-            crate::scale::mul_pow2(self.x, e),
-            crate::scale::mul_pow2(self.y, e),
-            crate::scale::mul_pow2(self.z, e),
-        )
+    hf_abi! {
+        /// Multiplies every component by `2^e`, exactly unless the result
+        /// overflows or falls into the subnormal range. Out of line: one copy
+        /// serves every caller.
+        #[inline(never)]
+        #[must_use]
+        pub(crate) fn scaled_by_pow2(self, e: i32) -> Vec3 {
+            Vec3::new(
+                crate::scale::mul_pow2(self.x, e),
+                crate::scale::mul_pow2(self.y, e),
+                crate::scale::mul_pow2(self.z, e),
+            )
+        }
     }
 }
 
