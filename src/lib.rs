@@ -176,6 +176,8 @@ mod point_to_polygon;
 mod polygon_normal;
 mod polygon_to_polygon;
 mod scale;
+#[cfg(all(target_arch = "arm", not(target_abi = "eabihf")))]
+mod soft_sqrt;
 mod triangle_rule;
 mod vec3;
 mod view_factor_matrix;

@@ -29,7 +29,12 @@ impl Backend for Libm {
         {
             hardware_sqrt(x)
         }
-        #[cfg(not(all(target_arch = "arm", target_abi = "eabihf")))]
+        // No FPU: the integer square root, bit for bit the same.
+        #[cfg(all(target_arch = "arm", not(target_abi = "eabihf")))]
+        {
+            crate::soft_sqrt::sqrt(x)
+        }
+        #[cfg(not(target_arch = "arm"))]
         {
             libm::sqrtf(x)
         }
