@@ -5,7 +5,7 @@ use core::f32::consts::PI;
 use crate::compensated::{difference, dot_split};
 use crate::error::Error;
 use crate::math::{Backend, Libm};
-use crate::scale::{ZERO, max_exponent, mul_pow2, split_exponent};
+use crate::scale::{ZERO, at_least, max_exponent, mul_pow2, positive, split_exponent};
 use crate::vec3::Vec3;
 
 /// The form-factor kernel between two differential areas, per unit source
@@ -141,7 +141,7 @@ hf_abi! {
     fn numerator(n: Vec3, d: Vec3, lo: Option<&Vec3>) -> f32 {
         let (x, y, z) = (n.x * d.x, n.y * d.y, n.z * d.z);
         let s = x + y + z;
-        if s.abs() >= TINY && s.abs() * CONDITION >= x.abs() + y.abs() + z.abs() {
+        if at_least(s.abs(), TINY) && at_least(s.abs() * CONDITION, x.abs() + y.abs() + z.abs()) {
             return s;
         }
         match lo {
@@ -221,7 +221,7 @@ hf_abi! {
         if cr.is_nan() || cs.is_nan() {
             return undecided;
         }
-        if !(cr > 0.0 && cs > 0.0) {
+        if !(positive(cr) && positive(cs)) {
             return Pair {
                 m: 0.0,
                 e: 0,

@@ -693,5 +693,5 @@ pub(crate) fn unit_interval(f: f32) -> f32 {
     // hide a sign error: a wrong sign gives a large negative sum, which the
     // tests catch as a wrong 0. (`max` would also map a NaN to 0; no path
     // produces one for finite input.)
-    f.max(0.0).min(1.0)
+    crate::scale::unit_clamp(f)
 }

@@ -77,9 +77,64 @@ hf_abi! {
     #[inline(never)]
     pub(crate) fn max_exponent(v: Vec3) -> i32 {
         let (x, y, z) = (v.x.abs(), v.y.abs(), v.z.abs());
-        let m = if x > y { x } else { y };
-        let m = if z > m { z } else { m };
+        let m = if greater(x, y) { x } else { y };
+        let m = if greater(z, m) { z } else { m };
         if m == 0.0 { ZERO } else { split_exponent(m).1 }
+    }
+}
+
+/// Whether comparisons go through the integer bits: on ARM without an FPU,
+/// where a float comparison is a call into the soft-float library (each
+/// kind of comparison linked costs 48 to 104 bytes on a Cortex-M0).
+const BITWISE: bool = cfg!(all(target_arch = "arm", not(target_abi = "eabihf")));
+
+/// `a ≥ b` for `a, b ≥ 0`, not NaN (non-negative floats order as their
+/// bits). A NaN `a` counts as large on the bitwise path.
+#[inline]
+pub(crate) fn at_least(a: f32, b: f32) -> bool {
+    if BITWISE {
+        a.to_bits() >= b.to_bits()
+    } else {
+        a >= b
+    }
+}
+
+/// `a > b` for `a, b ≥ 0`, not NaN.
+#[inline]
+pub(crate) fn greater(a: f32, b: f32) -> bool {
+    if BITWISE {
+        a.to_bits() > b.to_bits()
+    } else {
+        a > b
+    }
+}
+
+/// `x > 0` for `x` not NaN (a positive float is a positive integer in its
+/// bits; `−0` is the most negative one).
+#[inline]
+pub(crate) fn positive(x: f32) -> bool {
+    if BITWISE {
+        (x.to_bits() as i32) > 0
+    } else {
+        x > 0.0
+    }
+}
+
+/// `f` clamped to `[0, 1]`, a NaN to 0 (`f.max(0.0).min(1.0)`; without an
+/// FPU on the bits, with no call of `fmaxf` / `fminf`, and `−0` to `+0`).
+#[inline]
+pub(crate) fn unit_clamp(f: f32) -> f32 {
+    if BITWISE {
+        let b = f.to_bits();
+        if b > 0x7f80_0000 || (b as i32) <= 0 {
+            0.0
+        } else if b > 0x3f80_0000 {
+            1.0
+        } else {
+            f
+        }
+    } else {
+        f.max(0.0).min(1.0)
     }
 }
 
