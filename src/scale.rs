@@ -123,6 +123,8 @@ pub(crate) fn positive(x: f32) -> bool {
 /// `f` clamped to `[0, 1]`, a NaN to 0 (`f.max(0.0).min(1.0)`; without an
 /// FPU on the bits, with no call of `fmaxf` / `fminf`, and `−0` to `+0`).
 #[inline]
+// Not `clamp`: that keeps a NaN.
+#[allow(clippy::manual_clamp)]
 pub(crate) fn unit_clamp(f: f32) -> f32 {
     if BITWISE {
         let b = f.to_bits();
