@@ -6,7 +6,7 @@ use crate::error::Error;
 use crate::math::{Backend, Libm};
 use crate::point_to_point::{Pair, pair, scaled_pair};
 use crate::point_to_polygon::unit_interval;
-use crate::scale::mul_pow2;
+use crate::scale::{finite_non_negative, greater, mul_pow2, nan, positive};
 use crate::vec3::Vec3;
 use crate::visibility::{Visibility, checked_fraction};
 
@@ -105,7 +105,7 @@ pub(crate) fn disk<M: Backend>(
     area: f32,
 ) -> Result<f32, Error> {
     let p = pair::<M>(receiver_normal, disk_normal, center - receiver, None);
-    if p.m.is_nan() || !(0.0..=f32::MAX).contains(&area) {
+    if nan(p.m) || !finite_non_negative(area) {
         return disk_scaled(receiver, receiver_normal, center, disk_normal, area);
     }
     Ok(p.disk(area))
@@ -133,7 +133,7 @@ impl Pair {
     #[inline(never)]
     pub(crate) fn disk(&self, area: f32) -> f32 {
         let k = self.k;
-        if !(self.m > 0.0 && area > 0.0) {
+        if !(positive(self.m) && positive(area)) {
             return 0.0;
         }
         // A / (π d² + A) with ρ = A / d², the true d² being d2 · 2^(2k):
@@ -148,7 +148,7 @@ impl Pair {
         } else {
             mul_pow2(area / self.d2, up)
         };
-        let g = if rho < 1.0 {
+        let g = if greater(1.0, rho) {
             rho / (rho + PI)
         } else {
             1.0 / (1.0 + PI / rho)

@@ -5,7 +5,10 @@ use core::f32::consts::PI;
 use crate::compensated::{difference, dot_split};
 use crate::error::Error;
 use crate::math::{Backend, Libm};
-use crate::scale::{ZERO, at_least, max_exponent, mul_pow2, positive, split_exponent};
+use crate::scale::{
+    ZERO, at_least, max_exponent, mul_pow2, nan, negative, positive, split_exponent,
+    zero as is_zero,
+};
 use crate::vec3::Vec3;
 
 /// The form-factor kernel between two differential areas, per unit source
@@ -91,10 +94,10 @@ pub(crate) fn scaled_pair(
 ) -> Result<(), Error> {
     // Every input finite: `x · 0` is 0 for finite `x`, NaN otherwise.
     let zero = receiver * 0.0 + receiver_normal * 0.0 + source * 0.0 + source_normal * 0.0;
-    if !(zero.x + zero.y + zero.z + area * 0.0 == 0.0) {
+    if !is_zero(zero.x + zero.y + zero.z + area * 0.0) {
         return Err(Error::NonFinite);
     }
-    if area < 0.0 {
+    if negative(area) {
         return Err(Error::NegativeArea);
     }
     let (er, es) = (max_exponent(receiver_normal), max_exponent(source_normal));
@@ -218,7 +221,7 @@ hf_abi! {
         if lo.is_none() && !(in_range(nr2, 20) && in_range(ns2, 20) && in_range(d2, 15)) {
             return undecided;
         }
-        if cr.is_nan() || cs.is_nan() {
+        if nan(cr) || nan(cs) {
             return undecided;
         }
         if !(positive(cr) && positive(cs)) {
@@ -262,7 +265,7 @@ impl Pair {
     #[inline(never)]
     fn kernel(&self) -> Result<f32, Error> {
         let k = self.k;
-        if self.m == 0.0 {
+        if is_zero(self.m) {
             return Ok(0.0);
         }
         let value = mul_pow2(
@@ -287,7 +290,7 @@ pub(crate) fn kernel<M: Backend>(
     source_normal: Vec3,
 ) -> Result<f32, Error> {
     let p = pair::<M>(receiver_normal, source_normal, source - receiver, None);
-    if p.m.is_nan() {
+    if nan(p.m) {
         return kernel_scaled(receiver, receiver_normal, source, source_normal);
     }
     p.kernel()

@@ -79,7 +79,7 @@ hf_abi! {
         let (x, y, z) = (v.x.abs(), v.y.abs(), v.z.abs());
         let m = if greater(x, y) { x } else { y };
         let m = if greater(z, m) { z } else { m };
-        if m == 0.0 { ZERO } else { split_exponent(m).1 }
+        if zero(m) { ZERO } else { split_exponent(m).1 }
     }
 }
 
@@ -120,6 +120,46 @@ pub(crate) fn positive(x: f32) -> bool {
     }
 }
 
+/// `x` is NaN.
+#[inline]
+pub(crate) fn nan(x: f32) -> bool {
+    if BITWISE {
+        (x.to_bits() & 0x7fff_ffff) > 0x7f80_0000
+    } else {
+        x.is_nan()
+    }
+}
+
+/// `x == 0` (either zero).
+#[inline]
+pub(crate) fn zero(x: f32) -> bool {
+    if BITWISE {
+        x.to_bits() & 0x7fff_ffff == 0
+    } else {
+        x == 0.0
+    }
+}
+
+/// `x < 0` for `x` not NaN (`−0` is not below zero).
+#[inline]
+pub(crate) fn negative(x: f32) -> bool {
+    if BITWISE {
+        x.to_bits() > 0x8000_0000
+    } else {
+        x < 0.0
+    }
+}
+
+/// `0 ≤ x ≤ f32::MAX` (`−0` included, NaN not).
+#[inline]
+pub(crate) fn finite_non_negative(x: f32) -> bool {
+    if BITWISE {
+        x.to_bits() <= 0x7f7f_ffff || x.to_bits() == 0x8000_0000
+    } else {
+        (0.0..=f32::MAX).contains(&x)
+    }
+}
+
 /// `f` clamped to `[0, 1]`, a NaN to 0 (`f.max(0.0).min(1.0)`; without an
 /// FPU on the bits, with no call of `fmaxf` / `fminf`, and `−0` to `+0`).
 #[inline]
@@ -149,7 +189,7 @@ pub(crate) const ZERO: i32 = i32::MIN;
 pub(crate) fn split_exponent(x: f32) -> (f32, i32) {
     // 2⁶⁴, and 2⁻¹²⁶ (the smallest normal f32).
     const UP: f32 = 18_446_744_073_709_551_616.0;
-    let (y, shift) = if x < f32::MIN_POSITIVE {
+    let (y, shift) = if greater(f32::MIN_POSITIVE, x) {
         (x * UP, 64)
     } else {
         (x, 0)
