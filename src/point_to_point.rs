@@ -5,7 +5,10 @@ use core::f32::consts::PI;
 use crate::compensated::{difference, dot_split};
 use crate::error::Error;
 use crate::math::{Backend, Libm};
-use crate::scale::{ZERO, max_exponent, mul_pow2, split_exponent};
+use crate::scale::{
+    ZERO, at_least, max_exponent, mul_pow2, nan, negative, positive, split_exponent,
+    zero as is_zero,
+};
 use crate::vec3::Vec3;
 
 /// The form-factor kernel between two differential areas, per unit source
@@ -91,10 +94,10 @@ pub(crate) fn scaled_pair(
 ) -> Result<(), Error> {
     // Every input finite: `x · 0` is 0 for finite `x`, NaN otherwise.
     let zero = receiver * 0.0 + receiver_normal * 0.0 + source * 0.0 + source_normal * 0.0;
-    if !(zero.x + zero.y + zero.z + area * 0.0 == 0.0) {
+    if !is_zero(zero.x + zero.y + zero.z + area * 0.0) {
         return Err(Error::NonFinite);
     }
-    if area < 0.0 {
+    if negative(area) {
         return Err(Error::NegativeArea);
     }
     let (er, es) = (max_exponent(receiver_normal), max_exponent(source_normal));
@@ -128,22 +131,27 @@ pub(crate) fn scaled_pair(
     Ok(())
 }
 
-/// A cosine numerator `n · d` from the plain dot product where the product
-/// is well conditioned: its terms' magnitudes sum to at most
-/// [`CONDITION`] times the result, so the rounding of the products, of the
-/// sum and of `d` itself (about `3 ε` of that sum) stays a few ε of the
-/// result; and the result is far from the subnormal range. Elsewhere the
-/// compensated product with the separation's low part `lo`, or `None`
-/// when there is none (the plain path then gives way to the scaled one).
-/// Out of line: one copy for both cosines.
-#[inline(never)]
-fn numerator(n: Vec3, d: Vec3, lo: Option<&Vec3>) -> Option<f32> {
-    let (x, y, z) = (n.x * d.x, n.y * d.y, n.z * d.z);
-    let s = x + y + z;
-    if s.abs() >= TINY && s.abs() * CONDITION >= x.abs() + y.abs() + z.abs() {
-        return Some(s);
+hf_abi! {
+    /// A cosine numerator `n · d` from the plain dot product where the product
+    /// is well conditioned: its terms' magnitudes sum to at most
+    /// [`CONDITION`] times the result, so the rounding of the products, of the
+    /// sum and of `d` itself (about `3 ε` of that sum) stays a few ε of the
+    /// result; and the result is far from the subnormal range. Elsewhere the
+    /// compensated product with the separation's low part `lo`, or NaN
+    /// when there is none (the plain path then gives way to the scaled one).
+    /// Out of line: one copy for both cosines.
+    #[inline(never)]
+    fn numerator(n: Vec3, d: Vec3, lo: Option<&Vec3>) -> f32 {
+        let (x, y, z) = (n.x * d.x, n.y * d.y, n.z * d.z);
+        let s = x + y + z;
+        if at_least(s.abs(), TINY) && at_least(s.abs() * CONDITION, x.abs() + y.abs() + z.abs()) {
+            return s;
+        }
+        match lo {
+            Some(lo) => dot_split(n, d, *lo),
+            None => f32::NAN,
+        }
     }
-    lo.map(|lo| dot_split(n, d, *lo))
 }
 
 /// `2¹⁰⁰`, the headroom of the scaled path's normals.
@@ -172,6 +180,7 @@ fn in_range(x2: f32, b: u32) -> bool {
 /// when the plain path (no `lo`) cannot decide: an input out of
 /// range (also NaN, infinity, zero) or a cosine that cancels.
 #[derive(Clone, Copy)]
+#[repr(C)]
 pub(crate) struct Pair {
     pub(crate) m: f32,
     pub(crate) e: i32,
@@ -180,53 +189,59 @@ pub(crate) struct Pair {
     pub(crate) k: i32,
 }
 
-/// The cosine pair (see [`Pair`]). Without `lo`, the plain path on the
-/// inputs as given, which requires `|nr|, |ns|` in `[2⁻²⁰, 2²⁰]` and `|d|`
-/// in `[2⁻¹⁵, 2¹⁵]`: then no step below under- or overflows, and the
-/// result is bit for bit that of the scaled path (whose inputs differ by
-/// powers of two only). With `lo`, the scaled inputs of [`Scaled`].
-#[inline(never)]
-pub(crate) fn pair<M: Backend>(nr: Vec3, ns: Vec3, d: Vec3, lo: Option<&Vec3>) -> Pair {
-    // The scaled path's normals carry 2¹⁰⁰ of headroom (so that a component
-    // 2²²⁶ times smaller than the largest, which may be all that meets the
-    // separation, stays normal); their lengths are taken without it.
-    let (f, headroom) = if lo.is_some() {
-        (1.0 / HEADROOM, 200)
-    } else {
-        (1.0, 0)
-    };
-    let (nr2, ns2, d2) = (
-        (nr * f).length_squared(),
-        (ns * f).length_squared(),
-        d.length_squared(),
-    );
-    let undecided = Pair {
-        d2,
-        ..Pair::UNDECIDED
-    };
-    if lo.is_none() && !(in_range(nr2, 20) && in_range(ns2, 20) && in_range(d2, 15)) {
-        return undecided;
-    }
-    let (Some(cr), Some(cs)) = (numerator(nr, d, lo), numerator(-ns, d, lo)) else {
-        return undecided;
-    };
-    if !(cr > 0.0 && cs > 0.0) {
-        return Pair {
-            m: 0.0,
-            e: 0,
+hf_abi! {
+    /// The cosine pair (see [`Pair`]). Without `lo`, the plain path on the
+    /// inputs as given, which requires `|nr|, |ns|` in `[2⁻²⁰, 2²⁰]` and `|d|`
+    /// in `[2⁻¹⁵, 2¹⁵]`: then no step below under- or overflows, and the
+    /// result is bit for bit that of the scaled path (whose inputs differ by
+    /// powers of two only). With `lo`, the scaled inputs of [`Scaled`].
+    #[inline(never)]
+    pub(crate) fn pair<M: Backend>(nr: Vec3, ns: Vec3, d: Vec3, lo: Option<&Vec3>) -> Pair {
+        // The scaled path's normals carry 2¹⁰⁰ of headroom (so that a component
+        // 2²²⁶ times smaller than the largest, which may be all that meets the
+        // separation, stays normal); their lengths are taken without it.
+        let (f, headroom) = if lo.is_some() {
+            (1.0 / HEADROOM, 200)
+        } else {
+            (1.0, 0)
+        };
+        // The numerators first (the only calls): fewer values then live across
+        // them, a smaller frame. They are pure, so an input out of range only
+        // costs their work before the check below discards it.
+        let (cr, cs) = (numerator(nr, d, lo), numerator(-ns, d, lo));
+        let (nr2, ns2, d2) = (
+            (nr * f).length_squared(),
+            (ns * f).length_squared(),
+            d.length_squared(),
+        );
+        let undecided = Pair {
+            d2,
+            ..Pair::UNDECIDED
+        };
+        if lo.is_none() && !(in_range(nr2, 20) && in_range(ns2, 20) && in_range(d2, 15)) {
+            return undecided;
+        }
+        if nan(cr) || nan(cs) {
+            return undecided;
+        }
+        if !(positive(cr) && positive(cs)) {
+            return Pair {
+                m: 0.0,
+                e: 0,
+                d2,
+                k: 0,
+            };
+        }
+        // Mantissas in [1, 2) and exponents apart: the product of two tiny
+        // cosines does not underflow before the caller's scaling.
+        let (mr, er) = split_exponent(cr);
+        let (ms, es) = split_exponent(cs);
+        Pair {
+            m: mr * ms / M::sqrt(nr2 * ns2) / d2,
+            e: er.saturating_add(es).saturating_sub(headroom),
             d2,
             k: 0,
-        };
-    }
-    // Mantissas in [1, 2) and exponents apart: the product of two tiny
-    // cosines does not underflow before the caller's scaling.
-    let (mr, er) = split_exponent(cr);
-    let (ms, es) = split_exponent(cs);
-    Pair {
-        m: mr * ms / M::sqrt(nr2 * ns2) / d2,
-        e: er.saturating_add(es).saturating_sub(headroom),
-        d2,
-        k: 0,
+        }
     }
 }
 
@@ -250,7 +265,7 @@ impl Pair {
     #[inline(never)]
     fn kernel(&self) -> Result<f32, Error> {
         let k = self.k;
-        if self.m == 0.0 {
+        if is_zero(self.m) {
             return Ok(0.0);
         }
         let value = mul_pow2(
@@ -275,7 +290,7 @@ pub(crate) fn kernel<M: Backend>(
     source_normal: Vec3,
 ) -> Result<f32, Error> {
     let p = pair::<M>(receiver_normal, source_normal, source - receiver, None);
-    if p.m.is_nan() {
+    if nan(p.m) {
         return kernel_scaled(receiver, receiver_normal, source, source_normal);
     }
     p.kernel()

@@ -49,34 +49,135 @@ pub(crate) fn mul_pow2(x: f32, e: i32) -> f32 {
     }
 }
 
-/// [`mul_pow2`] for `e` beyond one normal power of two. Out of line: one
-/// copy serves every caller.
-#[inline(never)]
-fn mul_pow2_steps(x: f32, e: i32) -> f32 {
-    // Beyond ±300 every finite non-zero f32 overflows or flushes anyway.
-    let mut e = e.clamp(-300, 300);
-    let mut x = x;
-    // At most two large steps, then the remainder.
-    while e > 127 {
-        x *= pow2(127);
-        e = e.saturating_sub(127);
+hf_abi! {
+    /// [`mul_pow2`] for `e` beyond one normal power of two. Out of line: one
+    /// copy serves every caller.
+    #[inline(never)]
+    fn mul_pow2_steps(x: f32, e: i32) -> f32 {
+        // Beyond ±300 every finite non-zero f32 overflows or flushes anyway.
+        let mut e = e.clamp(-300, 300);
+        let mut x = x;
+        // At most two large steps, then the remainder.
+        while e > 127 {
+            x *= pow2(127);
+            e = e.saturating_sub(127);
+        }
+        while e < -126 {
+            x *= pow2(-126);
+            e = e.saturating_add(126);
+        }
+        x * pow2(e)
     }
-    while e < -126 {
-        x *= pow2(-126);
-        e = e.saturating_add(126);
-    }
-    x * pow2(e)
 }
 
-/// The exponent `e` of the largest component of a finite `v` (the one
-/// that `v · 2^-e` brings into `[1, 2)`), or [`ZERO`] for the zero vector.
-/// Out of line: one copy serves every caller.
-#[inline(never)]
-pub(crate) fn max_exponent(v: Vec3) -> i32 {
-    let (x, y, z) = (v.x.abs(), v.y.abs(), v.z.abs());
-    let m = if x > y { x } else { y };
-    let m = if z > m { z } else { m };
-    if m == 0.0 { ZERO } else { split_exponent(m).1 }
+hf_abi! {
+    /// The exponent `e` of the largest component of a finite `v` (the one
+    /// that `v · 2^-e` brings into `[1, 2)`), or [`ZERO`] for the zero vector.
+    /// Out of line: one copy serves every caller.
+    #[inline(never)]
+    pub(crate) fn max_exponent(v: Vec3) -> i32 {
+        let (x, y, z) = (v.x.abs(), v.y.abs(), v.z.abs());
+        let m = if greater(x, y) { x } else { y };
+        let m = if greater(z, m) { z } else { m };
+        if zero(m) { ZERO } else { split_exponent(m).1 }
+    }
+}
+
+/// Whether comparisons go through the integer bits: on ARM without an FPU,
+/// where a float comparison is a call into the soft-float library (each
+/// kind of comparison linked costs 48 to 104 bytes on a Cortex-M0).
+const BITWISE: bool = cfg!(all(target_arch = "arm", not(target_abi = "eabihf")));
+
+/// `a ≥ b` for `a, b ≥ 0`, not NaN (non-negative floats order as their
+/// bits). A NaN `a` counts as large on the bitwise path.
+#[inline]
+pub(crate) fn at_least(a: f32, b: f32) -> bool {
+    if BITWISE {
+        a.to_bits() >= b.to_bits()
+    } else {
+        a >= b
+    }
+}
+
+/// `a > b` for `a, b ≥ 0`, not NaN.
+#[inline]
+pub(crate) fn greater(a: f32, b: f32) -> bool {
+    if BITWISE {
+        a.to_bits() > b.to_bits()
+    } else {
+        a > b
+    }
+}
+
+/// `x > 0` for `x` not NaN (a positive float is a positive integer in its
+/// bits; `−0` is the most negative one).
+#[inline]
+pub(crate) fn positive(x: f32) -> bool {
+    if BITWISE {
+        (x.to_bits() as i32) > 0
+    } else {
+        x > 0.0
+    }
+}
+
+/// `x` is NaN.
+#[inline]
+pub(crate) fn nan(x: f32) -> bool {
+    if BITWISE {
+        (x.to_bits() & 0x7fff_ffff) > 0x7f80_0000
+    } else {
+        x.is_nan()
+    }
+}
+
+/// `x == 0` (either zero).
+#[inline]
+pub(crate) fn zero(x: f32) -> bool {
+    if BITWISE {
+        x.to_bits() & 0x7fff_ffff == 0
+    } else {
+        x == 0.0
+    }
+}
+
+/// `x < 0` for `x` not NaN (`−0` is not below zero).
+#[inline]
+pub(crate) fn negative(x: f32) -> bool {
+    if BITWISE {
+        x.to_bits() > 0x8000_0000
+    } else {
+        x < 0.0
+    }
+}
+
+/// `0 ≤ x ≤ f32::MAX` (`−0` included, NaN not).
+#[inline]
+pub(crate) fn finite_non_negative(x: f32) -> bool {
+    if BITWISE {
+        x.to_bits() <= 0x7f7f_ffff || x.to_bits() == 0x8000_0000
+    } else {
+        (0.0..=f32::MAX).contains(&x)
+    }
+}
+
+/// `f` clamped to `[0, 1]`, a NaN to 0 (`f.max(0.0).min(1.0)`; without an
+/// FPU on the bits, with no call of `fmaxf` / `fminf`, and `−0` to `+0`).
+#[inline]
+// Not `clamp`: that keeps a NaN.
+#[allow(clippy::manual_clamp)]
+pub(crate) fn unit_clamp(f: f32) -> f32 {
+    if BITWISE {
+        let b = f.to_bits();
+        if b > 0x7f80_0000 || (b as i32) <= 0 {
+            0.0
+        } else if b > 0x3f80_0000 {
+            1.0
+        } else {
+            f
+        }
+    } else {
+        f.max(0.0).min(1.0)
+    }
 }
 
 /// The exponent [`max_exponent`] gives the zero vector.
@@ -88,7 +189,7 @@ pub(crate) const ZERO: i32 = i32::MIN;
 pub(crate) fn split_exponent(x: f32) -> (f32, i32) {
     // 2⁶⁴, and 2⁻¹²⁶ (the smallest normal f32).
     const UP: f32 = 18_446_744_073_709_551_616.0;
-    let (y, shift) = if x < f32::MIN_POSITIVE {
+    let (y, shift) = if greater(f32::MIN_POSITIVE, x) {
         (x * UP, 64)
     } else {
         (x, 0)
