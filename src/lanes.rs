@@ -177,6 +177,14 @@ impl Mask {
     pub(crate) fn all(self) -> bool {
         self.0.iter().fold(u32::MAX, |a, &b| a & b) != 0
     }
+    /// One bit per lane, lane `i` in bit `i` (at most 16 lanes).
+    #[inline(always)]
+    pub(crate) fn bits(self) -> u32 {
+        self.0
+            .iter()
+            .enumerate()
+            .fold(0, |b, (i, &m)| b | ((m & 1) << (i & 31)))
+    }
     /// Whether lane `i` is set (false beyond the last lane).
     #[inline(always)]
     pub(crate) fn lane(self, i: usize) -> bool {

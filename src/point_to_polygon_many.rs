@@ -308,21 +308,36 @@ impl Batch<'_> {
         let (n, careful) = self.units(m);
         let (f, done, frame, low_arc) = far_lanes(self.source, p, n);
         let careful = careful.or(frame);
-        if !careful.any() && done.all() {
-            // The common case: every lane is done.
-            if let Some(out) = out.get_mut(first..end) {
-                for (o, &f) in out.iter_mut().zip(f.0.iter()) {
+        // Every lane's far-field value or zero, as one fixed-size copy for
+        // a full chunk; the lanes that are not done are overwritten below
+        // or when their queue is flushed, after this.
+        match out.get_mut(first..end).map(<&mut [f32; LANES]>::try_from) {
+            Some(Ok(o)) => *o = f.0,
+            Some(Err(_)) => {
+                for (o, &f) in out
+                    .iter_mut()
+                    .skip(first)
+                    .take(end.saturating_sub(first))
+                    .zip(f.0.iter())
+                {
                     *o = f;
                 }
             }
+            None => {}
+        }
+        if !careful.any() && done.all() {
+            // The common case: every lane is done.
             return;
         }
-        for (i, &f) in f.0.iter().enumerate().take(end.saturating_sub(first)) {
+        // The other lanes in order, visited by their bits alone.
+        let count = end.saturating_sub(first);
+        let mut pending = careful.or(done.not()).bits() & low_bits(count);
+        while pending != 0 {
+            let i = pending.trailing_zeros() as usize;
+            pending &= pending.wrapping_sub(1);
             let index = first.saturating_add(i);
             if careful.lane(i) {
                 set(out, index, self.scalar(index));
-            } else if done.lane(i) {
-                set(out, index, f);
             } else if low_arc.lane(i) {
                 if self.crescent.push(index) {
                     self.flush_crescent(out);
@@ -391,6 +406,14 @@ impl Batch<'_> {
             }
         }
     }
+}
+
+/// The `count` lowest bits set (all of a `u32` from 32).
+#[inline(always)]
+fn low_bits(count: usize) -> u32 {
+    1_u32
+        .checked_shl(u32::try_from(count).unwrap_or(u32::MAX))
+        .map_or(u32::MAX, |b| b.wrapping_sub(1))
 }
 
 /// Sets lane `lane` of `v`.
