@@ -217,24 +217,32 @@ fn evaluate(
     Ok(())
 }
 
-/// Receiver indices waiting for a chunk of their own.
+/// Receiver indices waiting for a chunk of their own, with their frames'
+/// scales from the first pass (queued lanes are in front of the source,
+/// some of it above their tangent plane, in a normal frame).
 #[derive(Clone, Copy)]
 struct Queue {
     indices: [usize; LANES],
+    scales: [f32; LANES],
     len: usize,
 }
 
 impl Queue {
     const EMPTY: Queue = Queue {
         indices: [0; LANES],
+        scales: [1.0; LANES],
         len: 0,
     };
 
-    /// Adds `i`; whether the queue is now full.
+    /// Adds `i`, whose frame's scale is `s`; whether the queue is now
+    /// full.
     #[inline(always)]
-    fn push(&mut self, i: usize) -> bool {
-        if let Some(q) = self.indices.get_mut(self.len) {
-            *q = i;
+    fn push(&mut self, i: usize, s: f32) -> bool {
+        if let (Some(q), Some(t)) = (
+            self.indices.get_mut(self.len),
+            self.scales.get_mut(self.len),
+        ) {
+            (*q, *t) = (i, s);
         }
         self.len = self.len.saturating_add(1);
         self.len >= LANES
@@ -306,7 +314,7 @@ impl Batch<'_> {
             Normals::Each(ns) => load(ns.get(first..end).unwrap_or(&[])),
         };
         let (n, careful) = self.units(m);
-        let (f, done, frame, low_arc) = far_lanes(self.source, p, n);
+        let (f, done, frame, low_arc, scale) = far_lanes(self.source, p, n);
         let careful = careful.or(frame);
         // Every lane's far-field value or zero, as one fixed-size copy for
         // a full chunk; the lanes that are not done are overwritten below
@@ -336,43 +344,54 @@ impl Batch<'_> {
             let i = pending.trailing_zeros() as usize;
             pending &= pending.wrapping_sub(1);
             let index = first.saturating_add(i);
+            let s = scale.0.get(i).copied().unwrap_or(1.0);
             if careful.lane(i) {
                 set(out, index, self.scalar(index));
             } else if low_arc.lane(i) {
-                if self.crescent.push(index) {
+                if self.crescent.push(index, s) {
                     self.flush_crescent(out);
                 }
-            } else if self.queue.push(index) {
+            } else if self.queue.push(index, s) {
                 self.flush(out);
             }
         }
     }
 
     /// The receivers of a queue in lanes (the last repeated to fill):
-    /// positions and caller normals.
+    /// positions, caller normals and frame scales.
     #[inline(always)]
-    fn gather(&self, indices: &[usize]) -> Option<(V3, V3)> {
+    fn gather(&self, queue: &Queue) -> Option<(V3, V3, F)> {
+        let indices = queue.indices.get(..queue.len).unwrap_or(&[]);
         let &last = indices.last()?;
+        let last_s = queue.scales.get(queue.len.wrapping_sub(1)).copied()?;
         let mut p = V3::ZERO;
         let mut m = V3::ZERO;
-        let all = indices.iter().chain(core::iter::repeat(&last));
-        for (lane, &i) in all.take(LANES).enumerate() {
+        let mut s = F::splat(last_s);
+        for (lane, (&i, &t)) in indices.iter().zip(queue.scales.iter()).enumerate() {
             let r = self.receivers.get(i).copied().unwrap_or(Vec3::ZERO);
             put(&mut p, lane, r);
             put(&mut m, lane, self.normal(i));
+            if let Some(x) = s.0.get_mut(lane) {
+                *x = t;
+            }
         }
-        Some((p, m))
+        let r = self.receivers.get(last).copied().unwrap_or(Vec3::ZERO);
+        for lane in indices.len()..LANES {
+            put(&mut p, lane, r);
+            put(&mut m, lane, self.normal(last));
+        }
+        Some((p, m, s))
     }
 
     /// The queued receivers by the regrouped sum.
     fn flush(&mut self, out: &mut [f32]) {
         let queue = self.queue.take();
         let indices = queue.indices.get(..queue.len).unwrap_or(&[]);
-        let Some((p, m)) = self.gather(indices) else {
+        let Some((p, m, s)) = self.gather(&queue) else {
             return;
         };
         let (n, careful) = self.units(m);
-        let (f, needs) = regrouped_lanes(self.source, p, n);
+        let (f, needs) = regrouped_lanes(self.source, p, n, s);
         let careful = careful.or(needs);
         for (lane, (&i, &f)) in indices.iter().zip(f.0.iter()).enumerate() {
             let f = if careful.lane(lane) {
@@ -390,18 +409,18 @@ impl Batch<'_> {
     fn flush_crescent(&mut self, out: &mut [f32]) {
         let queue = self.crescent.take();
         let indices = queue.indices.get(..queue.len).unwrap_or(&[]);
-        let Some((p, m)) = self.gather(indices) else {
+        let Some((p, m, s)) = self.gather(&queue) else {
             return;
         };
         let (n, careful) = self.units(m);
-        let (f, applies, needs) = crescent_lanes(self.source, p, n, m);
+        let (f, applies, needs) = crescent_lanes(self.source, p, n, m, s);
         let careful = careful.or(needs);
         for (lane, (&i, &f)) in indices.iter().zip(f.0.iter()).enumerate() {
             if careful.lane(lane) {
                 set(out, i, self.scalar(i));
             } else if applies.lane(lane) {
                 set(out, i, f);
-            } else if self.queue.push(i) {
+            } else if self.queue.push(i, s.0.get(lane).copied().unwrap_or(1.0)) {
                 self.flush(out);
             }
         }
@@ -631,7 +650,7 @@ fn survey(source: &Source, p: V3, n: V3) -> Survey {
 /// The far-field and zero lanes of a chunk: their form factors, which
 /// lanes they are, and the lanes whose frame needs the scalar path.
 #[inline(never)]
-fn far_lanes(source: &Source, p: V3, n: V3) -> (F, Mask, Mask, Mask) {
+fn far_lanes(source: &Source, p: V3, n: V3) -> (F, Mask, Mask, Mask, F) {
     let zero = F::splat(0.0);
     let sv = survey(source, p, n);
     let careful = sv.frame_ok.not();
@@ -647,7 +666,7 @@ fn far_lanes(source: &Source, p: V3, n: V3) -> (F, Mask, Mask, Mask) {
     };
     let done = lit.not().or(far);
     let low_arc = crescent_candidates(source, p, n, &sv).and(lit);
-    (select(far, f_far, zero), done, careful, low_arc)
+    (select(far, f_far, zero), done, careful, low_arc, sv.s)
 }
 
 /// The lanes whose source crosses the tangent plane with its highest
@@ -672,35 +691,25 @@ fn crescent_candidates(source: &Source, p: V3, n: V3, sv: &Survey) -> Mask {
     across.and((top * top * 4.0).le(top_l2))
 }
 
-/// The regrouped sum of a chunk, and the lanes that need the scalar path.
+/// The regrouped sum of a chunk of queued lanes (in front of the source,
+/// some of it above their tangent planes, in frames of scale `s` that the
+/// first pass found), and the lanes that need the scalar path.
 #[inline(never)]
-fn regrouped_lanes(source: &Source, p: V3, n: V3) -> (F, Mask) {
-    let sv = survey(source, p, n);
-    let lit = sv.lit.and(sv.frame_ok);
-    let (f, careful) = if lit.any() {
-        regrouped(source, p, n, &sv, lit)
-    } else {
-        (F::splat(0.0), Mask::splat(false))
-    };
-    (f, careful.and(lit).or(sv.frame_ok.not()))
+fn regrouped_lanes(source: &Source, p: V3, n: V3, s: F) -> (F, Mask) {
+    regrouped(source, p, n, s, Mask::splat(true))
 }
 
-/// The crescent sum of a chunk of sources across the horizon whose highest
-/// vertex stays below 30° (`4 h² ≤ |r|²` at the highest vertex), as the
-/// scalar function takes it: its form factors, the lanes where it applies,
-/// and the lanes that need the scalar path. The others take the regrouped
-/// sum, as there.
+/// The crescent sum of a chunk of queued lanes whose sources cross the
+/// horizon with their highest vertex below 30° (`4 h² ≤ |r|²` at the
+/// highest vertex; found by the first pass, as the frames' scales `s`), as
+/// the scalar function takes it: its form factors, the lanes where it
+/// applies, and the lanes that need the scalar path. The others take the
+/// regrouped sum, as there.
 #[inline(never)]
-fn crescent_lanes(source: &Source, p: V3, n: V3, m: V3) -> (F, Mask, Mask) {
-    let sv = survey(source, p, n);
-    let lanes = crescent_candidates(source, p, n, &sv)
-        .and(sv.lit)
-        .and(sv.frame_ok);
-    if !lanes.any() {
-        return (F::splat(0.0), Mask::splat(false), sv.frame_ok.not());
-    }
-    let (f, applies, tiny) = crescent(source, p, n, m, sv.s, lanes);
-    (f, applies, tiny.and(lanes).or(sv.frame_ok.not()))
+fn crescent_lanes(source: &Source, p: V3, n: V3, m: V3, s: F) -> (F, Mask, Mask) {
+    let lanes = Mask::splat(true);
+    let (f, applies, tiny) = crescent(source, p, n, m, s, lanes);
+    (f, applies, tiny)
 }
 
 /// Gauss–Legendre nodes and weights on `[0, 1]`, six points (the scalar
@@ -839,13 +848,12 @@ fn arc(n: V3, r1: V3, h1: F, e: V3, h2: F) -> (F, Mask, Mask) {
 
 /// The regrouped sum with the clip, for the lanes of `lit`.
 #[inline(always)]
-fn regrouped(source: &Source, p: V3, n: V3, sv: &Survey, lit: Mask) -> (F, Mask) {
+fn regrouped(source: &Source, p: V3, n: V3, s: F, lit: Mask) -> (F, Mask) {
     let vs = source.vertices;
     let zero = F::splat(0.0);
     let Some(&first) = vs.first() else {
         return (zero, Mask::splat(true));
     };
-    let s = sv.s;
     let rel = |v: Vec3| p.to(v).scale(s);
     let mut careful = Mask::splat(false);
     // The fan's anchor: the highest vertex (the first if tied).
