@@ -157,11 +157,11 @@ fn evaluate(
         [n] => Some(*n),
         _ => None,
     };
-    let bad_normal = |n: &Vec3| !n.is_finite() || n.max_abs() == 0.0;
-    let any_bad = receivers.iter().fold(false, |b, p| b | !p.is_finite())
+    let any_bad = receivers.iter().fold(0, |b, &p| b | non_finite(p))
         | receiver_normals
             .iter()
-            .fold(false, |b, n| b | bad_normal(n));
+            .fold(0, |b, &n| b | non_finite(n) | zero(n))
+        != 0;
     // The source's plane errors come after the first receiver's own.
     let plane = scan.plane::<Libm>(vertices).and_then(|plane| {
         if vertices.iter().all(|&v| plane.holds(v)) {
@@ -215,6 +215,22 @@ fn evaluate(
     batch.flush_crescent(out);
     batch.flush(out);
     Ok(())
+}
+
+/// The top bit set where a component of `v` is infinite or NaN (its
+/// exponent field all ones: adding one to that field carries into the top
+/// bit), integer operations alone, so that a pass over many vectors
+/// vectorises.
+#[inline(always)]
+fn non_finite(v: Vec3) -> u32 {
+    let e = |x: f32| (x.to_bits() & 0x7f80_0000).wrapping_add(0x0080_0000);
+    (e(v.x) | e(v.y) | e(v.z)) & 0x8000_0000
+}
+
+/// The top bit set where every component of `v` is zero (either sign).
+#[inline(always)]
+fn zero(v: Vec3) -> u32 {
+    ((v.x.to_bits() | v.y.to_bits() | v.z.to_bits()) & 0x7fff_ffff).wrapping_sub(1) & 0x8000_0000
 }
 
 /// Receiver indices waiting for a chunk of their own, with their frames'
