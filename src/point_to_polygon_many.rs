@@ -476,6 +476,19 @@ struct Source<'a> {
 #[inline(always)]
 fn load(vs: &[Vec3]) -> V3 {
     let mut o = V3::ZERO;
+    if let Ok(full) = <&[Vec3; LANES]>::try_from(vs) {
+        // A full chunk: a loop of known length.
+        for (((x, y), z), v) in
+            o.x.0
+                .iter_mut()
+                .zip(o.y.0.iter_mut())
+                .zip(o.z.0.iter_mut())
+                .zip(full.iter())
+        {
+            (*x, *y, *z) = (v.x, v.y, v.z);
+        }
+        return o;
+    }
     let last = vs.last().copied().unwrap_or(Vec3::Z);
     let all = vs.iter().chain(core::iter::repeat(&last));
     for (((x, y), z), v) in
