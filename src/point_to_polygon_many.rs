@@ -157,11 +157,11 @@ fn evaluate(
         [n] => Some(*n),
         _ => None,
     };
-    let bad_normal = |n: &Vec3| !n.is_finite() || n.max_abs() == 0.0;
-    let any_bad = receivers.iter().fold(false, |b, p| b | !p.is_finite())
+    let any_bad = receivers.iter().fold(0, |b, &p| b | non_finite(p))
         | receiver_normals
             .iter()
-            .fold(false, |b, n| b | bad_normal(n));
+            .fold(0, |b, &n| b | non_finite(n) | zero(n))
+        != 0;
     // The source's plane errors come after the first receiver's own.
     let plane = scan.plane::<Libm>(vertices).and_then(|plane| {
         if vertices.iter().all(|&v| plane.holds(v)) {
@@ -217,24 +217,48 @@ fn evaluate(
     Ok(())
 }
 
-/// Receiver indices waiting for a chunk of their own.
+/// The top bit set where a component of `v` is infinite or NaN (its
+/// exponent field all ones: adding one to that field carries into the top
+/// bit), integer operations alone, so that a pass over many vectors
+/// vectorises.
+#[inline(always)]
+fn non_finite(v: Vec3) -> u32 {
+    let e = |x: f32| (x.to_bits() & 0x7f80_0000).wrapping_add(0x0080_0000);
+    (e(v.x) | e(v.y) | e(v.z)) & 0x8000_0000
+}
+
+/// The top bit set where every component of `v` is zero (either sign).
+#[inline(always)]
+fn zero(v: Vec3) -> u32 {
+    ((v.x.to_bits() | v.y.to_bits() | v.z.to_bits()) & 0x7fff_ffff).wrapping_sub(1) & 0x8000_0000
+}
+
+/// Receiver indices waiting for a chunk of their own, with their frames'
+/// scales from the first pass (queued lanes are in front of the source,
+/// some of it above their tangent plane, in a normal frame).
 #[derive(Clone, Copy)]
 struct Queue {
     indices: [usize; LANES],
+    scales: [f32; LANES],
     len: usize,
 }
 
 impl Queue {
     const EMPTY: Queue = Queue {
         indices: [0; LANES],
+        scales: [1.0; LANES],
         len: 0,
     };
 
-    /// Adds `i`; whether the queue is now full.
+    /// Adds `i`, whose frame's scale is `s`; whether the queue is now
+    /// full.
     #[inline(always)]
-    fn push(&mut self, i: usize) -> bool {
-        if let Some(q) = self.indices.get_mut(self.len) {
-            *q = i;
+    fn push(&mut self, i: usize, s: f32) -> bool {
+        if let (Some(q), Some(t)) = (
+            self.indices.get_mut(self.len),
+            self.scales.get_mut(self.len),
+        ) {
+            (*q, *t) = (i, s);
         }
         self.len = self.len.saturating_add(1);
         self.len >= LANES
@@ -306,58 +330,84 @@ impl Batch<'_> {
             Normals::Each(ns) => load(ns.get(first..end).unwrap_or(&[])),
         };
         let (n, careful) = self.units(m);
-        let (f, done, frame, low_arc) = far_lanes(self.source, p, n);
+        let (f, done, frame, low_arc, scale) = far_lanes(self.source, p, n);
         let careful = careful.or(frame);
-        if !careful.any() && done.all() {
-            // The common case: every lane is done.
-            if let Some(out) = out.get_mut(first..end) {
-                for (o, &f) in out.iter_mut().zip(f.0.iter()) {
+        // Every lane's far-field value or zero, as one fixed-size copy for
+        // a full chunk; the lanes that are not done are overwritten below
+        // or when their queue is flushed, after this.
+        match out.get_mut(first..end).map(<&mut [f32; LANES]>::try_from) {
+            Some(Ok(o)) => *o = f.0,
+            Some(Err(_)) => {
+                for (o, &f) in out
+                    .iter_mut()
+                    .skip(first)
+                    .take(end.saturating_sub(first))
+                    .zip(f.0.iter())
+                {
                     *o = f;
                 }
             }
+            None => {}
+        }
+        if !careful.any() && done.all() {
+            // The common case: every lane is done.
             return;
         }
-        for (i, &f) in f.0.iter().enumerate().take(end.saturating_sub(first)) {
+        // The other lanes in order, visited by their bits alone.
+        let count = end.saturating_sub(first);
+        let mut pending = careful.or(done.not()).bits() & low_bits(count);
+        while pending != 0 {
+            let i = pending.trailing_zeros() as usize;
+            pending &= pending.wrapping_sub(1);
             let index = first.saturating_add(i);
+            let s = scale.0.get(i).copied().unwrap_or(1.0);
             if careful.lane(i) {
                 set(out, index, self.scalar(index));
-            } else if done.lane(i) {
-                set(out, index, f);
             } else if low_arc.lane(i) {
-                if self.crescent.push(index) {
+                if self.crescent.push(index, s) {
                     self.flush_crescent(out);
                 }
-            } else if self.queue.push(index) {
+            } else if self.queue.push(index, s) {
                 self.flush(out);
             }
         }
     }
 
     /// The receivers of a queue in lanes (the last repeated to fill):
-    /// positions and caller normals.
+    /// positions, caller normals and frame scales.
     #[inline(always)]
-    fn gather(&self, indices: &[usize]) -> Option<(V3, V3)> {
+    fn gather(&self, queue: &Queue) -> Option<(V3, V3, F)> {
+        let indices = queue.indices.get(..queue.len).unwrap_or(&[]);
         let &last = indices.last()?;
+        let last_s = queue.scales.get(queue.len.wrapping_sub(1)).copied()?;
         let mut p = V3::ZERO;
         let mut m = V3::ZERO;
-        let all = indices.iter().chain(core::iter::repeat(&last));
-        for (lane, &i) in all.take(LANES).enumerate() {
+        let mut s = F::splat(last_s);
+        for (lane, (&i, &t)) in indices.iter().zip(queue.scales.iter()).enumerate() {
             let r = self.receivers.get(i).copied().unwrap_or(Vec3::ZERO);
             put(&mut p, lane, r);
             put(&mut m, lane, self.normal(i));
+            if let Some(x) = s.0.get_mut(lane) {
+                *x = t;
+            }
         }
-        Some((p, m))
+        let r = self.receivers.get(last).copied().unwrap_or(Vec3::ZERO);
+        for lane in indices.len()..LANES {
+            put(&mut p, lane, r);
+            put(&mut m, lane, self.normal(last));
+        }
+        Some((p, m, s))
     }
 
     /// The queued receivers by the regrouped sum.
     fn flush(&mut self, out: &mut [f32]) {
         let queue = self.queue.take();
         let indices = queue.indices.get(..queue.len).unwrap_or(&[]);
-        let Some((p, m)) = self.gather(indices) else {
+        let Some((p, m, s)) = self.gather(&queue) else {
             return;
         };
         let (n, careful) = self.units(m);
-        let (f, needs) = regrouped_lanes(self.source, p, n);
+        let (f, needs) = regrouped_lanes(self.source, p, n, s);
         let careful = careful.or(needs);
         for (lane, (&i, &f)) in indices.iter().zip(f.0.iter()).enumerate() {
             let f = if careful.lane(lane) {
@@ -375,22 +425,30 @@ impl Batch<'_> {
     fn flush_crescent(&mut self, out: &mut [f32]) {
         let queue = self.crescent.take();
         let indices = queue.indices.get(..queue.len).unwrap_or(&[]);
-        let Some((p, m)) = self.gather(indices) else {
+        let Some((p, m, s)) = self.gather(&queue) else {
             return;
         };
         let (n, careful) = self.units(m);
-        let (f, applies, needs) = crescent_lanes(self.source, p, n, m);
+        let (f, applies, needs) = crescent_lanes(self.source, p, n, m, s);
         let careful = careful.or(needs);
         for (lane, (&i, &f)) in indices.iter().zip(f.0.iter()).enumerate() {
             if careful.lane(lane) {
                 set(out, i, self.scalar(i));
             } else if applies.lane(lane) {
                 set(out, i, f);
-            } else if self.queue.push(i) {
+            } else if self.queue.push(i, s.0.get(lane).copied().unwrap_or(1.0)) {
                 self.flush(out);
             }
         }
     }
+}
+
+/// The `count` lowest bits set (all of a `u32` from 32).
+#[inline(always)]
+fn low_bits(count: usize) -> u32 {
+    1_u32
+        .checked_shl(u32::try_from(count).unwrap_or(u32::MAX))
+        .map_or(u32::MAX, |b| b.wrapping_sub(1))
 }
 
 /// Sets lane `lane` of `v`.
@@ -418,6 +476,19 @@ struct Source<'a> {
 #[inline(always)]
 fn load(vs: &[Vec3]) -> V3 {
     let mut o = V3::ZERO;
+    if let Ok(full) = <&[Vec3; LANES]>::try_from(vs) {
+        // A full chunk: a loop of known length.
+        for (((x, y), z), v) in
+            o.x.0
+                .iter_mut()
+                .zip(o.y.0.iter_mut())
+                .zip(o.z.0.iter_mut())
+                .zip(full.iter())
+        {
+            (*x, *y, *z) = (v.x, v.y, v.z);
+        }
+        return o;
+    }
     let last = vs.last().copied().unwrap_or(Vec3::Z);
     let all = vs.iter().chain(core::iter::repeat(&last));
     for (((x, y), z), v) in
@@ -608,7 +679,7 @@ fn survey(source: &Source, p: V3, n: V3) -> Survey {
 /// The far-field and zero lanes of a chunk: their form factors, which
 /// lanes they are, and the lanes whose frame needs the scalar path.
 #[inline(never)]
-fn far_lanes(source: &Source, p: V3, n: V3) -> (F, Mask, Mask, Mask) {
+fn far_lanes(source: &Source, p: V3, n: V3) -> (F, Mask, Mask, Mask, F) {
     let zero = F::splat(0.0);
     let sv = survey(source, p, n);
     let careful = sv.frame_ok.not();
@@ -624,7 +695,7 @@ fn far_lanes(source: &Source, p: V3, n: V3) -> (F, Mask, Mask, Mask) {
     };
     let done = lit.not().or(far);
     let low_arc = crescent_candidates(source, p, n, &sv).and(lit);
-    (select(far, f_far, zero), done, careful, low_arc)
+    (select(far, f_far, zero), done, careful, low_arc, sv.s)
 }
 
 /// The lanes whose source crosses the tangent plane with its highest
@@ -649,35 +720,25 @@ fn crescent_candidates(source: &Source, p: V3, n: V3, sv: &Survey) -> Mask {
     across.and((top * top * 4.0).le(top_l2))
 }
 
-/// The regrouped sum of a chunk, and the lanes that need the scalar path.
+/// The regrouped sum of a chunk of queued lanes (in front of the source,
+/// some of it above their tangent planes, in frames of scale `s` that the
+/// first pass found), and the lanes that need the scalar path.
 #[inline(never)]
-fn regrouped_lanes(source: &Source, p: V3, n: V3) -> (F, Mask) {
-    let sv = survey(source, p, n);
-    let lit = sv.lit.and(sv.frame_ok);
-    let (f, careful) = if lit.any() {
-        regrouped(source, p, n, &sv, lit)
-    } else {
-        (F::splat(0.0), Mask::splat(false))
-    };
-    (f, careful.and(lit).or(sv.frame_ok.not()))
+fn regrouped_lanes(source: &Source, p: V3, n: V3, s: F) -> (F, Mask) {
+    regrouped(source, p, n, s, Mask::splat(true))
 }
 
-/// The crescent sum of a chunk of sources across the horizon whose highest
-/// vertex stays below 30° (`4 h² ≤ |r|²` at the highest vertex), as the
-/// scalar function takes it: its form factors, the lanes where it applies,
-/// and the lanes that need the scalar path. The others take the regrouped
-/// sum, as there.
+/// The crescent sum of a chunk of queued lanes whose sources cross the
+/// horizon with their highest vertex below 30° (`4 h² ≤ |r|²` at the
+/// highest vertex; found by the first pass, as the frames' scales `s`), as
+/// the scalar function takes it: its form factors, the lanes where it
+/// applies, and the lanes that need the scalar path. The others take the
+/// regrouped sum, as there.
 #[inline(never)]
-fn crescent_lanes(source: &Source, p: V3, n: V3, m: V3) -> (F, Mask, Mask) {
-    let sv = survey(source, p, n);
-    let lanes = crescent_candidates(source, p, n, &sv)
-        .and(sv.lit)
-        .and(sv.frame_ok);
-    if !lanes.any() {
-        return (F::splat(0.0), Mask::splat(false), sv.frame_ok.not());
-    }
-    let (f, applies, tiny) = crescent(source, p, n, m, sv.s, lanes);
-    (f, applies, tiny.and(lanes).or(sv.frame_ok.not()))
+fn crescent_lanes(source: &Source, p: V3, n: V3, m: V3, s: F) -> (F, Mask, Mask) {
+    let lanes = Mask::splat(true);
+    let (f, applies, tiny) = crescent(source, p, n, m, s, lanes);
+    (f, applies, tiny)
 }
 
 /// Gauss–Legendre nodes and weights on `[0, 1]`, six points (the scalar
@@ -816,13 +877,12 @@ fn arc(n: V3, r1: V3, h1: F, e: V3, h2: F) -> (F, Mask, Mask) {
 
 /// The regrouped sum with the clip, for the lanes of `lit`.
 #[inline(always)]
-fn regrouped(source: &Source, p: V3, n: V3, sv: &Survey, lit: Mask) -> (F, Mask) {
+fn regrouped(source: &Source, p: V3, n: V3, s: F, lit: Mask) -> (F, Mask) {
     let vs = source.vertices;
     let zero = F::splat(0.0);
     let Some(&first) = vs.first() else {
         return (zero, Mask::splat(true));
     };
-    let s = sv.s;
     let rel = |v: Vec3| p.to(v).scale(s);
     let mut careful = Mask::splat(false);
     // The fan's anchor: the highest vertex (the first if tied).
