@@ -103,33 +103,37 @@ polygon_to_polygon (on top of point_to_polygon)|point_to_polygon,polygon_to_poly
 # the new figure + 2 %); remove it once the figure is within its budget
 # (the report says so). Recorded at e696f7f (the first report of this
 # table), each the measurement + 2 %, rounded up; the point_to_polygon,
-# together and polygon_to_polygon M4F rows lowered at ef71a07 the same way.
+# together and polygon_to_polygon M4F rows lowered at ef71a07 the same way;
+# every row lowered (polygon_to_polygon raised, point_to_disk_exact added)
+# to the figures after the lean, fields, diskexact and surfaces merges.
 CEILINGS='
-point_to_point flash M4F=2322
-point_to_point flash M0=5529
-point_to_point stack painted M4F=527
-point_to_point stack bound M4F=527
-point_to_point stack painted M0=714
-point_to_point stack bound M0=698
-point_to_disk flash M4F=2624
-point_to_disk flash M0=5921
-point_to_disk stack painted M4F=543
-point_to_disk stack bound M4F=543
-point_to_disk stack painted M0=723
-point_to_disk stack bound M0=706
-point_to_polygon flash M4F=12090
-point_to_polygon flash M0=19046
-point_to_polygon stack painted M4F=882
-point_to_polygon stack bound M4F=996
+point_to_point flash M4F=2289
+point_to_point flash M0=4766
+point_to_point stack painted M4F=437
+point_to_point stack bound M4F=445
+point_to_point stack painted M0=690
+point_to_point stack bound M0=674
+point_to_disk flash M4F=2591
+point_to_disk flash M0=4950
+point_to_disk stack painted M4F=453
+point_to_disk stack bound M4F=462
+point_to_disk stack painted M0=698
+point_to_disk stack bound M0=682
+point_to_polygon flash M4F=11812
+point_to_polygon flash M0=18711
+point_to_polygon stack painted M4F=800
+point_to_polygon stack bound M4F=955
 point_to_polygon stack painted M0=1106
 point_to_polygon stack bound M0=1237
 point_to_polygon instructions quad M4F=1691
-point_to_polygon instructions clipped quad M4F=2777
-point_to_polygon instructions quad M0=55322
-kernel + disk + polygon + clip_polygon flash M4F=16867
-kernel + disk + polygon + clip_polygon flash M0=23726
-polygon_to_polygon (on top of point_to_polygon) flash M4F=13538
-polygon_to_polygon (on top of point_to_polygon) flash M0=14232
+point_to_polygon instructions clipped quad M4F=2776
+point_to_polygon instructions quad M0=54240
+kernel + disk + polygon + clip_polygon flash M4F=16451
+kernel + disk + polygon + clip_polygon flash M0=23159
+polygon_to_polygon (on top of point_to_polygon) flash M4F=13889
+polygon_to_polygon (on top of point_to_polygon) flash M0=15015
+point_to_disk_exact flash M4F=14868
+point_to_disk_exact flash M0=16631
 '
 # A row stands here before its function does: the flash loop below skips a
 # row whose probe functions are not in src/probe.rs (FUNCTIONS) yet, and the
