@@ -89,12 +89,12 @@ use crate::vec3::Vec3;
 /// # Cost
 ///
 /// Measured by the `throughput` bin of `examples/accuracy` (wall-clock,
-/// best of 25 interleaved rounds, a loaded machine; the README has the
-/// table): in a default x86-64 build 17× a loop of [`point_to_polygon`] on
-/// a 65 536-point map under four quads (64 M receiver-quads/s, 241
-/// instructions per receiver-quad) and 4.5× on form-factor rows with 13 %
-/// of the pairs clipped (22 M/s, 632 instructions); with
-/// `-C target-cpu=native` on AVX-512 142 M/s and 40 M/s. No allocation,
+/// best of 25 interleaved rounds; the README has the table): in a default
+/// x86-64 build 12× a loop of [`point_to_polygon`] on a 65 536-point map
+/// under four quads (59 M receiver-quads/s, 224 instructions per
+/// receiver-quad) and 5.4× on form-factor rows with 13 % of the pairs
+/// clipped (22 M/s, 523 instructions); with `-C target-cpu=native` on
+/// AVX-512 146 M/s and 55 M/s. No allocation,
 /// no panic; the stack holds a few chunks of 8 lanes (16 with AVX-512).
 ///
 /// # Example
