@@ -310,7 +310,16 @@ fn main() -> ExitCode {
                     missed.push(format!("{}: ratio {:.3} > 1", family.name, s.max_ratio));
                 }
             }
-            Goal::Formula => {}
+            Goal::DiskFront => {
+                if !(s.median <= 2.0 && s.max_ratio <= 1.0) {
+                    missed.push(format!(
+                        "{}: median {:.2} (goal 2), ratio {:.3} (goal 1)",
+                        family.name, s.median, s.max_ratio
+                    ));
+                }
+            }
+            // `robust` above checks what a measured family promises.
+            Goal::Formula | Goal::Measured => {}
         }
     }
     println!();
