@@ -253,6 +253,82 @@ pub enum Goal {
     Measured,
 }
 
+/// The statistics a [`Goal`] is checked on: ulp statistics over a
+/// family's measured cases (references that are zero by construction and
+/// zero-or-not ties left out), shares over the measured cases.
+pub struct Quality {
+    /// Median error, ulps.
+    pub median: f64,
+    /// 99.9th percentile of the error, ulps.
+    pub p999: f64,
+    /// Largest error, ulps.
+    pub max_ulps: f64,
+    /// Largest error over its allowance `8 floor + 64 (ulp + 2⁻²⁴)`.
+    pub max_ratio: f64,
+    /// Share of cases within `64 (ulp + 2⁻²⁴)`.
+    pub within_64: f64,
+    /// Share of cases within `16 ulp + 2⁻²⁴`.
+    pub within_16: f64,
+}
+
+impl Goal {
+    /// What `q` misses of this goal, one entry per condition; empty when
+    /// the goal is met. Robustness (`Err`, NaN, range, exact zeros) is the
+    /// caller's, as each program counts it its own way.
+    pub fn missed(self, q: &Quality) -> Vec<String> {
+        let mut why = Vec::new();
+        let median = |why: &mut Vec<String>, goal: f64| {
+            if !(q.median <= goal) {
+                why.push(format!("median {:.3} ulp > {goal}", q.median));
+            }
+        };
+        let ratio = |why: &mut Vec<String>| {
+            if !(q.max_ratio <= 1.0) {
+                why.push(format!("allowance ratio {:.3} > 1", q.max_ratio));
+            }
+        };
+        match self {
+            Goal::WellConditioned => {
+                median(&mut why, 4.0);
+                if q.within_64 < 1.0 {
+                    why.push(format!(
+                        "{:.4} % of cases beyond 64 (ulp + 2^-24)",
+                        100.0 * (1.0 - q.within_64)
+                    ));
+                }
+            }
+            Goal::TinyFar => {
+                median(&mut why, 2.0);
+                if !(q.p999 <= 32.0) {
+                    why.push(format!("p99.9 {:.1} ulp > 32", q.p999));
+                }
+                if !(q.max_ulps <= 256.0) {
+                    why.push(format!("max {:.1} ulp > 256", q.max_ulps));
+                }
+            }
+            Goal::Straddling => {
+                median(&mut why, 4.0);
+                ratio(&mut why);
+            }
+            Goal::IllConditioned => ratio(&mut why),
+            Goal::DiskFront => {
+                median(&mut why, 2.0);
+                ratio(&mut why);
+            }
+            Goal::Measured => {}
+            Goal::Formula => {
+                if q.within_16 < 1.0 {
+                    why.push(format!(
+                        "{:.4} % of cases beyond 16 ulp + 2^-24",
+                        100.0 * (1.0 - q.within_16)
+                    ));
+                }
+            }
+        }
+        why
+    }
+}
+
 /// A family of cases.
 pub struct Family {
     /// Short name, for `--family`.

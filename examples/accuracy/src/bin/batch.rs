@@ -19,7 +19,7 @@ use std::sync::atomic::{AtomicUsize, Ordering};
 
 use formfactor::Error;
 use formfactor_accuracy::batch::{self, Class, Kind, Measured};
-use formfactor_accuracy::cases::{Case, FAMILIES, Goal};
+use formfactor_accuracy::cases::{Case, FAMILIES, Quality};
 use formfactor_accuracy::eval::Outcome;
 use formfactor_accuracy::rng::Rng;
 
@@ -105,6 +105,7 @@ struct Stats {
     max_ulps: f64,
     max_ratio: f64,
     within_64: f64,
+    within_16: f64,
     /// The largest |batch − scalar|, absolute and in ulps of the reference.
     diff_abs: f64,
     diff_ulps: f64,
@@ -155,6 +156,7 @@ fn stats(items: &[(&Outcome, &Result<f32, Error>)]) -> Stats {
         max_ulps: ulps.last().copied().unwrap_or(f64::NAN),
         max_ratio: measured.iter().map(|o| o.ratio()).fold(0.0, f64::max),
         within_64: measured.iter().filter(|o| o.within_64()).count() as f64 / n,
+        within_16: measured.iter().filter(|o| o.within_16()).count() as f64 / n,
         diff_abs,
         diff_ulps,
     }
@@ -278,48 +280,16 @@ fn main() -> ExitCode {
         if let Some(why) = robust(&s) {
             missed.push(format!("{}: {why}", family.name));
         }
-        match family.goal {
-            Goal::WellConditioned => {
-                if !(s.median <= 4.0) || s.within_64 < 1.0 {
-                    missed.push(format!(
-                        "{}: median {:.2} (goal 4), {:.4} % within 64 (ulp + 2^-24)",
-                        family.name,
-                        s.median,
-                        100.0 * s.within_64
-                    ));
-                }
-            }
-            Goal::TinyFar => {
-                if !(s.median <= 2.0 && s.p999 <= 32.0 && s.max_ulps <= 256.0) {
-                    missed.push(format!(
-                        "{}: median {:.2} (2), p99.9 {:.1} (32), max {:.1} (256)",
-                        family.name, s.median, s.p999, s.max_ulps
-                    ));
-                }
-            }
-            Goal::Straddling => {
-                if !(s.median <= 4.0 && s.max_ratio <= 1.0) {
-                    missed.push(format!(
-                        "{}: median {:.2} (goal 4), ratio {:.3} (goal 1)",
-                        family.name, s.median, s.max_ratio
-                    ));
-                }
-            }
-            Goal::IllConditioned => {
-                if !(s.max_ratio <= 1.0) {
-                    missed.push(format!("{}: ratio {:.3} > 1", family.name, s.max_ratio));
-                }
-            }
-            Goal::DiskFront => {
-                if !(s.median <= 2.0 && s.max_ratio <= 1.0) {
-                    missed.push(format!(
-                        "{}: median {:.2} (goal 2), ratio {:.3} (goal 1)",
-                        family.name, s.median, s.max_ratio
-                    ));
-                }
-            }
-            // `robust` above checks what a measured family promises.
-            Goal::Formula | Goal::Measured => {}
+        let why = family.goal.missed(&Quality {
+            median: s.median,
+            p999: s.p999,
+            max_ulps: s.max_ulps,
+            max_ratio: s.max_ratio,
+            within_64: s.within_64,
+            within_16: s.within_16,
+        });
+        if !why.is_empty() {
+            missed.push(format!("{}: {}", family.name, why.join("; ")));
         }
     }
     println!();

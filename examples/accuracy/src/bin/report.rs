@@ -13,7 +13,7 @@ use std::process::ExitCode;
 use std::sync::atomic::{AtomicUsize, Ordering};
 use std::time::Instant;
 
-use formfactor_accuracy::cases::{Case, FAMILIES, Family, Goal};
+use formfactor_accuracy::cases::{Case, FAMILIES, Family, Goal, Quality};
 use formfactor_accuracy::eval::{self, Outcome};
 use formfactor_accuracy::rng::Rng;
 
@@ -217,60 +217,14 @@ fn goal_missed(family: &Family, s: &Summary) -> Option<String> {
             s.errs, s.non_finite, s.out_of_range, s.zero_violations
         ));
     }
-    match family.goal {
-        Goal::WellConditioned => {
-            if !(s.median <= 4.0) {
-                why.push(format!("median {:.3} ulp > 4", s.median));
-            }
-            if s.within_64 < 1.0 {
-                why.push(format!(
-                    "{:.4} % of cases beyond 64 (ulp + 2^-24)",
-                    100.0 * (1.0 - s.within_64)
-                ));
-            }
-        }
-        Goal::TinyFar => {
-            if !(s.median <= 2.0) {
-                why.push(format!("median {:.3} ulp > 2", s.median));
-            }
-            if !(s.p999 <= 32.0) {
-                why.push(format!("p99.9 {:.1} ulp > 32", s.p999));
-            }
-            if !(s.max_ulps <= 256.0) {
-                why.push(format!("max {:.1} ulp > 256", s.max_ulps));
-            }
-        }
-        Goal::Straddling => {
-            if !(s.median <= 4.0) {
-                why.push(format!("median {:.3} ulp > 4", s.median));
-            }
-            if !(s.max_ratio <= 1.0) {
-                why.push(format!("allowance ratio {:.3} > 1", s.max_ratio));
-            }
-        }
-        Goal::IllConditioned => {
-            if !(s.max_ratio <= 1.0) {
-                why.push(format!("allowance ratio {:.3} > 1", s.max_ratio));
-            }
-        }
-        Goal::DiskFront => {
-            if !(s.median <= 2.0) {
-                why.push(format!("median {:.3} ulp > 2", s.median));
-            }
-            if !(s.max_ratio <= 1.0) {
-                why.push(format!("allowance ratio {:.3} > 1", s.max_ratio));
-            }
-        }
-        Goal::Measured => {}
-        Goal::Formula => {
-            if s.within_16 < 1.0 {
-                why.push(format!(
-                    "{:.4} % of cases beyond 16 ulp + 2^-24",
-                    100.0 * (1.0 - s.within_16)
-                ));
-            }
-        }
-    }
+    why.extend(family.goal.missed(&Quality {
+        median: s.median,
+        p999: s.p999,
+        max_ulps: s.max_ulps,
+        max_ratio: s.max_ratio,
+        within_64: s.within_64,
+        within_16: s.within_16,
+    }));
     (!why.is_empty()).then(|| why.join("; "))
 }
 
