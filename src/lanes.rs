@@ -3,7 +3,8 @@
 //! LLVM turns into vector instructions on every target with vector units
 //! (SSE2 in a default x86-64 build, AVX2 or AVX-512 with
 //! `-C target-cpu=native`, NEON on `aarch64`) and into scalar code
-//! elsewhere. No `unsafe`, no allocation.
+//! elsewhere. No allocation; no `unsafe` but the SSE square root, which
+//! lives with the crate's other hardware square root in `math`.
 //!
 //! Branches inside a lane become selects: both sides are computed for every
 //! lane and [`select`] keeps one, so a side that would divide by zero in a
@@ -373,7 +374,7 @@ impl Neg for V3 {
 pub(crate) fn sqrt(x: F) -> F {
     #[cfg(target_arch = "x86_64")]
     {
-        x.map(hardware_sqrt)
+        x.map(crate::math::sse_sqrt)
     }
     #[cfg(all(not(target_arch = "arm"), not(target_arch = "x86_64")))]
     {
@@ -384,22 +385,6 @@ pub(crate) fn sqrt(x: F) -> F {
         use crate::math::{Backend, Libm};
         x.map(Libm::sqrt)
     }
-}
-
-/// The SSE square root of one `f32` (`sqrtss`, correctly rounded), written
-/// with the `core::arch` intrinsics so that LLVM sees its generic square
-/// root and widens a loop of them to `sqrtps` (or `vsqrtps` with AVX);
-/// `libm::sqrtf` is inline assembly there, which it cannot.
-#[cfg(target_arch = "x86_64")]
-#[allow(unsafe_code)]
-#[inline(always)]
-fn hardware_sqrt(x: f32) -> f32 {
-    use core::arch::x86_64::{_mm_cvtss_f32, _mm_set_ss, _mm_sqrt_ss};
-    // SAFETY: the three intrinsics need SSE, which every x86-64 target has
-    // (it is part of the architecture's baseline, so
-    // `cfg(target_feature = "sse")` holds for every build of this block);
-    // they touch no memory.
-    unsafe { _mm_cvtss_f32(_mm_sqrt_ss(_mm_set_ss(x))) }
 }
 
 /// `f64` per lane, for the steps of [`sqrt`].

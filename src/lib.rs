@@ -1,8 +1,9 @@
 //! Diffuse form factors (view factors) in `f32`, for radiosity, lighting
 //! and radiative heat transfer, built to run inside firmware.
 //!
-//! `#![no_std]`, no allocation, no panics (and no `unsafe` but one `vsqrt`
-//! instruction on hard-float ARM): every function
+//! `#![no_std]`, no allocation, no panics (and no `unsafe` but the
+//! hardware square root: one `vsqrt` instruction on hard-float ARM, one
+//! `sqrtss` intrinsic on x86-64): every function
 //! returns a finite value or an [`Error`].
 //!
 //! | function | computes |
@@ -120,9 +121,11 @@
 
 #![no_std]
 #![cfg_attr(docsrs, feature(doc_cfg))]
-// One `unsafe` block in the whole crate: the FPU square root on hard-float
-// ARM (`math::hardware_sqrt`), measured to save 10–21 % per evaluation on a
-// Cortex-M4F. Everything else is checked safe by this lint.
+// Two `unsafe` blocks in the whole crate, both in `math`: the FPU square
+// root on hard-float ARM (`math::hardware_sqrt`), measured to save 10–21 %
+// per evaluation on a Cortex-M4F, and the SSE square root of the batch
+// lanes on x86-64 (`math::sse_sqrt`), which LLVM widens to `sqrtps`.
+// Everything else is checked safe by this lint.
 #![deny(unsafe_code)]
 #![deny(missing_docs)]
 #![deny(

@@ -52,7 +52,8 @@ impl Backend for Libm {
 /// about eleven square roots. `vsqrt.f32` is correctly rounded, like
 /// `sqrtf`, so results are bit-identical; `examples/cortex-m` measures
 /// 10–21 % fewer instructions per evaluation with it. Stable `core` has no
-/// `f32::sqrt`, so this is the crate's one `unsafe` block.
+/// `f32::sqrt`, so this is one of the crate's two `unsafe` blocks (the
+/// other is [`sse_sqrt`], below; both are in this module).
 #[cfg(all(target_arch = "arm", target_abi = "eabihf"))]
 #[allow(unsafe_code)]
 #[inline]
@@ -82,6 +83,24 @@ fn hardware_sqrt(x: f32) -> f32 {
         );
     }
     f32::from_bits(r)
+}
+
+/// The SSE square root of one `f32` (`sqrtss`, correctly rounded), for
+/// the lanes of the batch functions on x86-64: written with the
+/// `core::arch` intrinsics so that LLVM sees its generic square root and
+/// widens a loop of them to `sqrtps` (or `vsqrtps` with AVX); `libm::sqrtf`
+/// is inline assembly there, which it cannot. The crate's second `unsafe`
+/// block.
+#[cfg(target_arch = "x86_64")]
+#[allow(unsafe_code)]
+#[inline(always)]
+pub(crate) fn sse_sqrt(x: f32) -> f32 {
+    use core::arch::x86_64::{_mm_cvtss_f32, _mm_set_ss, _mm_sqrt_ss};
+    // SAFETY: the three intrinsics need SSE, which every x86-64 target has
+    // (it is part of the architecture's baseline, so
+    // `cfg(target_feature = "sse")` holds for every build of this block);
+    // they touch no memory.
+    unsafe { _mm_cvtss_f32(_mm_sqrt_ss(_mm_set_ss(x))) }
 }
 
 /// The approximate backend, `micromath` (about 2.8e-3 rad error in atan2;
