@@ -104,3 +104,138 @@ impl fmt::Display for Error {
 }
 
 impl core::error::Error for Error {}
+
+/// An [`Error`] from a function that takes several inputs, with the input
+/// it concerns: which argument and, for a slice, which element.
+///
+/// The functions over many polygons or receivers ([`view_factor_matrix`],
+/// [`view_factor_rows`], [`matrix_report`], [`point_to_polygon_many`], and
+/// `view_factor_matrix_par` with the `rayon` feature) return this, so that
+/// a bad polygon in a 58-polygon matrix or a bad receiver in a batch of 100
+/// is named without checking each one by hand:
+///
+/// ```
+/// use formfactor::{view_factor_matrix, Argument, Error, LocatedError, Vec3};
+/// let v = |x, y, z| Vec3::new(x, y, z);
+/// let square = [v(0.0, 0.0, 0.0), v(1.0, 0.0, 0.0), v(1.0, 1.0, 0.0), v(0.0, 1.0, 0.0)];
+/// let line = [v(0.0, 0.0, 1.0), v(1.0, 0.0, 1.0), v(2.0, 0.0, 1.0)];
+/// let mut f = [0.0_f32; 9];
+/// let e = view_factor_matrix(&[&square[..], &square[..], &line[..]], &mut f).unwrap_err();
+/// assert_eq!(e, LocatedError { error: Error::ZeroArea, argument: Argument::Polygons, index: Some(2) });
+/// assert_eq!(e.to_string(), "polygons[2]: polygon has zero area");
+/// // `?` into a plain `Error` keeps the cause and drops the place.
+/// assert_eq!(Error::from(e), Error::ZeroArea);
+/// ```
+///
+/// The single-input functions, and those over a pair of polygons
+/// ([`polygon_to_polygon`] and its variants, [`pair_is_culled`],
+/// [`is_wholly_behind`]), return the plain [`Error`]: there the argument
+/// is found by calling [`polygon_normal`] on each of the two.
+///
+/// [`view_factor_matrix`]: crate::view_factor_matrix
+/// [`view_factor_rows`]: crate::view_factor_rows
+/// [`matrix_report`]: crate::matrix_report
+/// [`point_to_polygon_many`]: crate::point_to_polygon_many
+/// [`polygon_to_polygon`]: crate::polygon_to_polygon
+/// [`pair_is_culled`]: crate::pair_is_culled
+/// [`is_wholly_behind`]: crate::is_wholly_behind
+/// [`polygon_normal`]: crate::polygon_normal
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+#[cfg_attr(feature = "defmt", derive(defmt::Format))]
+pub struct LocatedError {
+    /// What is wrong, as the single-input functions report it.
+    pub error: Error,
+    /// The argument it is wrong in (named as the function's parameter).
+    pub argument: Argument,
+    /// The element of that argument, where the argument is a slice and the
+    /// fault lies in one element: `polygons[i]`, `receivers[i]`,
+    /// `receiver_normals[i]`, or the matrix entry `i · N + j` (pair
+    /// `(i, j)`). `None` where the fault is the argument as a whole (a
+    /// length, a range, a tolerance, the source polygon of a batch).
+    pub index: Option<usize>,
+}
+
+/// The argument of a [`LocatedError`]: the parameter of that name.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+#[cfg_attr(feature = "defmt", derive(defmt::Format))]
+#[non_exhaustive]
+pub enum Argument {
+    /// `polygons`: the polygons of a matrix (index: the polygon).
+    Polygons,
+    /// `matrix`: its length (no index) or an entry (index `i · N + j`).
+    Matrix,
+    /// `rows`: the range of rows to fill.
+    Rows,
+    /// `tolerance`: the quadrature tolerance.
+    Tolerance,
+    /// `visibility`: the hook's value for a pair (index: the matrix entry
+    /// `i · N + j` of the pair `(i, j)`).
+    Visibility,
+    /// `receivers`: the receiving points of a batch (index: the receiver).
+    Receivers,
+    /// `receiver_normals`: their normals (index: the normal; its length
+    /// for a length mismatch, no index).
+    ReceiverNormals,
+    /// `vertices`: the source polygon of a batch.
+    Vertices,
+    /// `out`: the output of a batch (its length).
+    Out,
+}
+
+impl Argument {
+    /// The parameter's name, as in the function's signature.
+    pub const fn name(self) -> &'static str {
+        match self {
+            Argument::Polygons => "polygons",
+            Argument::Matrix => "matrix",
+            Argument::Rows => "rows",
+            Argument::Tolerance => "tolerance",
+            Argument::Visibility => "visibility",
+            Argument::Receivers => "receivers",
+            Argument::ReceiverNormals => "receiver_normals",
+            Argument::Vertices => "vertices",
+            Argument::Out => "out",
+        }
+    }
+}
+
+impl LocatedError {
+    /// `error` in the whole of `argument`.
+    pub(crate) const fn whole(error: Error, argument: Argument) -> LocatedError {
+        LocatedError {
+            error,
+            argument,
+            index: None,
+        }
+    }
+
+    /// `error` in element `index` of `argument`.
+    pub(crate) const fn at(error: Error, argument: Argument, index: usize) -> LocatedError {
+        LocatedError {
+            error,
+            argument,
+            index: Some(index),
+        }
+    }
+}
+
+impl From<LocatedError> for Error {
+    fn from(e: LocatedError) -> Error {
+        e.error
+    }
+}
+
+impl fmt::Display for LocatedError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self.index {
+            Some(i) => write!(f, "{}[{i}]: {}", self.argument.name(), self.error),
+            None => write!(f, "{}: {}", self.argument.name(), self.error),
+        }
+    }
+}
+
+impl core::error::Error for LocatedError {
+    fn source(&self) -> Option<&(dyn core::error::Error + 'static)> {
+        Some(&self.error)
+    }
+}

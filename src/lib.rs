@@ -21,6 +21,7 @@
 //! | [`is_wholly_behind`], [`pair_is_culled`] | whether a pair of one-sided polygons can be skipped |
 //! | [`with_visibility`] | an unoccluded form factor scaled by a coarse visibility estimate |
 //! | [`polygon_normal`] | a polygon's front normal, after every check including simplicity (the checked way in) |
+//! | [`reverse_winding`] | turns a set of polygons over in place (a mesh exported with its fronts out of the solid) |
 //!
 //! # Conventions
 //!
@@ -65,6 +66,12 @@
 //! The other causes: the source wholly behind the receiver's tangent plane
 //! (the receiver normal points away from it), or the receiver in the
 //! source's plane.
+//!
+//! A view-factor matrix of zeros is the same mistake for a whole set: a
+//! closed mesh wound with its fronts out of the solid, as modelling tools
+//! export it. [`matrix_report`] counts the zero rows
+//! ([`MatrixReport::zero_rows`]) and [`reverse_winding`] turns the set
+//! over (see [`matrix_report`], *My matrix is all zeros*).
 //!
 //! ```
 //! use formfactor::{point_to_polygon, polygon_normal, Vec3};
@@ -190,12 +197,13 @@ mod triangle_rule;
 mod vec3;
 mod view_factor_matrix;
 mod visibility;
+mod winding;
 
 pub use clip::clip_polygon;
 pub use cull::{is_wholly_behind, pair_is_culled};
 pub use disk_sampling::MAX_SUBDIVISIONS;
 pub use disk_sampling::point_to_polygon_disks;
-pub use error::Error;
+pub use error::{Argument, Error, LocatedError};
 /// The fixed-capacity collections of [`clip_polygon`]'s output, re-exported
 /// so that `heapless::Vec<Vec3, N>` can be named without a dependency.
 pub use heapless;
@@ -217,6 +225,7 @@ pub use view_factor_matrix::{
     MatrixReport, MatrixSummary, matrix_report, view_factor_matrix, view_factor_rows,
 };
 pub use visibility::{Unoccluded, Visibility, with_visibility};
+pub use winding::reverse_winding;
 
 /// The projected solid angle of a source, `π · F`: the quantity some texts
 /// give "in [0-π] terms".

@@ -34,7 +34,7 @@
 
 use core::f32::consts::PI;
 
-use crate::error::Error;
+use crate::error::{Argument, Error, LocatedError};
 use crate::lanes::{
     F, LANES, Mask, V3, atan2, dot_accurate, inverse_pow2, select, select3, sqrt, theta_minus_sin,
 };
@@ -64,13 +64,20 @@ use crate::vec3::Vec3;
 ///
 /// # Errors
 ///
-/// [`Error::LengthMismatch`] when `out` is not as long as `receivers`, or
+/// A [`LocatedError`]: the [`Error`] with the argument and the index it
+/// concerns. [`Error::LengthMismatch`] in [`Argument::Out`] when `out` is
+/// not as long as `receivers`, then in [`Argument::ReceiverNormals`] when
 /// `receiver_normals` holds neither one normal nor one per receiver.
 /// Otherwise the error that [`point_to_polygon`] returns for the first
-/// receiver for which it fails, in its order (vertex count, non-finite
-/// vertex, non-finite receiver or normal, zero normal, zero area,
-/// non-planar); with no receivers, the source's own error. On any error
-/// every element of `out` is set to `0.0`; `out` never holds a NaN.
+/// receiver `i` for which it fails, in its order: the source's vertex
+/// count and non-finite vertices ([`Argument::Vertices`]), a non-finite
+/// receiver ([`Argument::Receivers`], index `i`), a non-finite or zero
+/// normal ([`Argument::ReceiverNormals`], index `i`, or 0 for a shared
+/// normal), the source's zero area or non-planarity
+/// ([`Argument::Vertices`]); with no receivers, the source's own error.
+/// `Error::from` (or `?` into a plain [`Error`]) keeps the error alone.
+/// On any error every element of `out` is set to `0.0`; `out` never holds
+/// a NaN.
 ///
 /// # Accuracy
 ///
@@ -122,7 +129,7 @@ pub fn point_to_polygon_many(
     receiver_normals: &[Vec3],
     vertices: &[Vec3],
     out: &mut [f32],
-) -> Result<(), Error> {
+) -> Result<(), LocatedError> {
     let r = evaluate(receivers, receiver_normals, vertices, out);
     if r.is_err() {
         out.fill(0.0);
@@ -144,13 +151,18 @@ fn evaluate(
     receiver_normals: &[Vec3],
     vertices: &[Vec3],
     out: &mut [f32],
-) -> Result<(), Error> {
-    if out.len() != receivers.len()
-        || !(receiver_normals.len() == 1 || receiver_normals.len() == receivers.len())
-    {
-        return Err(Error::LengthMismatch);
+) -> Result<(), LocatedError> {
+    if out.len() != receivers.len() {
+        return Err(LocatedError::whole(Error::LengthMismatch, Argument::Out));
     }
-    let scan = Scan::of(vertices)?;
+    if !(receiver_normals.len() == 1 || receiver_normals.len() == receivers.len()) {
+        return Err(LocatedError::whole(
+            Error::LengthMismatch,
+            Argument::ReceiverNormals,
+        ));
+    }
+    let source = |e| LocatedError::whole(e, Argument::Vertices);
+    let scan = Scan::of(vertices).map_err(source)?;
     // The first receiver that point_to_polygon would refuse: one
     // branch-free pass, and a search only when it finds something.
     let shared = match receiver_normals {
@@ -172,21 +184,25 @@ fn evaluate(
     });
     if any_bad || plane.is_err() {
         for (i, &p) in receivers.iter().enumerate() {
-            let n = shared
-                .or_else(|| receiver_normals.get(i).copied())
-                .unwrap_or(Vec3::ZERO);
-            if !p.is_finite() || !n.is_finite() {
-                return Err(Error::NonFinite);
+            // The normal's index: its own, or 0 for the shared one.
+            let k = if shared.is_some() { 0 } else { i };
+            let n = receiver_normals.get(k).copied().unwrap_or(Vec3::ZERO);
+            if !p.is_finite() {
+                return Err(LocatedError::at(Error::NonFinite, Argument::Receivers, i));
+            }
+            let normal = |e| LocatedError::at(e, Argument::ReceiverNormals, k);
+            if !n.is_finite() {
+                return Err(normal(Error::NonFinite));
             }
             if n.max_abs() == 0.0 {
-                return Err(Error::ZeroNormal);
+                return Err(normal(Error::ZeroNormal));
             }
             if let Err(e) = plane {
-                return Err(e);
+                return Err(source(e));
             }
         }
     }
-    let plane = plane?;
+    let plane = plane.map_err(source)?;
     let normals = match shared {
         Some(n) => match unit::<Libm>(n) {
             Some(u) => Normals::Shared(u, n),

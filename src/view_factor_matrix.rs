@@ -12,7 +12,7 @@
 use core::ops::Range;
 
 use crate::cull::pair_is_culled;
-use crate::error::Error;
+use crate::error::{Argument, Error, LocatedError};
 use crate::math::Libm;
 use crate::plane::polygon_normal;
 use crate::polygon_to_polygon::{Tolerance, polygon_to_polygon_with};
@@ -79,7 +79,7 @@ impl MatrixSummary {
 pub fn view_factor_matrix<P: AsRef<[Vec3]>>(
     polygons: &[P],
     matrix: &mut [f32],
-) -> Result<MatrixSummary, Error> {
+) -> Result<MatrixSummary, LocatedError> {
     view_factor_rows(
         polygons,
         0..polygons.len(),
@@ -108,13 +108,17 @@ pub fn view_factor_matrix<P: AsRef<[Vec3]>>(
 ///
 /// # Errors
 ///
-/// In this order: [`Error::MatrixSize`] unless `matrix.len() == N²`;
-/// [`Error::RowRange`] for `rows.start > rows.end` or `rows.end > N`;
-/// those of [`polygon_to_polygon`](crate::polygon_to_polygon) for the
-/// first invalid polygon (every polygon is checked, whatever the rows);
-/// [`Error::InvalidTolerance`]; [`Error::InvalidVisibility`] for a hook
-/// value outside `[0, 1]` or NaN. On an error the rows may be partly
-/// filled.
+/// A [`LocatedError`] (the [`Error`], the argument and the index), in
+/// this order: [`Error::MatrixSize`] in [`Argument::Matrix`] unless
+/// `matrix.len() == N²`; [`Error::RowRange`] in [`Argument::Rows`] for
+/// `rows.start > rows.end` or `rows.end > N`; those of
+/// [`polygon_normal`](crate::polygon_normal) but simplicity for the first
+/// invalid polygon `i`, in [`Argument::Polygons`] with index `i` (every
+/// polygon is checked, whatever the rows); [`Error::InvalidTolerance`] in
+/// [`Argument::Tolerance`]; [`Error::InvalidVisibility`] in
+/// [`Argument::Visibility`] for a hook value outside `[0, 1]` or NaN, with
+/// the index of the row `i` (the pair `(i, j)` of the first such value
+/// in that row). On an error the rows may be partly filled.
 ///
 /// # Accuracy
 ///
@@ -128,41 +132,64 @@ pub fn view_factor_rows<P: AsRef<[Vec3]>, V: FnMut(usize, usize) -> f32>(
     matrix: &mut [f32],
     tolerance: &Tolerance,
     mut visibility: V,
-) -> Result<MatrixSummary, Error> {
+) -> Result<MatrixSummary, LocatedError> {
     let n = polygons.len();
     check(polygons, &rows, matrix.len(), tolerance)?;
     let mut summary = MatrixSummary::default();
     for (i, row) in matrix.chunks_exact_mut(n.max(1)).enumerate() {
         if rows.contains(&i) {
-            summary = summary.merge(fill_row(polygons, i, row, tolerance, &mut visibility)?);
+            let r = fill_row(polygons, i, row, tolerance, &mut visibility);
+            summary = summary.merge(r.map_err(|e| in_row(e, i))?);
         }
     }
     Ok(summary)
 }
 
-/// The checks of [`view_factor_rows`], in its order.
+/// The checks of [`view_factor_rows`], in its order, each error with its
+/// argument and index.
 fn check<P: AsRef<[Vec3]>>(
     polygons: &[P],
     rows: &Range<usize>,
     len: usize,
     tolerance: &Tolerance,
-) -> Result<(), Error> {
+) -> Result<(), LocatedError> {
     let n = polygons.len();
     if n.checked_mul(n) != Some(len) {
-        return Err(Error::MatrixSize);
+        return Err(LocatedError::whole(Error::MatrixSize, Argument::Matrix));
     }
     if rows.start > rows.end || rows.end > n {
-        return Err(Error::RowRange);
+        return Err(LocatedError::whole(Error::RowRange, Argument::Rows));
     }
-    for p in polygons {
-        polygon_normal::<Libm>(p.as_ref())?;
-    }
+    check_polygons(polygons)?;
     if !(tolerance.relative > 0.0 && tolerance.relative.is_finite())
         || tolerance.max_evaluations == 0
     {
-        return Err(Error::InvalidTolerance);
+        return Err(LocatedError::whole(
+            Error::InvalidTolerance,
+            Argument::Tolerance,
+        ));
     }
     Ok(())
+}
+
+/// Every polygon of a set through [`polygon_normal`], the first failure
+/// with its index.
+fn check_polygons<P: AsRef<[Vec3]>>(polygons: &[P]) -> Result<(), LocatedError> {
+    for (i, p) in polygons.iter().enumerate() {
+        polygon_normal::<Libm>(p.as_ref())
+            .map_err(|e| LocatedError::at(e, Argument::Polygons, i))?;
+    }
+    Ok(())
+}
+
+/// An error met while filling row `i` (after [`check`]): the visibility
+/// hook's value for a pair of receiver `i`, or that pair's quadrature.
+fn in_row(e: Error, i: usize) -> LocatedError {
+    let argument = match e {
+        Error::InvalidVisibility => Argument::Visibility,
+        _ => Argument::Polygons,
+    };
+    LocatedError::at(e, argument, i)
 }
 
 /// Row `i` of the matrix.
@@ -218,7 +245,7 @@ pub fn view_factor_matrix_par<P, V>(
     matrix: &mut [f32],
     tolerance: &Tolerance,
     visibility: V,
-) -> Result<MatrixSummary, Error>
+) -> Result<MatrixSummary, LocatedError>
 where
     P: AsRef<[Vec3]> + Sync,
     V: Fn(usize, usize) -> f32 + Sync,
@@ -229,7 +256,10 @@ where
     matrix
         .par_chunks_mut(n.max(1))
         .enumerate()
-        .map(|(i, row)| fill_row(polygons, i, row, tolerance, &mut |a, b| visibility(a, b)))
+        .map(|(i, row)| {
+            fill_row(polygons, i, row, tolerance, &mut |a, b| visibility(a, b))
+                .map_err(|e| in_row(e, i))
+        })
         .try_reduce(MatrixSummary::default, |a, b| Ok(a.merge(b)))
 }
 
@@ -251,14 +281,90 @@ pub struct MatrixReport {
     pub max_reciprocity_error: f32,
     /// The pair `(i, j)`, `i < j`, of `max_reciprocity_error`.
     pub reciprocity_pair: (usize, usize),
+    /// The rows that sum to exactly 0: polygons that see nothing. In a
+    /// closed set every row sums to 1, so a zero row there is a polygon
+    /// turned the wrong way (its front out of the room); a whole matrix of
+    /// zeros (`zero_rows == N`) is a set wound with its fronts out of the
+    /// solid, as modelling tools export a closed mesh. Turn it over with
+    /// [`reverse_winding`](crate::reverse_winding).
+    pub zero_rows: usize,
+    /// The first row of `zero_rows`, if any.
+    pub first_zero_row: Option<usize>,
+    /// The largest diagonal entry `F(i → i)`. Every polygon the crate
+    /// accepts is planar (within
+    /// [`PLANARITY_TOLERANCE`](crate::PLANARITY_TOLERANCE)) and does not
+    /// see itself, so anything but 0 here is an error in the matrix.
+    pub max_diagonal: f32,
+    /// The row of `max_diagonal`.
+    pub diagonal_row: usize,
 }
 
-/// The row sums and the reciprocity of a filled view-factor matrix.
+impl MatrixReport {
+    /// Whether the matrix passes the identities of a closed enclosure
+    /// within `tolerance`: every row sum within `tolerance` of 1,
+    /// reciprocity errors at most `tolerance`, a zero diagonal (and hence
+    /// no zero rows). `false` for an open set, whose rows sum below 1 by
+    /// what escapes, and for a NaN `tolerance`.
+    ///
+    /// ```
+    /// use formfactor::{matrix_report, reverse_winding, view_factor_matrix, Vec3};
+    /// let v = |x, y, z| Vec3::new(x, y, z);
+    /// // A unit cube as modelling tools export it: counter-clockwise seen
+    /// // from outside, fronts out of the solid.
+    /// let mut cube = [
+    ///     [v(0., 0., 0.), v(0., 1., 0.), v(1., 1., 0.), v(1., 0., 0.)], // floor
+    ///     [v(0., 0., 1.), v(1., 0., 1.), v(1., 1., 1.), v(0., 1., 1.)], // ceiling
+    ///     [v(0., 0., 0.), v(1., 0., 0.), v(1., 0., 1.), v(0., 0., 1.)], // y = 0
+    ///     [v(0., 1., 0.), v(0., 1., 1.), v(1., 1., 1.), v(1., 1., 0.)], // y = 1
+    ///     [v(0., 0., 0.), v(0., 0., 1.), v(0., 1., 1.), v(0., 1., 0.)], // x = 0
+    ///     [v(1., 0., 0.), v(1., 1., 0.), v(1., 1., 1.), v(1., 0., 1.)], // x = 1
+    /// ];
+    /// let mut f = [0.0_f32; 36];
+    /// view_factor_matrix(&cube, &mut f)?;
+    /// let report = matrix_report(&cube, &f)?;
+    /// assert_eq!(report.zero_rows, 6); // every pair culled: all zeros
+    /// assert!(!report.is_enclosure(1e-3));
+    /// reverse_winding(&mut cube); // fronts into the room
+    /// view_factor_matrix(&cube, &mut f)?;
+    /// let report = matrix_report(&cube, &f)?;
+    /// assert_eq!(report.zero_rows, 0);
+    /// assert!(report.is_enclosure(1e-4));
+    /// # Ok::<(), formfactor::LocatedError>(())
+    /// ```
+    pub fn is_enclosure(&self, tolerance: f32) -> bool {
+        (self.min_row_sum - 1.0).abs() <= tolerance
+            && (self.max_row_sum - 1.0).abs() <= tolerance
+            && self.max_reciprocity_error <= tolerance
+            && self.max_diagonal == 0.0
+    }
+}
+
+/// The row sums and the reciprocity of a filled view-factor matrix, and
+/// the signs of a set turned the wrong way.
 ///
 /// ```text
 /// row sum    Σⱼ F(i → j)                  (1 for a closed enclosure)
 /// reciprocity  |A_i F_ij − A_j F_ji| / max(A_i F_ij, A_j F_ji)   (0)
+/// zero rows    rows with Σⱼ F(i → j) = 0   (none in an enclosure)
+/// diagonal     F(i → i)                    (0: planar polygons)
 /// ```
+///
+/// [`MatrixReport::is_enclosure`] checks them all at once. Entries are only
+/// read, so the report costs `O(N²)` plus the `N` polygon checks, each
+/// linear in its vertex count.
+///
+/// # My matrix is all zeros
+///
+/// Every pair was culled: each polygon lies behind the others' fronts.
+/// That is a closed set wound with its fronts out of the solid, the way
+/// modelling tools export a closed mesh (counter-clockwise seen from
+/// outside). The crate's front is the side from which the vertices run
+/// counter-clockwise, and a room's walls must face into the room. The
+/// report shows it as `zero_rows == N`; [`reverse_winding`](crate::reverse_winding)
+/// turns the whole set over in place (or `polygon.reverse()` on one
+/// polygon), and the matrix then sums to 1 by rows (the example of
+/// [`MatrixReport::is_enclosure`]). A single zero row is one polygon
+/// turned over, or one that sees nothing.
 ///
 /// `A_i` is polygon `i`'s area (its Newell vector area's length, computed
 /// without overflow: areas are compared as mantissa and power of two).
@@ -266,23 +372,23 @@ pub struct MatrixReport {
 ///
 /// # Errors
 ///
-/// [`Error::MatrixSize`] unless `matrix.len() == N²`, then those of
-/// [`polygon_to_polygon`](crate::polygon_to_polygon) for an invalid
-/// polygon, and [`Error::OutOfRange`] for an entry outside `[0, 1]` or
-/// NaN.
+/// A [`LocatedError`]: [`Error::MatrixSize`] in [`Argument::Matrix`]
+/// unless `matrix.len() == N²`, then those of
+/// [`polygon_normal`](crate::polygon_normal) but simplicity for the first
+/// invalid polygon `i` ([`Argument::Polygons`], index `i`), and
+/// [`Error::OutOfRange`] for the first entry outside `[0, 1]` or NaN
+/// ([`Argument::Matrix`], index `i · N + j`).
 pub fn matrix_report<P: AsRef<[Vec3]>>(
     polygons: &[P],
     matrix: &[f32],
-) -> Result<MatrixReport, Error> {
+) -> Result<MatrixReport, LocatedError> {
     let n = polygons.len();
     if n.checked_mul(n) != Some(matrix.len()) {
-        return Err(Error::MatrixSize);
+        return Err(LocatedError::whole(Error::MatrixSize, Argument::Matrix));
     }
-    for p in polygons {
-        polygon_normal::<Libm>(p.as_ref())?;
-    }
-    if !matrix.iter().all(|f| (0.0..=1.0).contains(f)) {
-        return Err(Error::OutOfRange);
+    check_polygons(polygons)?;
+    if let Some(k) = matrix.iter().position(|f| !(0.0..=1.0).contains(f)) {
+        return Err(LocatedError::at(Error::OutOfRange, Argument::Matrix, k));
     }
     let mut report = MatrixReport {
         min_row_sum: f32::INFINITY,
@@ -291,6 +397,10 @@ pub fn matrix_report<P: AsRef<[Vec3]>>(
         max_row: 0,
         max_reciprocity_error: 0.0,
         reciprocity_pair: (0, 0),
+        zero_rows: 0,
+        first_zero_row: None,
+        max_diagonal: 0.0,
+        diagonal_row: 0,
     };
     if n == 0 {
         report.min_row_sum = 0.0;
@@ -309,6 +419,14 @@ pub fn matrix_report<P: AsRef<[Vec3]>>(
             s = t;
         }
         let sum = s + c;
+        if sum == 0.0 {
+            report.zero_rows = report.zero_rows.saturating_add(1);
+            report.first_zero_row = report.first_zero_row.or(Some(i));
+        }
+        let d = row.get(i).copied().unwrap_or(0.0);
+        if d > report.max_diagonal {
+            (report.max_diagonal, report.diagonal_row) = (d, i);
+        }
         if sum < report.min_row_sum {
             (report.min_row_sum, report.min_row) = (sum, i);
         }

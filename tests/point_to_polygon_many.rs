@@ -8,7 +8,7 @@
 
 mod common;
 use common::{Rng, V3, assert_close, generic_pose, poly64, polygon_tolerance, v32, v64};
-use formfactor::{Error, Vec3, point_to_polygon, point_to_polygon_many};
+use formfactor::{Argument, Error, LocatedError, Vec3, point_to_polygon, point_to_polygon_many};
 
 const SEED: u64 = 0x00F1_E1D5_2026_1215;
 
@@ -289,9 +289,21 @@ fn errors_are_the_scalar_functions_and_leave_zeros() {
         }
         r
     };
-    assert_eq!(run(&ps, &ns, &square, 2), Err(Error::LengthMismatch));
-    assert_eq!(run(&ps, &ns[..2], &square, 3), Err(Error::LengthMismatch));
-    assert_eq!(run(&ps, &[], &square, 3), Err(Error::LengthMismatch));
+    let mismatch = |argument| LocatedError {
+        error: Error::LengthMismatch,
+        argument,
+        index: None,
+    };
+    assert_eq!(run(&ps, &ns, &square, 2), Err(mismatch(Argument::Out)));
+    assert_eq!(run(&ps, &ns[..1], &square, 2), Err(mismatch(Argument::Out)));
+    assert_eq!(
+        run(&ps, &ns[..2], &square, 3),
+        Err(mismatch(Argument::ReceiverNormals))
+    );
+    assert_eq!(
+        run(&ps, &[], &square, 3),
+        Err(mismatch(Argument::ReceiverNormals))
+    );
     assert_eq!(run(&ps, &ns, &square, 3), Ok(()));
     assert_eq!(run(&ps, &ns[..1], &square, 3), Ok(()));
     assert_eq!(run(&[], &[], &square, 0), Ok(()));
@@ -300,12 +312,27 @@ fn errors_are_the_scalar_functions_and_leave_zeros() {
     bad[1].y = f32::NAN;
     let mut zero_n = ns;
     zero_n[2] = Vec3::ZERO;
-    assert_eq!(run(&bad, &zero_n, &square, 3), Err(Error::NonFinite));
-    assert_eq!(run(&ps, &zero_n, &square, 3), Err(Error::ZeroNormal));
-    assert_eq!(run(&ps, &[Vec3::ZERO], &square, 3), Err(Error::ZeroNormal));
+    assert_eq!(
+        run(&bad, &zero_n, &square, 3),
+        Err(at(Error::NonFinite, Argument::Receivers, 1))
+    );
+    assert_eq!(
+        run(&ps, &zero_n, &square, 3),
+        Err(at(Error::ZeroNormal, Argument::ReceiverNormals, 2))
+    );
+    let mut nan_n = ns;
+    nan_n[1].z = f32::NAN;
+    assert_eq!(
+        run(&ps, &nan_n, &square, 3),
+        Err(at(Error::NonFinite, Argument::ReceiverNormals, 1))
+    );
+    assert_eq!(
+        run(&ps, &[Vec3::ZERO], &square, 3),
+        Err(at(Error::ZeroNormal, Argument::ReceiverNormals, 0))
+    );
     assert_eq!(
         run(&ps, &[Vec3::new(f32::INFINITY, 0.0, 0.0)], &square, 3),
-        Err(Error::NonFinite)
+        Err(at(Error::NonFinite, Argument::ReceiverNormals, 0))
     );
     // Source errors, as the scalar function reports them.
     let line = [Vec3::ZERO, Vec3::X, Vec3::X * 2.0];
@@ -317,18 +344,30 @@ fn errors_are_the_scalar_functions_and_leave_zeros() {
     ];
     for v in [&square[..2], &line[..], &bent[..]] {
         let want = point_to_polygon(ps[0], ns[0], v).unwrap_err();
-        assert_eq!(run(&ps, &ns, v, 3), Err(want));
-        assert_eq!(run(&[], &[], v, 0), Err(want));
+        assert_eq!(run(&ps, &ns, v, 3), Err(source(want)));
+        assert_eq!(run(&[], &[], v, 0), Err(source(want)));
         // A receiver error before the source's plane is looked at.
         assert!(point_to_polygon(bad[1], ns[1], v).is_err());
     }
     assert_eq!(
         run(&bad[1..], &ns[1..], &line, 2),
-        Err(point_to_polygon(bad[1], ns[1], &line).unwrap_err())
+        Err(at(
+            point_to_polygon(bad[1], ns[1], &line).unwrap_err(),
+            Argument::Receivers,
+            0
+        ))
     );
     let mut nan_v = square;
     nan_v[2].z = f32::NAN;
-    assert_eq!(run(&ps, &ns, &nan_v, 3), Err(Error::NonFinite));
+    assert_eq!(run(&ps, &ns, &nan_v, 3), Err(source(Error::NonFinite)));
+    // The place in the message, and `?` into a plain `Error`.
+    let e = run(&bad, &ns, &square, 3).unwrap_err();
+    assert_eq!(e.to_string(), "receivers[1]: input is NaN or infinite");
+    assert_eq!(Error::from(e), Error::NonFinite);
+    assert_eq!(
+        mismatch(Argument::Out).to_string(),
+        "out: slice lengths do not match"
+    );
 }
 
 /// Fuzz finding (`point_to_polygon_many` target): with a valid first
@@ -349,18 +388,101 @@ fn a_source_error_comes_at_the_first_valid_receiver() {
     assert_eq!(first, Err(Error::NonPlanar));
     assert_eq!(
         point_to_polygon_many(&ps, &[Vec3::Z], &bent, &mut out),
-        Err(Error::NonPlanar)
+        Err(source(Error::NonPlanar))
     );
     assert_eq!(out, [0.0, 0.0]);
     // The invalid receiver first: its own error.
     let ps = [ps[1], ps[0]];
     assert_eq!(
         point_to_polygon_many(&ps, &[Vec3::Z], &bent, &mut out),
-        Err(Error::NonFinite)
+        Err(at(Error::NonFinite, Argument::Receivers, 0))
     );
     let zero_first = [Vec3::ZERO, Vec3::Z];
     assert_eq!(
         point_to_polygon_many(&[Vec3::ZERO, Vec3::X], &zero_first, &bent, &mut out),
-        Err(Error::ZeroNormal)
+        Err(at(Error::ZeroNormal, Argument::ReceiverNormals, 0))
+    );
+}
+
+fn at(error: Error, argument: Argument, index: usize) -> LocatedError {
+    LocatedError {
+        error,
+        argument,
+        index: Some(index),
+    }
+}
+
+/// An error of the source polygon (the batch's `vertices`).
+fn source(error: Error) -> LocatedError {
+    LocatedError {
+        error,
+        argument: Argument::Vertices,
+        index: None,
+    }
+}
+
+/// Issue 16, finding 4: in a batch of 100 receivers, a bad receiver or a
+/// bad normal is named by its index and its argument; a length mismatch by
+/// the slice whose length is wrong.
+#[test]
+fn errors_name_the_receiver_and_the_argument() {
+    let square = [
+        Vec3::new(-0.5, -0.5, 1.0),
+        Vec3::new(-0.5, 0.5, 1.0),
+        Vec3::new(0.5, 0.5, 1.0),
+        Vec3::new(0.5, -0.5, 1.0),
+    ];
+    let ps: Vec<Vec3> = (0..100)
+        .map(|i| Vec3::new(0.01 * i as f32, 0.0, 0.0))
+        .collect();
+    let ns = vec![Vec3::Z; 100];
+    let mut out = vec![0.0_f32; 100];
+    assert_eq!(point_to_polygon_many(&ps, &ns, &square, &mut out), Ok(()));
+    for k in [0, 7, 8, 73, 99] {
+        let mut bad = ps.clone();
+        bad[k].z = f32::INFINITY;
+        assert_eq!(
+            point_to_polygon_many(&bad, &ns, &square, &mut out),
+            Err(at(Error::NonFinite, Argument::Receivers, k))
+        );
+        assert_eq!(
+            point_to_polygon_many(&bad, &ns[..1], &square, &mut out),
+            Err(at(Error::NonFinite, Argument::Receivers, k))
+        );
+        let mut bad_n = ns.clone();
+        bad_n[k] = Vec3::ZERO;
+        assert_eq!(
+            point_to_polygon_many(&ps, &bad_n, &square, &mut out),
+            Err(at(Error::ZeroNormal, Argument::ReceiverNormals, k))
+        );
+        bad_n[k].x = f32::NAN;
+        assert_eq!(
+            point_to_polygon_many(&ps, &bad_n, &square, &mut out),
+            Err(at(Error::NonFinite, Argument::ReceiverNormals, k))
+        );
+        // The receiver before its normal, as point_to_polygon checks them.
+        assert_eq!(
+            point_to_polygon_many(&bad, &bad_n, &square, &mut out),
+            Err(at(Error::NonFinite, Argument::Receivers, k))
+        );
+    }
+    let mismatch = |argument| {
+        Err(LocatedError {
+            error: Error::LengthMismatch,
+            argument,
+            index: None,
+        })
+    };
+    assert_eq!(
+        point_to_polygon_many(&ps, &ns, &square, &mut out[..99]),
+        mismatch(Argument::Out)
+    );
+    assert_eq!(
+        point_to_polygon_many(&ps, &ns[..99], &square, &mut out),
+        mismatch(Argument::ReceiverNormals)
+    );
+    assert_eq!(
+        point_to_polygon_many(&ps, &ns, &square[..2], &mut out),
+        Err(source(Error::TooFewVertices))
     );
 }

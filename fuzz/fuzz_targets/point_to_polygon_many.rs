@@ -19,7 +19,7 @@
 #![no_main]
 
 use arbitrary::Arbitrary;
-use formfactor::{Error, Vec3, point_to_polygon, point_to_polygon_many};
+use formfactor::{Argument, Error, Vec3, point_to_polygon, point_to_polygon_many};
 use formfactor_fuzz::{
     PoseParams, RawPolygon, build_pose, contract_tolerance, grid_translation, pose_exponent, vec,
 };
@@ -67,7 +67,11 @@ fn raw_checks(input: &Input) {
     let got = point_to_polygon_many(&ps, ns, poly, &mut out);
     let ctx = format!("point_to_polygon_many({ps:?}, {ns:?}, {poly:?}) = {got:?}, {out:?}");
     if ns.is_empty() && !ps.is_empty() {
-        assert_eq!(got, Err(Error::LengthMismatch), "{ctx}");
+        assert_eq!(
+            got.map_err(|e| (e.error, e.argument)),
+            Err((Error::LengthMismatch, Argument::ReceiverNormals)),
+            "{ctx}"
+        );
         return;
     }
     // The scalar decision: the first receiver's error, or the source's.
@@ -82,7 +86,21 @@ fn raw_checks(input: &Input) {
         }
         None => Ok(()),
     };
-    assert_eq!(got, want, "{ctx}");
+    assert_eq!(got.map_err(|e| e.error), want, "{ctx}");
+    // The place: a receiver's own error at its index (its normal's index,
+    // 0 for a shared one), the source's at none.
+    if let Err(e) = got {
+        let first = scalar.iter().position(|r| r.is_err());
+        match e.argument {
+            Argument::Receivers => assert_eq!(e.index, first, "{ctx}"),
+            Argument::ReceiverNormals => {
+                let k = if ns.len() == 1 { Some(0) } else { first };
+                assert_eq!(e.index, k, "{ctx}");
+            }
+            Argument::Vertices => assert_eq!(e.index, None, "{ctx}"),
+            other => panic!("{other:?}: {ctx}"),
+        }
+    }
     match got {
         Err(_) => assert!(out.iter().all(|&f| f.to_bits() == 0), "{ctx}"),
         Ok(()) => {

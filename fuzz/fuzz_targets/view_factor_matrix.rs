@@ -14,7 +14,7 @@
 #![no_main]
 
 use arbitrary::Arbitrary;
-use formfactor::{Error, Tolerance, Vec3, matrix_report, view_factor_rows};
+use formfactor::{Argument, Error, Tolerance, Vec3, matrix_report, view_factor_rows};
 use formfactor_fuzz::{range, vec};
 use libfuzzer_sys::fuzz_target;
 
@@ -92,9 +92,16 @@ fuzz_target!(|input: Input| {
     let mut part = vec![-1.0_f32; n * n];
     let got = view_factor_rows(&polys, r0..r1, &mut part, &t, |_, _| vis);
     if r0 > r1 || r1 > n {
-        assert_eq!(got, Err(Error::RowRange));
+        assert_eq!(
+            got.map_err(|e| (e.error, e.argument)),
+            Err((Error::RowRange, Argument::Rows))
+        );
     } else if r0 < r1 && !(0.0..=1.0).contains(&vis) {
-        assert_eq!(got, Err(Error::InvalidVisibility));
+        // The first row asked for names it.
+        assert_eq!(
+            got.map_err(|e| (e.error, e.argument, e.index)),
+            Err((Error::InvalidVisibility, Argument::Visibility, Some(r0)))
+        );
     } else {
         got.expect("valid rows and hook");
         for (k, (&p, &w)) in part.iter().zip(&m).enumerate() {
@@ -107,7 +114,7 @@ fuzz_target!(|input: Input| {
         }
     }
     assert_eq!(
-        view_factor_rows(&polys, 0..n, &mut part[1..], &t, |_, _| 1.0),
+        view_factor_rows(&polys, 0..n, &mut part[1..], &t, |_, _| 1.0).map_err(|e| e.error),
         Err(Error::MatrixSize)
     );
 
@@ -117,8 +124,14 @@ fuzz_target!(|input: Input| {
     let mut small = [0.0_f32; 4];
     if let Err(e) = view_factor_rows(&mixed, 0..2, &mut small, &t, |_, _| 1.0) {
         assert!(
-            [Error::NonFinite, Error::ZeroArea, Error::NonPlanar].contains(&e),
+            [Error::NonFinite, Error::ZeroArea, Error::NonPlanar].contains(&e.error),
             "{e:?} for {raw:?}"
+        );
+        // The raw polygon is polygons[1].
+        assert_eq!(
+            (e.argument, e.index),
+            (Argument::Polygons, Some(1)),
+            "{e:?}"
         );
     } else {
         assert!(small.iter().all(|f| (0.0..=1.0).contains(f)));

@@ -283,7 +283,7 @@ pub fn measure(g: &Group) -> Vec<Measured> {
     let ps: Vec<Vec3> = g.receivers.iter().map(|&v| v3(v)).collect();
     let ns: Vec<Vec3> = g.normals.iter().map(|&v| v3(v)).collect();
     let mut out = vec![f32::NAN; ps.len()];
-    let r = formfactor::point_to_polygon_many(&ps, &ns, &vs, &mut out);
+    let r = formfactor::point_to_polygon_many(&ps, &ns, &vs, &mut out).map_err(Error::from);
     g.receivers
         .iter()
         .enumerate()
@@ -314,7 +314,8 @@ pub fn single(case: &Case) -> Option<(Outcome, Result<f32, Error>)> {
     };
     let vs: Vec<Vec3> = v.iter().map(|&x| v3(x)).collect();
     let mut out = [f32::NAN];
-    let r = formfactor::point_to_polygon_many(&[v3(*p)], &[v3(*n)], &vs, &mut out);
+    let r = formfactor::point_to_polygon_many(&[v3(*p)], &[v3(*n)], &vs, &mut out)
+        .map_err(Error::from);
     let scalar = formfactor::point_to_polygon(v3(*p), v3(*n), &vs);
     Some((outcome(r.map(|()| out[0]), *p, *n, v), scalar))
 }

@@ -336,7 +336,7 @@ pub mod call {
         };
         match point_to_polygon_many(ps, ns, verts, out) {
             Ok(()) => Outcome::Value(out.get(index).copied().unwrap_or(f32::NAN)),
-            Err(e) => Outcome::Err(e),
+            Err(e) => Outcome::Err(e.error),
         }
     }
 
@@ -408,7 +408,7 @@ pub mod call {
         let rows = row..row.saturating_add(1);
         match view_factor_rows(polygons, rows, buf, &Tolerance::DEFAULT, |_, _| 1.0) {
             Ok(_) => Outcome::Value(buf.iter().skip(row.saturating_mul(n)).take(n).sum()),
-            Err(e) => Outcome::Err(e),
+            Err(e) => Outcome::Err(e.error),
         }
     }
 }

@@ -244,7 +244,7 @@ pub fn exercise<const EMPTY: bool>() {
                     sink(x.to_bits());
                 }
             }
-            Err(e) => sink(crate::cases::error_code(e)),
+            Err(e) => sink(crate::cases::error_code(e.error)),
         }
     }
     if !EMPTY && const { on("self_test_panic") } {
