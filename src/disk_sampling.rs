@@ -55,7 +55,7 @@ use crate::visibility::{Visibility, checked_fraction};
 ///
 /// `(n − 2) · subdivisions²` disk evaluations and as many visibility
 /// queries, each disk about one [`point_to_disk`](crate::point_to_disk)
-/// (the README's Cortex-M table gives its instruction count). At the cap,
+/// (`docs/firmware.md` gives its instruction count). At the cap,
 /// a quad is 131 072 disks: bound `subdivisions` by what a watchdog allows.
 pub fn point_to_polygon_disks<V: Visibility + ?Sized>(
     receiver: Vec3,

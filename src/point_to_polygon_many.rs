@@ -85,7 +85,7 @@ use crate::vec3::Vec3;
 /// and exact zeros (receiver behind the source, source wholly behind the
 /// tangent plane) are exactly `0.0`. Measured against a 256-bit reference by
 /// the accuracy report's batch families (`cd examples/accuracy && cargo run
-/// --release --bin batch`; the README has its table), every goal of the
+/// --release --bin batch`; `docs/accuracy.md` has its table), every goal of the
 /// scalar function met: illuminance maps at median 0.89 ulp, generic rows
 /// 1.22, clipped rows 1.49, tiny far sources 1.43 (p99.9 25 ulp), the
 /// report's straddling family 2.29 (the scalar function 2.43), every
@@ -96,7 +96,7 @@ use crate::vec3::Vec3;
 /// # Cost
 ///
 /// Measured by the `throughput` bin of `examples/accuracy` (wall-clock,
-/// best of 25 interleaved rounds; the README has the table): in a default
+/// best of 25 interleaved rounds; `docs/cost.md` has the table): in a default
 /// x86-64 build 12× a loop of [`point_to_polygon`] on a 65 536-point map
 /// under four quads (59 M receiver-quads/s, 224 instructions per
 /// receiver-quad) and 5.4× on form-factor rows with 13 % of the pairs
