@@ -1,9 +1,16 @@
 //! The work-plane illuminance of a 6 m × 4 m office (ceiling 2.6 m, work
 //! plane 0.75 m) lit by four 0.6 m square ceiling panels and a round downlight, over a 480 × 320 grid, with
 //! `point_to_polygon_many`; written as a false-colour PNG with a colour
-//! scale and lux contours (`examples/illuminance_map.png`).
+//! scale and lux contours.
 //!
-//! Run with `cargo run --release --example illuminance_map`. It prints the
+//! ```text
+//! cargo run --release --example illuminance_map [OUTPUT.png]
+//! ```
+//!
+//! The picture goes to `OUTPUT.png`, by default
+//! `target/illuminance_map.png` (`$CARGO_TARGET_DIR` if set);
+//! `cargo run --release --example illuminance_map docs/illuminance_map.png`
+//! regenerates the README's. It prints the
 //! time per receiver and source for the batch function and for a loop of
 //! `point_to_polygon`, and ends with assertions (the batch agrees with the
 //! scalar function everywhere, and with the closed form under a panel).
@@ -234,8 +241,11 @@ fn main() {
         img.number(bar_x + 20, y.saturating_sub(5).min(NY - 11), l as u32, 2);
     }
     img.number(bar_x + 20, NY - 11, 0, 2);
-    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/examples/illuminance_map.png");
-    let file = std::fs::File::create(path).expect("create the PNG");
+    let path = output_path("illuminance_map.png");
+    if let Some(dir) = path.parent() {
+        std::fs::create_dir_all(dir).expect("create the output folder");
+    }
+    let file = std::fs::File::create(&path).expect("create the PNG");
     let mut enc = png::Encoder::new(std::io::BufWriter::new(file), img.w as u32, img.h as u32);
     enc.set_color(png::ColorType::Rgb);
     enc.set_depth(png::BitDepth::Eight);
@@ -243,7 +253,7 @@ fn main() {
     enc.write_header()
         .and_then(|mut w| w.write_image_data(&img.rgb))
         .expect("write the PNG");
-    println!("wrote {path} ({} × {} pixels)", img.w, img.h);
+    println!("wrote {} ({} × {} pixels)", path.display(), img.w, img.h);
 
     // Checks.
     assert!(lux.iter().all(|e| e.is_finite() && *e >= 0.0));
@@ -276,4 +286,17 @@ fn main() {
         one[0]
     );
     assert!(hi > 300.0 && hi < 2000.0 && lo > 10.0, "{lo} {hi}");
+}
+
+/// The first command-line argument, or `name` in the target folder
+/// (`$CARGO_TARGET_DIR`, else `target/` of this package): the tracked
+/// picture in `docs/` changes only when asked for.
+fn output_path(name: &str) -> std::path::PathBuf {
+    match std::env::args_os().nth(1) {
+        Some(p) => p.into(),
+        None => std::env::var_os("CARGO_TARGET_DIR")
+            .map(std::path::PathBuf::from)
+            .unwrap_or_else(|| concat!(env!("CARGO_MANIFEST_DIR"), "/target").into())
+            .join(name),
+    }
 }
