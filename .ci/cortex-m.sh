@@ -312,7 +312,7 @@ grep -E "^RESULT" "$V4" | sed 's/^/  M4F: /'
 grep -E "^RESULT" "$V0" | sed 's/^/  M0:  /'
 
 # The budgets: every figure beside its limit, as a Markdown table (the
-# README's), and a failure for any figure over its limit.
+# one in docs/firmware.md), and a failure for any figure over its limit.
 step "BUDGETS (each function alone in a probe, fat LTO, opt-level \"s\", minus an empty probe; M4F / M0)"
 python3 - "$MEASURE" "$V4" "$V0" "$OUT/static-$M4.txt" "$OUT/static-$M0.txt" \
   "$OUT/icount-m4.txt" "$OUT/icount-m0.txt" "${STATIC_OK:-0}" <<PY || fail "a figure exceeds its budget, or its recorded ceiling (table above)"

@@ -147,6 +147,28 @@ impl Image {
     }
 }
 
+impl Image {
+    /// "lx", the scale's unit, at `(x, y)` (3 × 5 pixel capitals).
+    fn lux_unit(&mut self, x: usize, y: usize, scale: usize) {
+        const L: [u8; 5] = [4, 4, 4, 4, 7];
+        const X: [u8; 5] = [5, 5, 2, 5, 5];
+        for (k, glyph) in [L, X].iter().enumerate() {
+            for (row, bits) in glyph.iter().enumerate() {
+                for col in 0..3 {
+                    if bits >> (2 - col) & 1 == 1 {
+                        for dy in 0..scale {
+                            for dx in 0..scale {
+                                let px = x + (4 * k + col) * scale + dx;
+                                self.set(px, y + row * scale + dy, [0, 0, 0]);
+                            }
+                        }
+                    }
+                }
+            }
+        }
+    }
+}
+
 fn main() {
     let sources: Vec<(Vec<Vec3>, f32)> = vec![
         (panel(1.5, 1.0, 0.6), PANEL_L),
@@ -209,9 +231,9 @@ fn main() {
     let top = 900.0_f32;
     let bar_x = NX + 20;
     let mut img = Image {
-        w: NX + 80,
+        w: NX + 100,
         h: NY,
-        rgb: vec![255; (NX + 80) * NY * 3],
+        rgb: vec![255; (NX + 100) * NY * 3],
     };
     let at = |x: usize, y: usize| lux[(NY - 1 - y) * NX + x];
     for y in 0..NY {
@@ -241,6 +263,9 @@ fn main() {
         img.number(bar_x + 20, y.saturating_sub(5).min(NY - 11), l as u32, 2);
     }
     img.number(bar_x + 20, NY - 11, 0, 2);
+    // The unit beside the top label.
+    // (The top label is drawn at y = 0.)
+    img.lux_unit(bar_x + 52, 1, 2);
     let path = output_path("illuminance_map.png");
     if let Some(dir) = path.parent() {
         std::fs::create_dir_all(dir).expect("create the output folder");

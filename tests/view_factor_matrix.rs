@@ -2,7 +2,7 @@
 //! values), row ranges, the visibility hook and the errors.
 //!
 //! `cargo test --release --test view_factor_matrix -- --nocapture` prints
-//! the figures the README quotes.
+//! the figures `docs/surfaces.md` quotes.
 
 mod common;
 use common::surface::{c11, c14};
