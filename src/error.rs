@@ -5,7 +5,8 @@ use core::fmt;
 /// Why an input has no meaningful form factor.
 ///
 /// Every function of the crate either returns a finite result or one of
-/// these. Configurations that are merely dark (a surface facing away, a
+/// these (the functions over many polygons or receivers wrap it in a
+/// [`LocatedError`], with the argument and the index it concerns). Configurations that are merely dark (a surface facing away, a
 /// source wholly behind the receiver) are not errors: they give `Ok(0.0)`.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 #[cfg_attr(feature = "defmt", derive(defmt::Format))]
@@ -147,11 +148,12 @@ pub struct LocatedError {
     pub error: Error,
     /// The argument it is wrong in (named as the function's parameter).
     pub argument: Argument,
-    /// The element of that argument, where the argument is a slice and the
-    /// fault lies in one element: `polygons[i]`, `receivers[i]`,
-    /// `receiver_normals[i]`, or the matrix entry `i · N + j` (pair
-    /// `(i, j)`). `None` where the fault is the argument as a whole (a
-    /// length, a range, a tolerance, the source polygon of a batch).
+    /// The element of that argument, where the fault lies in one element:
+    /// `polygons[i]`, `receivers[i]`, `receiver_normals[i]`, the matrix
+    /// entry `i · N + j` (pair `(i, j)`), or for the visibility hook the
+    /// row `i` being filled. `None` where the fault is the argument as a
+    /// whole (a length, a range, a tolerance, the source polygon of a
+    /// batch).
     pub index: Option<usize>,
 }
 
@@ -168,13 +170,13 @@ pub enum Argument {
     Rows,
     /// `tolerance`: the quadrature tolerance.
     Tolerance,
-    /// `visibility`: the hook's value for a pair (index: the matrix entry
-    /// `i · N + j` of the pair `(i, j)`).
+    /// `visibility`: the hook's value for a pair `(i, j)` (index: the row
+    /// `i`).
     Visibility,
     /// `receivers`: the receiving points of a batch (index: the receiver).
     Receivers,
-    /// `receiver_normals`: their normals (index: the normal; its length
-    /// for a length mismatch, no index).
+    /// `receiver_normals`: their normals (index: the normal, 0 for a
+    /// shared one; no index for a length mismatch).
     ReceiverNormals,
     /// `vertices`: the source polygon of a batch.
     Vertices,

@@ -4,7 +4,9 @@
 //! `#![no_std]`, no allocation, no panics (and no `unsafe` but the
 //! hardware square root: one `vsqrt` instruction on hard-float ARM, one
 //! `sqrtss` intrinsic on x86-64): every function
-//! returns a finite value or an [`Error`].
+//! returns a finite value or an [`Error`] (from the functions over many
+//! polygons or receivers, a [`LocatedError`]: the error, the argument and
+//! the index of the input it concerns).
 //!
 //! | function | computes |
 //! |---|---|

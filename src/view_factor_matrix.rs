@@ -118,7 +118,9 @@ pub fn view_factor_matrix<P: AsRef<[Vec3]>>(
 /// [`Argument::Tolerance`]; [`Error::InvalidVisibility`] in
 /// [`Argument::Visibility`] for a hook value outside `[0, 1]` or NaN, with
 /// the index of the row `i` (the pair `(i, j)` of the first such value
-/// in that row). On an error the rows may be partly filled.
+/// in that row); any other error met while filling row `i` (none is
+/// known after the checks above) in [`Argument::Polygons`] with index
+/// `i`. On an error the rows may be partly filled.
 ///
 /// # Accuracy
 ///
