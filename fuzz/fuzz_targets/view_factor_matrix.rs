@@ -14,7 +14,9 @@
 #![no_main]
 
 use arbitrary::Arbitrary;
-use formfactor::{Argument, Error, Tolerance, Vec3, matrix_report, view_factor_rows};
+use formfactor::{
+    Argument, Error, Tolerance, Vec3, matrix_report, reverse_winding, view_factor_rows,
+};
 use formfactor_fuzz::{range, vec};
 use libfuzzer_sys::fuzz_target;
 
@@ -136,4 +138,20 @@ fuzz_target!(|input: Input| {
     } else {
         assert!(small.iter().all(|f| (0.0..=1.0).contains(f)));
     }
+
+    // The box turned inside out (fronts out of the solid, as modelling
+    // tools export it): every pair culled, every row flagged; turned back
+    // by reverse_winding, the same matrix bit for bit.
+    let mut out = polys.clone();
+    reverse_winding(&mut out);
+    let mut z = vec![0.5_f32; n * n];
+    view_factor_rows(&out, 0..n, &mut z, &t, |_, _| 1.0).expect("a box");
+    assert!(z.iter().all(|&f| f == 0.0));
+    let flagged = matrix_report(&out, &z).expect("a box");
+    assert_eq!((flagged.zero_rows, flagged.first_zero_row), (n, Some(0)));
+    assert!(!flagged.is_enclosure(0.5));
+    assert_eq!(report.zero_rows, 0);
+    assert_eq!(report.max_diagonal, 0.0);
+    reverse_winding(&mut out);
+    assert_eq!(out, polys);
 });
