@@ -33,14 +33,22 @@ pub fn is_wholly_behind(polygon: &[Vec3], reference: &[Vec3]) -> Result<bool, Er
     let Some(&origin) = reference.first() else {
         return Err(Error::TooFewVertices);
     };
+    Ok(behind_plane(polygon, normal, origin))
+}
+
+/// Whether every vertex of `polygon` lies on or behind the plane through
+/// `origin` with unit normal `normal` (a validated polygon's
+/// [`polygon_normal`] and first vertex): the test of [`is_wholly_behind`],
+/// for callers that computed the plane once.
+pub(crate) fn behind_plane(polygon: &[Vec3], normal: Vec3, origin: Vec3) -> bool {
     // Prescale only if a difference overflows (a prescale would round
     // subnormal coordinates).
     let overflows = polygon.iter().any(|&v| !normal.dot(v - origin).is_finite());
     let pre = if overflows { -2 } else { 0 };
     let o = origin.scaled_by_pow2(pre);
-    Ok(polygon
+    polygon
         .iter()
-        .all(|v| normal.dot(v.scaled_by_pow2(pre) - o) <= 0.0))
+        .all(|v| normal.dot(v.scaled_by_pow2(pre) - o) <= 0.0)
 }
 
 /// Whether a pair of one-sided polygons can be skipped: either one is wholly

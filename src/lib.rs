@@ -163,6 +163,9 @@ macro_rules! hf_abi {
     };
 }
 
+#[cfg(feature = "rayon")]
+extern crate alloc;
+
 mod clip;
 mod compensated;
 mod crescent;
@@ -175,6 +178,8 @@ mod error;
 pub mod fast;
 mod lanes;
 mod math;
+mod pair_rule;
+mod patch;
 mod plane;
 mod point_to_disk;
 mod point_to_disk_exact;

@@ -11,20 +11,25 @@
 
 use core::ops::Range;
 
-use crate::cull::pair_is_culled;
 use crate::error::Error;
 use crate::math::Libm;
+use crate::pair_rule::{Receiver, separated};
+use crate::patch::{Patch, area};
 use crate::plane::polygon_normal;
 use crate::polygon_to_polygon::{Tolerance, polygon_to_polygon_with};
-use crate::scale::{exponent_of, mul_pow2};
+use crate::scale::mul_pow2;
 use crate::vec3::Vec3;
 
 /// What filling rows of a matrix cost and reached.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 #[cfg_attr(feature = "defmt", derive(defmt::Format))]
 pub struct MatrixSummary {
-    /// The [`point_to_polygon`](crate::point_to_polygon) evaluations spent.
+    /// The [`point_to_polygon`](crate::point_to_polygon) evaluations spent
+    /// (by the pairs left to the adaptive quadrature).
     pub evaluations: u64,
+    /// The point-to-point kernel evaluations spent by the separated-pair
+    /// rule.
+    pub kernel_evaluations: u64,
     /// Pairs skipped by [`pair_is_culled`] (exact zeros, diagonal included).
     pub culled: u32,
     /// Pairs whose visibility hook returned 0.
@@ -41,6 +46,7 @@ impl MatrixSummary {
     fn merge(self, o: MatrixSummary) -> MatrixSummary {
         MatrixSummary {
             evaluations: self.evaluations.saturating_add(o.evaluations),
+            kernel_evaluations: self.kernel_evaluations.saturating_add(o.kernel_evaluations),
             culled: self.culled.saturating_add(o.culled),
             occluded: self.occluded.saturating_add(o.occluded),
             unconverged: self.unconverged.saturating_add(o.unconverged),
@@ -129,13 +135,20 @@ pub fn view_factor_rows<P: AsRef<[Vec3]>, V: FnMut(usize, usize) -> f32>(
     tolerance: &Tolerance,
     mut visibility: V,
 ) -> Result<MatrixSummary, Error> {
-    let n = polygons.len();
     check(polygons, &rows, matrix.len(), tolerance)?;
+    let n = polygons.len();
     let mut summary = MatrixSummary::default();
-    for (i, row) in matrix.chunks_exact_mut(n.max(1)).enumerate() {
-        if rows.contains(&i) {
-            summary = summary.merge(fill_row(polygons, i, row, tolerance, &mut visibility)?);
+    let mut put = |i: usize, j: usize, f: f32| {
+        if let Some(x) = matrix.get_mut(i.saturating_mul(n).saturating_add(j)) {
+            *x = f;
         }
+    };
+    let mut start = rows.start;
+    while start < rows.end {
+        let tile = start..start.saturating_add(TILE).min(rows.end);
+        start = tile.end;
+        let s = fill_tile(polygons, tile, &rows, tolerance, &mut visibility, &mut put)?;
+        summary = summary.merge(s);
     }
     Ok(summary)
 }
@@ -165,49 +178,222 @@ fn check<P: AsRef<[Vec3]>>(
     Ok(())
 }
 
-/// Row `i` of the matrix.
-fn fill_row<P: AsRef<[Vec3]>>(
+/// The rows prepared together (and the columns prepared against them):
+/// each polygon is prepared `N / TILE` times for a whole matrix instead of
+/// once per pair, with `2 · TILE` prepared patches on the stack.
+#[cfg(not(target_arch = "arm"))]
+const TILE: usize = 32;
+/// See the other definition (less stack on the microcontrollers).
+#[cfg(target_arch = "arm")]
+const TILE: usize = 4;
+
+/// The unoccluded factor of a pair, its estimate and its cost.
+#[derive(Clone, Copy)]
+struct PairValue {
+    value: f32,
+    error: f32,
+    evaluations: u32,
+    kernels: u32,
+    converged: bool,
+}
+
+impl PairValue {
+    /// The other direction by reciprocity, `F(b → a) = F(a → b) A_a / A_b`
+    /// (the same relative estimate).
+    fn reciprocal(self, ratio: f32) -> PairValue {
+        let value = (self.value * ratio).clamp(0.0, 1.0);
+        PairValue {
+            value,
+            error: self.error * ratio,
+            ..self
+        }
+    }
+}
+
+/// `F(a → b)` for a pair that is not culled: the separated-pair rule where
+/// it applies and meets the tolerance, else the adaptive quadrature.
+fn pair(
+    a: &Patch,
+    b: &Patch,
+    receiver: &mut Receiver,
+    tolerance: &Tolerance,
+) -> Result<PairValue, Error> {
+    if let Some(r) = separated(a, b, receiver, tolerance.relative) {
+        return Ok(PairValue {
+            value: r.value,
+            error: r.error,
+            evaluations: 0,
+            kernels: r.kernels,
+            converged: true,
+        });
+    }
+    let e = polygon_to_polygon_with(a.vertices, b.vertices, tolerance)?;
+    Ok(PairValue {
+        value: e.value,
+        error: e.error,
+        evaluations: e.evaluations,
+        kernels: 0,
+        converged: e.converged,
+    })
+}
+
+/// Prepares `polygons[range]` into `out` (in order).
+fn prepare<'a, P: AsRef<[Vec3]>>(
+    polygons: &'a [P],
+    range: Range<usize>,
+    out: &mut [Option<Patch<'a>>; TILE],
+) -> Result<(), Error> {
+    for (slot, p) in out.iter_mut().zip(polygons.get(range).unwrap_or(&[])) {
+        *slot = Some(Patch::new(p.as_ref())?);
+    }
+    Ok(())
+}
+
+/// The entries of rows `tile` (a sub-range of `rows`), each unordered pair
+/// once: entry `(i, j)` for `i ∈ tile`, and with it `(j, i)` when `j ∈
+/// rows` (then `(i, j)` for `j < i` in `rows` was written with row `j`).
+/// A pair is always computed from its lower index to its higher one, so
+/// the values do not depend on the rows asked for. `put(i, j, F)` stores
+/// an entry.
+fn fill_tile<P: AsRef<[Vec3]>>(
     polygons: &[P],
-    i: usize,
-    row: &mut [f32],
+    tile: Range<usize>,
+    rows: &Range<usize>,
     tolerance: &Tolerance,
     visibility: &mut impl FnMut(usize, usize) -> f32,
+    put: &mut impl FnMut(usize, usize, f32),
 ) -> Result<MatrixSummary, Error> {
+    let n = polygons.len();
     let mut summary = MatrixSummary::default();
-    let Some(receiver) = polygons.get(i) else {
-        return Err(Error::RowRange);
-    };
-    let receiver = receiver.as_ref();
-    for (j, (entry, source)) in row.iter_mut().zip(polygons.iter()).enumerate() {
-        let source = source.as_ref();
-        *entry = 0.0;
-        if i == j || pair_is_culled(receiver, source)? {
-            summary.culled = summary.culled.saturating_add(1);
+    let mut mine = [None; TILE];
+    prepare(polygons, tile.clone(), &mut mine)?;
+    let mut theirs = [None; TILE];
+    let mut receiver = Receiver::EMPTY;
+    let mut from = 0_usize;
+    while from < n {
+        let to = from.saturating_add(TILE).min(n);
+        let columns = from..to;
+        from = to;
+        // Columns wholly in `rows` and before the tile were written with
+        // their own rows.
+        if columns.end <= tile.start && columns.start >= rows.start {
             continue;
         }
-        let vis = visibility(i, j);
-        if !(0.0..=1.0).contains(&vis) {
-            return Err(Error::InvalidVisibility);
-        }
-        if vis == 0.0 {
-            summary.occluded = summary.occluded.saturating_add(1);
-            continue;
-        }
-        let e = polygon_to_polygon_with(receiver, source, tolerance)?;
-        *entry = e.value * vis;
-        summary.evaluations = summary.evaluations.saturating_add(u64::from(e.evaluations));
-        if !e.converged {
-            summary.unconverged = summary.unconverged.saturating_add(1);
-        }
-        if e.value > 0.0 {
-            summary.max_relative_error = summary.max_relative_error.max(e.error / e.value);
+        prepare(polygons, columns.clone(), &mut theirs)?;
+        for (i, a) in tile.clone().zip(mine.iter()) {
+            let Some(a) = a else {
+                return Err(Error::RowRange);
+            };
+            receiver.clear();
+            // The pair's receiver is its lower index's patch: `a` for the
+            // columns after `i`, so the points it keeps serve those.
+            for (j, b) in columns.clone().zip(theirs.iter()) {
+                let Some(b) = b else {
+                    return Err(Error::RowRange);
+                };
+                let both = rows.contains(&j);
+                if j == i {
+                    put(i, i, 0.0);
+                    summary.culled = summary.culled.saturating_add(1);
+                    continue;
+                }
+                if both && j < i {
+                    continue;
+                }
+                let entries = if both { 2 } else { 1 };
+                if a.culled_with(b) {
+                    put(i, j, 0.0);
+                    if both {
+                        put(j, i, 0.0);
+                    }
+                    summary.culled = summary.culled.saturating_add(entries);
+                    continue;
+                }
+                let vij = visible(visibility(i, j))?;
+                let vji = if both {
+                    visible(visibility(j, i))?
+                } else {
+                    0.0
+                };
+                if vij == 0.0 && vji == 0.0 {
+                    put(i, j, 0.0);
+                    if both {
+                        put(j, i, 0.0);
+                    }
+                    summary.occluded = summary.occluded.saturating_add(entries);
+                    continue;
+                }
+                let (fij, fji) = if i < j {
+                    let f = pair(a, b, &mut receiver, tolerance)?;
+                    (f, f.reciprocal(a.area_ratio(b)))
+                } else {
+                    let mut other = Receiver::EMPTY;
+                    let f = pair(b, a, &mut other, tolerance)?;
+                    (f.reciprocal(b.area_ratio(a)), f)
+                };
+                summary = summary.merge(record(put, i, j, fij, vij));
+                if both {
+                    summary = summary.merge(record(put, j, i, fji, vji));
+                }
+                // The pair's cost once.
+                summary.evaluations = summary.evaluations.saturating_sub(if both {
+                    u64::from(fij.evaluations)
+                } else {
+                    0
+                });
+                summary.kernel_evaluations = summary.kernel_evaluations.saturating_sub(if both {
+                    u64::from(fij.kernels)
+                } else {
+                    0
+                });
+            }
         }
     }
     Ok(summary)
 }
 
+/// A hook's visible fraction, checked.
+fn visible(v: f32) -> Result<f32, Error> {
+    if (0.0..=1.0).contains(&v) {
+        Ok(v)
+    } else {
+        Err(Error::InvalidVisibility)
+    }
+}
+
+/// Stores entry `(i, j) = vis · F` and what it adds to the summary.
+fn record(
+    put: &mut impl FnMut(usize, usize, f32),
+    i: usize,
+    j: usize,
+    f: PairValue,
+    vis: f32,
+) -> MatrixSummary {
+    let mut s = MatrixSummary {
+        evaluations: u64::from(f.evaluations),
+        kernel_evaluations: u64::from(f.kernels),
+        ..MatrixSummary::default()
+    };
+    if vis == 0.0 {
+        put(i, j, 0.0);
+        s.occluded = 1;
+        return s;
+    }
+    put(i, j, f.value * vis);
+    if !f.converged {
+        s.unconverged = 1;
+    }
+    if f.value > 0.0 {
+        s.max_relative_error = f.error / f.value;
+    }
+    s
+}
+
 /// The rows of the view-factor matrix, all of them, on every core
-/// (feature `rayon`): [`view_factor_rows`] over `0..N`, one task per row.
+/// (feature `rayon`): the entries of [`view_factor_rows`] over `0..N`
+/// (bit for bit), one task per tile of rows, each unordered pair once.
+/// Needs `N²` floats of scratch on the heap (the only allocation, in this
+/// `std` feature).
 ///
 /// # Errors
 ///
@@ -226,11 +412,49 @@ where
     use rayon::prelude::*;
     let n = polygons.len();
     check(polygons, &(0..n), matrix.len(), tolerance)?;
-    matrix
-        .par_chunks_mut(n.max(1))
+    if n == 0 {
+        return Ok(MatrixSummary::default());
+    }
+    // lower[i·N + j], j > i: the entry (j, i), written by row i's tile.
+    let mut lower = alloc::vec![0.0_f32; matrix.len()];
+    let band = n.saturating_mul(TILE);
+    let summary = matrix
+        .par_chunks_mut(band)
+        .zip(lower.par_chunks_mut(band))
         .enumerate()
-        .map(|(i, row)| fill_row(polygons, i, row, tolerance, &mut |a, b| visibility(a, b)))
-        .try_reduce(MatrixSummary::default, |a, b| Ok(a.merge(b)))
+        .map(|(t, (mine, low))| {
+            let start = t.saturating_mul(TILE);
+            let tile = start..start.saturating_add(TILE).min(n);
+            let mut put = |i: usize, j: usize, f: f32| {
+                // Upper entries (and the diagonal) are the tile's own; a
+                // lower one `(i, j)`, `i > j`, waits in `lower` at (j, i).
+                let slot = if i <= j {
+                    mine.get_mut((i - start).saturating_mul(n).saturating_add(j))
+                } else {
+                    low.get_mut(j.saturating_sub(start).saturating_mul(n).saturating_add(i))
+                };
+                if let Some(s) = slot {
+                    *s = f;
+                }
+            };
+            fill_tile(
+                polygons,
+                tile.clone(),
+                &(0..n),
+                tolerance,
+                &mut |a, b| visibility(a, b),
+                &mut put,
+            )
+        })
+        .try_reduce(MatrixSummary::default, |a, b| Ok(a.merge(b)))?;
+    matrix.par_chunks_mut(n).enumerate().for_each(|(i, row)| {
+        for (j, x) in row.iter_mut().enumerate().take(i) {
+            if let Some(&f) = lower.get(j.saturating_mul(n).saturating_add(i)) {
+                *x = f;
+            }
+        }
+    });
+    Ok(summary)
 }
 
 /// How far a filled matrix is from the identities of an enclosure.
@@ -340,24 +564,4 @@ pub fn matrix_report<P: AsRef<[Vec3]>>(
         }
     }
     Ok(report)
-}
-
-/// A validated polygon's area as `m · 2^e` (`m` of order 1).
-fn area(p: &[Vec3]) -> (f32, i32) {
-    let Some(&first) = p.first() else {
-        return (0.0, 0);
-    };
-    let extent = p
-        .iter()
-        .fold(0.0_f32, |m, &v| m.max((v * 0.25 - first * 0.25).max_abs()));
-    let k = exponent_of(extent).saturating_neg();
-    let q = |v: Vec3| (v * 0.25 - first * 0.25).scaled_by_pow2(k);
-    let next = p.iter().skip(1).chain(p.iter().take(1));
-    let a2 = p
-        .iter()
-        .zip(next)
-        .fold(Vec3::ZERO, |s, (&a, &b)| s + q(a).cross(q(b)));
-    // (v/4 − v₀/4) · 2^k has squared area 2^(2k − 4) times the true one.
-    let e = (k.saturating_mul(2).saturating_sub(4)).saturating_neg();
-    (0.5 * a2.length(), e)
 }

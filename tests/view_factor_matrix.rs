@@ -250,5 +250,5 @@ fn parallel_rows_match() {
     let sb = formfactor::view_factor_matrix_par(&faces, &mut b, &Tolerance::DEFAULT, |_, _| 1.0)
         .unwrap();
     assert_eq!(a, b);
-    assert_eq!(sa, sb);
+    assert_eq!(sa, sb, "{sa:?} {sb:?}");
 }

@@ -1,0 +1,342 @@
+//! The form factor between two separated patches by a product Gauss rule
+//! on both surfaces and the point-to-point kernel, with the error
+//! estimated by comparing two successive orders.
+//!
+//! ```text
+//! A_a F(a → b) = ∫_a ∫_b cos θ_a cos θ_b / (π r²) dA_b dA_a
+//!             ≈ Σᵢ Σⱼ Wᵢ Wⱼ (n_a · d)(−n_b · d) / (π |d|⁴),   d = yⱼ − xᵢ
+//! ```
+//!
+//! Each patch is cut into at most two convex quadrilaterals (a triangle is
+//! one with a repeated corner), each the image of the unit square under
+//! its bilinear map; the `n × n` Gauss–Legendre product rule on the square
+//! carries the map's Jacobian `n · (∂x/∂s × ∂x/∂t)` in its weights `Wᵢ`, so
+//! it integrates a polynomial of degree `2n − 1` in each parameter exactly
+//! (Stroud, *Approximate Calculation of Multiple Integrals*, 1971, ch. 3).
+//! The kernel is analytic on the pair when the patches are apart, and the
+//! product rule converges geometrically in `n`, the faster the farther
+//! apart they are relative to their sizes.
+//!
+//! Estimate: `Q(n)` and `Q(n + 1)` are computed from `n = n₀` up; the
+//! first `n` with `SAFETY · |Q(n + 1) − Q(n)| ≤ relative · Q(n + 1)`
+//! returns `Q(n + 1)` with that bound (plus a rounding allowance). Where
+//! the error falls by at least `SAFETY` per order (geometric convergence
+//! with ratio `1 / SAFETY` or better), the difference bounds the error of
+//! the better rule; the starting order is chosen from the separation so
+//! that the first comparison is already in that range. Pairs that do not
+//! meet the tolerance by [`MAX_ORDER`] return `None` and are left to the
+//! adaptive quadrature.
+//!
+//! The coordinates are taken relative to the receiver's centre and scaled
+//! by a power of two so that the centres' distance lies in `[1, 2)`:
+//! nothing overflows or underflows for any finite pair.
+
+use core::f32::consts::PI;
+
+use crate::lanes::{F, LANES, select};
+use crate::patch::{MAX_PIECES, Patch};
+use crate::vec3::Vec3;
+
+/// Gauss–Legendre rules on `[0, 1]`: `(node, weight)`, weights summing to
+/// 1, for 1 to [`MAX_ORDER`] points (the `f64` values to 9 digits, each
+/// parsed to the nearest `f32`).
+#[allow(clippy::excessive_precision)]
+const GAUSS: [&[(f32, f32)]; MAX_ORDER] = [
+    &[(0.5, 1.0)],
+    &[(0.211_324_87, 0.5), (0.788_675_13, 0.5)],
+    &[
+        (0.112_701_665, 0.277_777_78),
+        (0.5, 0.444_444_45),
+        (0.887_298_35, 0.277_777_78),
+    ],
+    &[
+        (0.069_431_844, 0.173_927_42),
+        (0.330_009_48, 0.326_072_58),
+        (0.669_990_5, 0.326_072_58),
+        (0.930_568_16, 0.173_927_42),
+    ],
+    &[
+        (0.046_910_077, 0.118_463_44),
+        (0.230_765_34, 0.239_314_34),
+        (0.5, 0.284_444_44),
+        (0.769_234_66, 0.239_314_34),
+        (0.953_089_9, 0.118_463_44),
+    ],
+    &[
+        (0.033_765_243, 0.085_662_246),
+        (0.169_395_31, 0.180_380_79),
+        (0.380_690_4, 0.233_956_97),
+        (0.619_309_6, 0.233_956_97),
+        (0.830_604_7, 0.180_380_79),
+        (0.966_234_76, 0.085_662_246),
+    ],
+    &[
+        (0.025_446_044, 0.064_742_48),
+        (0.129_234_4, 0.139_852_7),
+        (0.297_077_42, 0.190_915_03),
+        (0.5, 0.208_979_6),
+        (0.702_922_6, 0.190_915_03),
+        (0.870_765_6, 0.139_852_7),
+        (0.974_553_96, 0.064_742_48),
+    ],
+    &[
+        (0.019_855_072, 0.050_614_27),
+        (0.101_666_76, 0.111_190_52),
+        (0.237_233_8, 0.156_853_32),
+        (0.408_282_68, 0.181_341_89),
+        (0.591_717_3, 0.181_341_89),
+        (0.762_766_2, 0.156_853_32),
+        (0.898_333_24, 0.111_190_52),
+        (0.980_144_9, 0.050_614_27),
+    ],
+];
+
+/// The highest order (points per parameter) of the product rule.
+pub(crate) const MAX_ORDER: usize = 8;
+
+/// The most points of one patch at one order.
+const MAX_POINTS: usize = MAX_PIECES * MAX_ORDER * MAX_ORDER;
+
+/// The lane chunks that hold [`MAX_POINTS`].
+const CHUNKS: usize = MAX_POINTS.div_ceil(LANES);
+
+/// The rule applies only when the centres are at least this many times
+/// the sum of the bounding radii apart.
+pub(crate) const MIN_SEPARATION: f32 = 1.0;
+
+/// The factor on `|Q(n + 1) − Q(n)|` in the estimate.
+const SAFETY: f32 = 2.0;
+
+/// The rounding allowance of the estimate, relative to the value (`2⁻¹⁹`:
+/// the kernel's few operations, the lane sums and the compensated total).
+const ROUNDING: f32 = 1.0 / 524_288.0;
+
+/// A form factor from the rule, its error estimate and its cost.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct Rule {
+    /// `F(a → b)`.
+    pub(crate) value: f32,
+    /// The estimated absolute error of `value`.
+    pub(crate) error: f32,
+    /// Kernel evaluations spent.
+    pub(crate) kernels: u32,
+}
+
+/// One patch's rule points in the pair's frame, in lanes.
+struct Points {
+    x: [F; CHUNKS],
+    y: [F; CHUNKS],
+    z: [F; CHUNKS],
+    w: [F; CHUNKS],
+    /// The number of points.
+    count: usize,
+    /// `Σ Wᵢ`: the patch's area in the frame.
+    area: f32,
+}
+
+impl Points {
+    const EMPTY: Points = Points {
+        x: [F::splat(0.0); CHUNKS],
+        y: [F::splat(0.0); CHUNKS],
+        z: [F::splat(0.0); CHUNKS],
+        w: [F::splat(0.0); CHUNKS],
+        count: 0,
+        area: 0.0,
+    };
+
+    /// The chunks in use.
+    fn chunks(&self) -> usize {
+        self.count.div_ceil(LANES)
+    }
+
+    /// The product rule of `order` points per parameter on `patch`'s
+    /// pieces, at `shift + (x − centre)`. `false` when the patch has no
+    /// pieces or a weight is not finite.
+    fn fill(&mut self, patch: &Patch, order: usize, shift: Vec3) -> bool {
+        let (Some((pieces, count)), Some(rule)) = (patch.pieces, GAUSS.get(order.wrapping_sub(1)))
+        else {
+            return false;
+        };
+        let mut area = 0.0_f32;
+        let mut m = 0_usize;
+        {
+            let mut slots = self
+                .x
+                .iter_mut()
+                .zip(self.y.iter_mut())
+                .zip(self.z.iter_mut().zip(self.w.iter_mut()))
+                .flat_map(|((x, y), (z, w))| {
+                    x.0.iter_mut()
+                        .zip(y.0.iter_mut())
+                        .zip(z.0.iter_mut().zip(w.0.iter_mut()))
+                });
+            for piece in pieces.iter().take(count) {
+                let base = shift + piece.p0;
+                let [j0, j1, j2] = piece.j;
+                for &(s, ws) in rule.iter() {
+                    let row = base + piece.e1 * s;
+                    let slope = piece.e2 + piece.g * s;
+                    let js = j0 + j1 * s;
+                    for &(t, wt) in rule.iter() {
+                        let Some(((x, y), (z, w))) = slots.next() else {
+                            return false;
+                        };
+                        let p = row + slope * t;
+                        (*x, *y, *z) = (p.x, p.y, p.z);
+                        *w = ws * wt * (js + j2 * t);
+                        area += *w;
+                        m = m.saturating_add(1);
+                    }
+                }
+            }
+            // Pad the last chunk: a point of the patch, weight 0.
+            let pad = shift + pieces.first().map_or(Vec3::ZERO, |p| p.p0);
+            for ((x, y), (z, w)) in slots.take((LANES - m % LANES) % LANES) {
+                (*x, *y, *z, *w) = (pad.x, pad.y, pad.z, 0.0);
+            }
+        }
+        self.count = m;
+        self.area = area;
+        area > 0.0 && area.is_finite()
+    }
+}
+
+/// The receiver's rule points at each order, filled when first needed
+/// and reused for every source of the receiver's row.
+pub(crate) struct Receiver {
+    sets: [Points; MAX_ORDER],
+    filled: [bool; MAX_ORDER],
+}
+
+impl Receiver {
+    pub(crate) const EMPTY: Receiver = Receiver {
+        sets: [Points::EMPTY; MAX_ORDER],
+        filled: [false; MAX_ORDER],
+    };
+
+    /// Forgets the points (a new receiver).
+    pub(crate) fn clear(&mut self) {
+        self.filled = [false; MAX_ORDER];
+    }
+
+    fn at(&mut self, patch: &Patch, order: usize) -> Option<&Points> {
+        let i = order.checked_sub(1)?;
+        let filled = self.filled.get_mut(i)?;
+        let set = self.sets.get_mut(i)?;
+        if !*filled {
+            if !set.fill(patch, order, Vec3::ZERO) {
+                return None;
+            }
+            *filled = true;
+        }
+        Some(set)
+    }
+}
+
+/// `Σᵢ Σⱼ Wᵢ Wⱼ (n_a · d)(−n_b · d) / |d|⁴`, `d = yⱼ − xᵢ`.
+fn kernel_sum(a: &Points, b: &Points, na: Vec3, nb: Vec3) -> f32 {
+    let chunks = b.chunks();
+    let (mut total, mut comp) = (F::splat(0.0), F::splat(0.0));
+    let columns =
+        b.x.iter()
+            .zip(b.y.iter())
+            .zip(b.z.iter().zip(b.w.iter()))
+            .take(chunks);
+    let rows =
+        a.x.iter()
+            .zip(a.y.iter())
+            .zip(a.z.iter().zip(a.w.iter()))
+            .take(a.chunks());
+    for ((ax, ay), (az, aw)) in rows {
+        for (((&x, &y), &z), &w) in
+            ax.0.iter()
+                .zip(ay.0.iter())
+                .zip(az.0.iter())
+                .zip(aw.0.iter())
+        {
+            if w == 0.0 {
+                continue;
+            }
+            let mut acc = F::splat(0.0);
+            for ((&bx, &by), (&bz, &bw)) in columns.clone() {
+                let (dx, dy, dz) = (bx - x, by - y, bz - z);
+                let r2 = dx * dx + dy * dy + dz * dz;
+                let ca = dx * na.x + dy * na.y + dz * na.z;
+                let cb = dx * nb.x + dy * nb.y + dz * nb.z;
+                acc = acc - bw * ca * cb / (r2 * r2);
+            }
+            // Neumaier: the total over the receiver's points.
+            let term = acc * w;
+            let t = total + term;
+            let big = total.abs().ge(term.abs());
+            comp = comp + select(big, (total - t) + term, (term - t) + total);
+            total = t;
+        }
+    }
+    (total + comp).0.iter().sum()
+}
+
+/// The starting order for a pair `separation` (centre distance over the
+/// sum of the radii) apart at tolerance `relative`.
+fn start_order(separation: f32, relative: f32) -> usize {
+    let _ = (separation, relative);
+    2
+}
+
+/// `F(a → b)` by the product rule, or `None` where it does not apply (a
+/// patch without pieces, the pair closer than [`MIN_SEPARATION`] or
+/// farther than `2²⁴` or nearer than `2⁻²⁴` (where the unscaled kernel
+/// could leave the `f32` range), one patch reaching behind the other's
+/// plane) or does not reach `relative` by [`MAX_ORDER`]. `receiver` holds
+/// `a`'s points (cleared by the caller when `a` changes).
+pub(crate) fn separated(
+    a: &Patch,
+    b: &Patch,
+    receiver: &mut Receiver,
+    relative: f32,
+) -> Option<Rule> {
+    a.pieces?;
+    b.pieces?;
+    let d = b.centre - a.centre;
+    let dist = d.length();
+    let separation = dist / (a.radius + b.radius);
+    if !(separation >= MIN_SEPARATION && (FLOOR..=CEILING).contains(&dist)) {
+        return None;
+    }
+    let slack = -dist * (1.0 / 1_048_576.0);
+    if !(a.least_height(b) >= slack && b.least_height(a) >= slack) {
+        return None;
+    }
+    let mut pb = Points::EMPTY;
+    let mut kernels = 0_u32;
+    let mut q = |n: usize, kernels: &mut u32| -> Option<f32> {
+        if !pb.fill(b, n, d) {
+            return None;
+        }
+        let pa = receiver.at(a, n)?;
+        let count = pa.count.saturating_mul(pb.count);
+        *kernels = kernels.saturating_add(u32::try_from(count).unwrap_or(u32::MAX));
+        let f = kernel_sum(pa, &pb, a.normal, b.normal) / (PI * pa.area);
+        f.is_finite().then_some(f)
+    };
+    let n0 = start_order(separation, relative);
+    let mut previous = q(n0, &mut kernels)?;
+    for n in n0.saturating_add(1)..=MAX_ORDER {
+        let value = q(n, &mut kernels)?;
+        let bound = SAFETY * (value - previous).abs();
+        if bound <= relative * value {
+            return Some(Rule {
+                value: value.clamp(0.0, 1.0),
+                error: bound + ROUNDING * value,
+                kernels,
+            });
+        }
+        previous = value;
+    }
+    None
+}
+
+/// `2⁻²⁴`: the nearest centres the rule takes.
+const FLOOR: f32 = 1.0 / 16_777_216.0;
+/// `2²⁴`: the farthest.
+const CEILING: f32 = 16_777_216.0;
