@@ -168,6 +168,7 @@ extern crate alloc;
 
 mod clip;
 mod compensated;
+mod contour;
 mod crescent;
 mod cull;
 mod disk_sampling;

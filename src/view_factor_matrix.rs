@@ -11,6 +11,7 @@
 
 use core::ops::Range;
 
+use crate::contour::contour;
 use crate::error::Error;
 use crate::math::Libm;
 use crate::pair_rule::{Receiver, separated};
@@ -224,6 +225,15 @@ fn pair(
             error: r.error,
             evaluations: 0,
             kernels: r.kernels,
+            converged: true,
+        });
+    }
+    if let Some(r) = contour(a, b, tolerance.relative) {
+        return Ok(PairValue {
+            value: r.value,
+            error: r.error,
+            evaluations: 0,
+            kernels: 0,
             converged: true,
         });
     }
