@@ -21,7 +21,6 @@
 
 use std::collections::HashMap;
 use std::fmt::Write as _;
-use std::time::Instant;
 
 use formfactor::{Tolerance, Vec3, view_factor_rows};
 
@@ -243,17 +242,40 @@ fn read_vf(path: &str, n: usize) -> Option<Vec<f32>> {
     (f.len() >= n + n * n).then(|| f[n..n + n * n].to_vec())
 }
 
-/// The crate's matrix at `tol`, the best time of `reps` runs (seconds).
-fn ours(p: &[[Vec3; 4]], tol: &Tolerance, reps: usize) -> (Vec<f32>, f64) {
+/// The calling thread's CPU time in seconds (Linux `clock_gettime` with
+/// `CLOCK_THREAD_CPUTIME_ID`), the clock the other program's own figure
+/// uses (`clock()`, process CPU time, single-threaded).
+fn cpu_seconds() -> f64 {
+    #[repr(C)]
+    struct Timespec {
+        sec: i64,
+        nsec: i64,
+    }
+    unsafe extern "C" {
+        fn clock_gettime(clock: i32, ts: *mut Timespec) -> i32;
+    }
+    let mut ts = Timespec { sec: 0, nsec: 0 };
+    // SAFETY: a valid pointer to a timespec; clock 3 is the thread's CPU
+    // clock on Linux.
+    let rc = unsafe { clock_gettime(3, &mut ts) };
+    assert_eq!(rc, 0, "clock_gettime failed");
+    ts.sec as f64 + ts.nsec as f64 * 1e-9
+}
+
+/// The crate's matrix at `tol`, the best CPU time of `reps` runs
+/// (seconds), and the kernel and point-to-polygon evaluations.
+fn ours(p: &[[Vec3; 4]], tol: &Tolerance, reps: usize) -> (Vec<f32>, f64, (u64, u64)) {
     let n = p.len();
     let mut m = vec![0.0_f32; n * n];
     let mut best = f64::INFINITY;
+    let mut cost = (0, 0);
     for _ in 0..reps {
-        let t = Instant::now();
-        view_factor_rows(p, 0..n, &mut m, tol, |_, _| 1.0).unwrap();
-        best = best.min(t.elapsed().as_secs_f64());
+        let t = cpu_seconds();
+        let s = view_factor_rows(p, 0..n, &mut m, tol, |_, _| 1.0).unwrap();
+        best = best.min(cpu_seconds() - t);
+        cost = (s.kernel_evaluations, s.evaluations);
     }
-    (m, best)
+    (m, best, cost)
 }
 
 fn main() {
@@ -286,7 +308,10 @@ fn main() {
     for case in CASES.iter().filter(|c| only.is_none_or(|o| o == c.name)) {
         let (p, face) = patches(case);
         let n = p.len();
-        let reps = if n > 500 { 2 } else { 3 };
+        let reps: usize = std::env::var("REPS")
+            .ok()
+            .and_then(|r| r.parse().ok())
+            .unwrap_or(if n > 500 { 3 } else { 5 });
         let other = if mode == "compare" {
             let secs: Option<f64> = std::fs::read_to_string(format!("{dir}/{}.seconds", case.name))
                 .ok()
@@ -295,8 +320,12 @@ fn main() {
         } else {
             None
         };
-        let (m1, t1) = ours(&p, &loose, reps);
-        let (m2, t2) = ours(&p, &Tolerance::DEFAULT, reps);
+        let (m1, t1, c1) = ours(&p, &loose, reps);
+        let (m2, t2, c2) = ours(&p, &Tolerance::DEFAULT, reps);
+        eprintln!(
+            "{}: kernel / point_to_polygon evaluations at 1e-4 {c1:?}, default {c2:?}",
+            case.name
+        );
         let (e1, r1) = quality(case, &p, &face, &m1);
         let (e2, r2) = quality(case, &p, &face, &m2);
         let (v3, ratio) = match &other {

@@ -63,8 +63,11 @@ const G12: [(f32, f32); 12] = [
     (0.990_780_317, 0.023_587_668),
 ];
 
-/// The factor on `|Q₁₂ − Q₆|` in the estimate.
-const SAFETY: f32 = 4.0;
+/// The factor on `|Q₁₂ − Q₆|` in the estimate of the 12-point value: the
+/// graded rules' error falls as `n⁻¹²` at an end where the integrand has
+/// its logarithmic kink (`s ln s` becomes `τ⁵ ln τ`), so `Q₁₂`'s is about
+/// `2⁻¹²` of `Q₆`'s; `1/16` keeps a margin of 256 over that.
+const SAFETY: f32 = 1.0 / 16.0;
 
 /// The rounding allowance per unit of the terms' magnitude (`2⁻²¹`, 8
 /// units in the last place of each term: a logarithm or an arctangent, a

@@ -44,11 +44,13 @@ pub(crate) fn behind_plane(polygon: &[Vec3], normal: Vec3, origin: Vec3) -> bool
     // Prescale only if a difference overflows (a prescale would round
     // subnormal coordinates).
     let overflows = polygon.iter().any(|&v| !normal.dot(v - origin).is_finite());
-    let pre = if overflows { -2 } else { 0 };
-    let o = origin.scaled_by_pow2(pre);
+    if !overflows {
+        return polygon.iter().all(|&v| normal.dot(v - origin) <= 0.0);
+    }
+    let o = origin.scaled_by_pow2(-2);
     polygon
         .iter()
-        .all(|v| normal.dot(v.scaled_by_pow2(pre) - o) <= 0.0)
+        .all(|v| normal.dot(v.scaled_by_pow2(-2) - o) <= 0.0)
 }
 
 /// Whether a pair of one-sided polygons can be skipped: either one is wholly

@@ -104,8 +104,12 @@ const CHUNKS: usize = MAX_POINTS.div_ceil(LANES);
 /// the sum of the bounding radii apart.
 pub(crate) const MIN_SEPARATION: f32 = 1.0;
 
-/// The factor on `|Q(n + 1) − Q(n)|` in the estimate.
+/// The factor on `|Q(n + 1) − Q(n)|` in the estimate, for pairs at
+/// least twice [`MIN_SEPARATION`] apart.
 const SAFETY: f32 = 2.0;
+
+/// The factor for nearer pairs.
+const NEAR_SAFETY: f32 = 8.0;
 
 /// The rounding allowance of the estimate, relative to the value (`2⁻¹⁹`:
 /// the kernel's few operations, the lane sums and the compensated total).
@@ -248,6 +252,9 @@ fn kernel_sum(a: &Points, b: &Points, na: Vec3, nb: Vec3) -> f32 {
             .zip(a.z.iter().zip(a.w.iter()))
             .take(a.chunks());
     for ((ax, ay), (az, aw)) in rows {
+        // One receiver chunk's points summed plainly, then added to the
+        // compensated total.
+        let mut part = F::splat(0.0);
         for (((&x, &y), &z), &w) in
             ax.0.iter()
                 .zip(ay.0.iter())
@@ -265,13 +272,13 @@ fn kernel_sum(a: &Points, b: &Points, na: Vec3, nb: Vec3) -> f32 {
                 let cb = dx * nb.x + dy * nb.y + dz * nb.z;
                 acc = acc - bw * ca * cb / (r2 * r2);
             }
-            // Neumaier: the total over the receiver's points.
-            let term = acc * w;
-            let t = total + term;
-            let big = total.abs().ge(term.abs());
-            comp = comp + select(big, (total - t) + term, (term - t) + total);
-            total = t;
+            part = part + acc * w;
         }
+        // Neumaier: the total over the receiver's chunks.
+        let t = total + part;
+        let big = total.abs().ge(part.abs());
+        comp = comp + select(big, (total - t) + part, (part - t) + total);
+        total = t;
     }
     (total + comp).0.iter().sum()
 }
@@ -279,8 +286,16 @@ fn kernel_sum(a: &Points, b: &Points, na: Vec3, nb: Vec3) -> f32 {
 /// The starting order for a pair `separation` (centre distance over the
 /// sum of the radii) apart at tolerance `relative`.
 fn start_order(separation: f32, relative: f32) -> usize {
-    let _ = (separation, relative);
-    2
+    // From the orders at which the comparison first passes on subdivided
+    // boxes: far pairs at loose tolerances pass with one point against
+    // four, most others need 2 against 3 points per parameter.
+    if relative >= 3e-3 && separation >= 2.0 {
+        1
+    } else if relative >= 3e-6 || separation >= 2.0 {
+        2
+    } else {
+        3
+    }
 }
 
 /// `F(a → b)` by the product rule, or `None` where it does not apply (a
@@ -320,10 +335,16 @@ pub(crate) fn separated(
         f.is_finite().then_some(f)
     };
     let n0 = start_order(separation, relative);
+    // Nearer pairs converge more slowly at first: a wider margin.
+    let safety = if separation >= 2.0 {
+        SAFETY
+    } else {
+        NEAR_SAFETY
+    };
     let mut previous = q(n0, &mut kernels)?;
     for n in n0.saturating_add(1)..=MAX_ORDER {
         let value = q(n, &mut kernels)?;
-        let bound = SAFETY * (value - previous).abs();
+        let bound = safety * (value - previous).abs();
         if bound <= relative * value {
             return Some(Rule {
                 value: value.clamp(0.0, 1.0),

@@ -29,6 +29,7 @@ enum Family {
     NearPerpendicular,
     SharedEdge,
     Corner,
+    NearTilted,
     Sliver,
     Straddling,
 }
@@ -104,6 +105,22 @@ fn pair(rng: &mut Rng, family: Family) -> (Vec<V3>, Vec<V3>) {
             };
             let up = V3::new(0.0, lean, 1.0).unit().scale(h);
             let s = quad(V3::new(off, 0.0, gap * 0.5), up, V3::new(l, 0.0, 0.0));
+            (r, s)
+        }
+        Family::NearTilted => {
+            // A tilted polygon hovering over another: skew edges, near.
+            let size1 = rng.range(0.3, 1.0);
+            let r = ellipse(rng, V3::default(), z, size1, k1);
+            let m = tilt(rng, z.scale(-1.0), 0.35);
+            let size2 = rng.range(0.3, 1.0);
+            let c = V3::new(rng.range(-0.3, 0.3), rng.range(-0.3, 0.3), 0.0);
+            let s = ellipse(rng, c, m, size2, k2);
+            let low = s.iter().map(|p| p.z).fold(f64::MAX, f64::min);
+            let h = rng.range(0.01, 0.3) * size2;
+            let s = s
+                .iter()
+                .map(|p| p.add(V3::new(0.0, 0.0, h - low)))
+                .collect();
             (r, s)
         }
         Family::Sliver => {
@@ -212,6 +229,7 @@ fn estimates_hold_at_every_tolerance() {
         Family::NearPerpendicular,
         Family::SharedEdge,
         Family::Corner,
+        Family::NearTilted,
         Family::Sliver,
         Family::Straddling,
     ]
