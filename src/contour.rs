@@ -75,9 +75,12 @@ const SAFETY: f32 = 1.0 / 16.0;
 const ROUNDING: f32 = 1.0 / 2_097_152.0;
 
 /// The largest rounding allowance, relative to the value, that the sum
-/// may add beyond the tolerance (`2⁻¹⁶`; the allowance is otherwise part
-/// of the test): beyond it the terms cancel too far for the tolerance.
-const MAX_ROUNDING: f32 = 1.0 / 65_536.0;
+/// may add beyond the tolerance (`2⁻¹³`; the allowance is otherwise part
+/// of the test, and it is always part of the estimate): beyond it the
+/// terms cancel too far. The allowance counts every term's magnitude at
+/// 8 ulp and is far above the measured errors (`tests/matrix_estimates.rs`
+/// prints the ratios).
+const MAX_ROUNDING: f32 = 1.0 / 8_192.0;
 
 /// Edges closer to parallel than `|ê_p × ê_q|² ≤ 2⁻⁴⁰` take the closed
 /// form.
