@@ -32,7 +32,7 @@ for f in "$out"/cases/*.vs3; do
     name="$(basename "$f" .vs3)"
     best=""
     for _ in 1 2 3; do
-        (cd "$out/cases" && "$out/view3d" "$name.vs3" "$name.vf" > /dev/null)
+        (cd "$out/cases" && "$out/view3d" "$name.vs3" "$name.vf" > /dev/null 2>&1)
         t="$(grep 'seconds to compute view factors' "$out/cases/VIEW3D.LOG" | awk '{print $1}')"
         if [ -z "$best" ] || awk -v a="$t" -v b="$best" 'BEGIN{exit !(a<b)}'; then best="$t"; fi
     done

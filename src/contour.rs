@@ -31,7 +31,7 @@ use core::f32::consts::PI;
 
 use crate::math::{Backend, Libm};
 use crate::pair_rule::Rule;
-use crate::patch::Patch;
+use crate::patch::{Facing, Patch};
 use crate::scale::{exponent_of, mul_pow2};
 use crate::vec3::Vec3;
 
@@ -208,10 +208,15 @@ fn skew(p0: Vec3, up: Vec3, lp: f32, q0: Vec3, uq: Vec3, lq: f32) -> (f32, f32, 
 /// other's plane, with its estimate: `None` where that does not hold, the
 /// coordinates leave the scaled range, or the estimate exceeds
 /// `relative · F`.
-pub(crate) fn contour<'a>(a: &Patch<'a>, b: &Patch<'a>, relative: f32) -> Option<Rule> {
+pub(crate) fn contour<'a>(
+    a: &Patch<'a>,
+    b: &Patch<'a>,
+    facing: Facing,
+    relative: f32,
+) -> Option<Rule> {
     let reach = (b.centre - a.centre).length() + a.radius + b.radius;
     let slack = -reach * (1.0 / 1_048_576.0);
-    if !(a.least_height(b) >= slack && b.least_height(a) >= slack) {
+    if !(facing.a_over_b >= slack && facing.b_over_a >= slack) {
         return None;
     }
     let k = exponent_of(reach).saturating_neg();

@@ -34,7 +34,7 @@
 use core::f32::consts::PI;
 
 use crate::lanes::{F, LANES, select};
-use crate::patch::{MAX_PIECES, Patch};
+use crate::patch::{Facing, MAX_PIECES, Patch};
 use crate::vec3::Vec3;
 
 /// Gauss–Legendre rules on `[0, 1]`: `(node, weight)`, weights summing to
@@ -307,19 +307,21 @@ fn start_order(separation: f32, relative: f32) -> usize {
 pub(crate) fn separated(
     a: &Patch,
     b: &Patch,
+    facing: Facing,
     receiver: &mut Receiver,
     relative: f32,
 ) -> Option<Rule> {
     a.pieces?;
     b.pieces?;
     let d = b.centre - a.centre;
-    let dist = d.length();
+    // In the accepted range below the square cannot overflow or underflow.
+    let dist = libm::sqrtf(d.length_squared());
     let separation = dist / (a.radius + b.radius);
     if !(separation >= MIN_SEPARATION && (FLOOR..=CEILING).contains(&dist)) {
         return None;
     }
     let slack = -dist * (1.0 / 1_048_576.0);
-    if !(a.least_height(b) >= slack && b.least_height(a) >= slack) {
+    if !(facing.a_over_b >= slack && facing.b_over_a >= slack) {
         return None;
     }
     let mut pb = Points::EMPTY;

@@ -18,6 +18,14 @@ pub(crate) const MAX_RULE_VERTICES: usize = 6;
 /// The most quadrilateral pieces of a patch.
 pub(crate) const MAX_PIECES: usize = 2;
 
+/// How a pair that is not culled faces itself: each patch's least vertex
+/// height over the other's plane.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct Facing {
+    pub(crate) a_over_b: f32,
+    pub(crate) b_over_a: f32,
+}
+
 /// A validated polygon, prepared.
 #[derive(Clone, Copy)]
 pub(crate) struct Patch<'a> {
@@ -103,18 +111,34 @@ impl<'a> Patch<'a> {
         behind_plane(self.vertices, other.normal, other.origin)
     }
 
-    /// [`pair_is_culled`](crate::pair_is_culled) for two prepared patches.
-    #[inline]
-    pub(crate) fn culled_with(&self, other: &Patch) -> bool {
-        self.behind(other) || other.behind(self)
+    /// [`pair_is_culled`](crate::pair_is_culled) for two prepared patches,
+    /// and where the pair is not culled, each patch's least vertex height
+    /// over the other's plane (negative where it straddles the plane):
+    /// `None` for a culled pair.
+    pub(crate) fn facing(&self, other: &Patch) -> Option<Facing> {
+        let (lo_a, hi_a) = self.heights(other);
+        let (lo_b, hi_b) = other.heights(self);
+        if (lo_a + hi_a + lo_b + hi_b).is_finite() {
+            // The test of `behind_plane` (no prescale needed).
+            return (hi_a > 0.0 && hi_b > 0.0).then_some(Facing {
+                a_over_b: lo_a,
+                b_over_a: lo_b,
+            });
+        }
+        (!(self.behind(other) || other.behind(self))).then_some(Facing {
+            a_over_b: f32::NEG_INFINITY,
+            b_over_a: f32::NEG_INFINITY,
+        })
     }
 
-    /// The least height of a vertex over `other`'s plane (negative when
-    /// the patch straddles or lies behind the plane).
-    pub(crate) fn least_height(&self, other: &Patch) -> f32 {
-        self.vertices.iter().fold(f32::INFINITY, |m, &v| {
-            m.min(other.normal.dot(v - other.centre))
-        })
+    /// The least and greatest height of a vertex over `other`'s plane.
+    fn heights(&self, other: &Patch) -> (f32, f32) {
+        self.vertices
+            .iter()
+            .fold((f32::INFINITY, f32::NEG_INFINITY), |(lo, hi), &v| {
+                let h = other.normal.dot(v - other.origin);
+                (lo.min(h), hi.max(h))
+            })
     }
 
     /// `A_self / A_other`, computed without overflow.

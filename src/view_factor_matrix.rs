@@ -1,13 +1,31 @@
 //! The view-factor matrix of a set of one-sided polygons, and the checks
 //! that an enclosure's matrix must pass (row sums, reciprocity).
 //!
-//! Each entry is [`polygon_to_polygon_with`]; pairs that
-//! [`pair_is_culled`] rejects are exactly 0 without quadrature, and the
-//! caller's visibility hook scales the others (Cohen & Wallace, *Radiosity
-//! and Realistic Image Synthesis*, 1993, ch. 4: the unoccluded factor
-//! times a visible fraction). The matrix is the caller's buffer; the rows
-//! to fill are the caller's choice, so that rows can be spread over
-//! threads, cores or machines by any engine (the `rayon` feature adds one).
+//! Each polygon is prepared once per tile of rows (validated, its plane,
+//! bounding sphere, area and rule pieces: [`Patch`]), and each unordered
+//! pair is computed once, from its lower index to its higher one; the
+//! other direction follows by reciprocity, `A_i F_ij = A_j F_ji`. Pairs
+//! that [`pair_is_culled`](crate::pair_is_culled) rejects are exactly 0
+//! without quadrature. The others take the first of three methods that
+//! applies and meets the tolerance:
+//!
+//! 1. pairs whose centres are at least the sum of their bounding radii
+//!    apart, each wholly in front of the other: a product Gauss rule on
+//!    both polygons with the point-to-point kernel, orders `n` and `n + 1`
+//!    compared (`pair_rule`);
+//! 2. other pairs each wholly in front of the other (near, sharing an edge
+//!    or a corner): the double contour sum, exact for parallel edges
+//!    (`contour`);
+//! 3. the rest (a polygon straddling the other's plane, non-convex
+//!    polygons far from convex, what the first two cannot resolve):
+//!    [`polygon_to_polygon_with`].
+//!
+//! The caller's visibility hook scales each entry (Cohen & Wallace,
+//! *Radiosity and Realistic Image Synthesis*, 1993, ch. 4: the unoccluded
+//! factor times a visible fraction). The matrix is the caller's buffer;
+//! the rows to fill are the caller's choice, so that rows can be spread
+//! over threads, cores or machines by any engine (the `rayon` feature adds
+//! one).
 
 use core::ops::Range;
 
@@ -15,7 +33,7 @@ use crate::contour::contour;
 use crate::error::Error;
 use crate::math::Libm;
 use crate::pair_rule::{Receiver, separated};
-use crate::patch::{Patch, area};
+use crate::patch::{Facing, Patch, area};
 use crate::plane::polygon_normal;
 use crate::polygon_to_polygon::{Tolerance, polygon_to_polygon_with};
 use crate::scale::mul_pow2;
@@ -100,8 +118,9 @@ pub fn view_factor_matrix<P: AsRef<[Vec3]>>(
 ///
 /// ```text
 /// matrix[i · N + j] = vis(i, j) · F(i → j)   for i ∈ rows, j ∈ 0..N
-///     F(i → j) = polygon_to_polygon_with(polygons[i], polygons[j], tolerance)
+///     F(i → j) = (1 / A_i) ∫_i ∫_j cos θ_i cos θ_j / (π r²) dA_j dA_i
 ///     = 0 exactly, without calling vis, where pair_is_culled(i, j)
+///     F(j → i) = F(i → j) · A_i / A_j   (each unordered pair computed once)
 /// ```
 ///
 /// `matrix` is the whole `N × N` matrix, row-major (`F(i → j)` from `i` to
@@ -110,8 +129,23 @@ pub fn view_factor_matrix<P: AsRef<[Vec3]>>(
 /// vertices run counter-clockwise); for a closed room, list every wall so
 /// that it runs counter-clockwise seen from inside. `visibility(i, j)` is
 /// the caller's visible fraction for the pair (`|_, _| 1.0` for none),
-/// called once per pair that is not culled, before its quadrature (a 0
-/// skips it). The diagonal is 0: a planar polygon does not see itself.
+/// called once per ordered pair that is not culled, before its quadrature
+/// (where both directions are 0 the quadrature is skipped). The diagonal
+/// is 0: a planar polygon does not see itself. Every pair is computed from
+/// its lower index to its higher one, so an entry does not depend on which
+/// rows are asked for (row ranges match the whole matrix bit for bit).
+///
+/// # Tolerance
+///
+/// `tolerance.relative` is relative to each entry: every entry's error
+/// estimate is at most `relative · F(i → j)`, plus a rounding allowance
+/// that no refinement reduces (at most `2⁻¹³ F` for the contour sum,
+/// `2⁻¹⁹ F` for the product rule, [`polygon_to_polygon_with`]'s for the
+/// pairs left to it); the summary's `max_relative_error` is the largest
+/// estimate over the entries, `unconverged` counts the entries that did
+/// not reach it within `max_evaluations` (which bounds the adaptive
+/// quadrature's pairs only). A relative tolerance on each entry bounds the
+/// row sums' error by `relative` too: `Σⱼ |ΔF_ij| ≤ relative · Σⱼ F_ij`.
 ///
 /// # Errors
 ///
@@ -125,10 +159,32 @@ pub fn view_factor_matrix<P: AsRef<[Vec3]>>(
 ///
 /// # Accuracy
 ///
-/// Each entry as [`polygon_to_polygon_with`] (its estimate is in the
-/// summary). The six inward faces of a cube and of a 1 × 2 × 3 box give
-/// rows summing to 1 within 3e-6 and reciprocity within 3e-6
-/// (`cargo test --release --test view_factor_matrix -- --nocapture`).
+/// Every entry's error was within its estimate at every tolerance from
+/// `1e-2` to `1e-6` on eleven seeded families of pairs (separated, far,
+/// tiny, large, near parallel, near perpendicular, sharing an edge,
+/// touching at a corner, near and tilted, slivers, straddling), the
+/// estimate at least 3.3 times the error against an independent `f64`
+/// reference (`cargo test --release --test matrix_estimates --
+/// --nocapture`). Subdivided closed boxes (cube, 4 × 4 patches a face;
+/// 1 × 2 × 3 box, 3 × 3) sum their rows to 1 within 4e-7 at `1e-4` and
+/// the default, and their patch factors summed back to faces meet Howell
+/// C-11 and C-14 within 2e-7; the six faces of a cube and of a 1 × 2 × 3
+/// box give rows and reciprocity within 3e-6 (`cargo test --release
+/// --test view_factor_matrix`). `docs/matrices.md` has the side-by-side
+/// table on enclosures of 96 to 864 patches.
+///
+/// # Cost
+///
+/// Each unordered pair once; culled and coplanar pairs two plane tests.
+/// A separated pair costs `(n² + (n+1)²)`-squared kernel evaluations for
+/// quadrilaterals, `n` from 1 to 8 as the tolerance and the separation
+/// need (about 50 at `1e-2`, 100 at `1e-4`, 350 at `1e-6` for the
+/// floor–ceiling pairs of an 8 × 8-patch cube: `cargo run --release
+/// --example matrix_cost`); a near pair about 16 logarithms and
+/// arctangents per pair of parallel edges, 72 per pair of skew ones. The
+/// stack holds two tiles of prepared patches (32 patches a tile on 64-bit
+/// hosts, 4 on ARM) and the product rule's points: about 31 KiB on a
+/// 64-bit host, 20 KiB on ARM.
 pub fn view_factor_rows<P: AsRef<[Vec3]>, V: FnMut(usize, usize) -> f32>(
     polygons: &[P],
     rows: Range<usize>,
@@ -216,10 +272,11 @@ impl PairValue {
 fn pair(
     a: &Patch,
     b: &Patch,
+    facing: Facing,
     receiver: &mut Receiver,
     tolerance: &Tolerance,
 ) -> Result<PairValue, Error> {
-    if let Some(r) = separated(a, b, receiver, tolerance.relative) {
+    if let Some(r) = separated(a, b, facing, receiver, tolerance.relative) {
         return Ok(PairValue {
             value: r.value,
             error: r.error,
@@ -228,7 +285,7 @@ fn pair(
             converged: true,
         });
     }
-    if let Some(r) = contour(a, b, tolerance.relative) {
+    if let Some(r) = contour(a, b, facing, tolerance.relative) {
         return Ok(PairValue {
             value: r.value,
             error: r.error,
@@ -311,14 +368,14 @@ fn fill_tile<P: AsRef<[Vec3]>>(
                     continue;
                 }
                 let entries = if both { 2 } else { 1 };
-                if a.culled_with(b) {
+                let Some(facing) = a.facing(b) else {
                     put(i, j, 0.0);
                     if both {
                         put(j, i, 0.0);
                     }
                     summary.culled = summary.culled.saturating_add(entries);
                     continue;
-                }
+                };
                 let vij = visible(visibility(i, j))?;
                 let vji = if both {
                     visible(visibility(j, i))?
@@ -334,11 +391,15 @@ fn fill_tile<P: AsRef<[Vec3]>>(
                     continue;
                 }
                 let (fij, fji) = if i < j {
-                    let f = pair(a, b, &mut receiver, tolerance)?;
+                    let f = pair(a, b, facing, &mut receiver, tolerance)?;
                     (f, f.reciprocal(a.area_ratio(b)))
                 } else {
                     let mut other = Receiver::EMPTY;
-                    let f = pair(b, a, &mut other, tolerance)?;
+                    let flipped = Facing {
+                        a_over_b: facing.b_over_a,
+                        b_over_a: facing.a_over_b,
+                    };
+                    let f = pair(b, a, flipped, &mut other, tolerance)?;
                     (f.reciprocal(b.area_ratio(a)), f)
                 };
                 summary = summary.merge(record(put, i, j, fij, vij));
