@@ -132,6 +132,9 @@ struct Points {
     y: [F; CHUNKS],
     z: [F; CHUNKS],
     w: [F; CHUNKS],
+    /// `Wᵢ · (m · xᵢ)`: the weight times the height over the other patch's
+    /// plane through the origin (`m` its normal; the source's only).
+    h: [F; CHUNKS],
     /// The number of points.
     count: usize,
     /// `Σ Wᵢ`: the patch's area in the frame.
@@ -144,6 +147,7 @@ impl Points {
         y: [F::splat(0.0); CHUNKS],
         z: [F::splat(0.0); CHUNKS],
         w: [F::splat(0.0); CHUNKS],
+        h: [F::splat(0.0); CHUNKS],
         count: 0,
         area: 0.0,
     };
@@ -156,7 +160,7 @@ impl Points {
     /// The product rule of `order` points per parameter on `patch`'s
     /// pieces, at `shift + (x − centre)`. `false` when the patch has no
     /// pieces or a weight is not finite.
-    fn fill(&mut self, patch: &Patch, order: usize, shift: Vec3) -> bool {
+    fn fill(&mut self, patch: &Patch, order: usize, shift: Vec3, other: Vec3) -> bool {
         let (Some((pieces, count)), Some(rule)) = (patch.pieces, GAUSS.get(order.wrapping_sub(1)))
         else {
             return false;
@@ -169,10 +173,12 @@ impl Points {
                 .iter_mut()
                 .zip(self.y.iter_mut())
                 .zip(self.z.iter_mut().zip(self.w.iter_mut()))
-                .flat_map(|((x, y), (z, w))| {
+                .zip(self.h.iter_mut())
+                .flat_map(|(((x, y), (z, w)), h)| {
                     x.0.iter_mut()
                         .zip(y.0.iter_mut())
                         .zip(z.0.iter_mut().zip(w.0.iter_mut()))
+                        .zip(h.0.iter_mut())
                 });
             for piece in pieces.iter().take(count) {
                 let base = shift + piece.p0;
@@ -182,12 +188,13 @@ impl Points {
                     let slope = piece.e2 + piece.g * s;
                     let js = j0 + j1 * s;
                     for &(t, wt) in rule.iter() {
-                        let Some(((x, y), (z, w))) = slots.next() else {
+                        let Some((((x, y), (z, w)), h)) = slots.next() else {
                             return false;
                         };
                         let p = row + slope * t;
                         (*x, *y, *z) = (p.x, p.y, p.z);
                         *w = ws * wt * (js + j2 * t);
+                        *h = *w * other.dot(p);
                         area += *w;
                         m = m.saturating_add(1);
                     }
@@ -195,8 +202,8 @@ impl Points {
             }
             // Pad the last chunk: a point of the patch, weight 0.
             let pad = shift + pieces.first().map_or(Vec3::ZERO, |p| p.p0);
-            for ((x, y), (z, w)) in slots.take((LANES - m % LANES) % LANES) {
-                (*x, *y, *z, *w) = (pad.x, pad.y, pad.z, 0.0);
+            for (((x, y), (z, w)), h) in slots.take((LANES - m % LANES) % LANES) {
+                (*x, *y, *z, *w, *h) = (pad.x, pad.y, pad.z, 0.0, 0.0);
             }
         }
         self.count = m;
@@ -228,7 +235,7 @@ impl Receiver {
         let filled = self.filled.get_mut(i)?;
         let set = self.sets.get_mut(i)?;
         if !*filled {
-            if !set.fill(patch, order, Vec3::ZERO) {
+            if !set.fill(patch, order, Vec3::ZERO, Vec3::ZERO) {
                 return None;
             }
             *filled = true;
@@ -237,42 +244,42 @@ impl Receiver {
     }
 }
 
-/// `Σᵢ Σⱼ Wᵢ Wⱼ (n_a · d)(−n_b · d) / |d|⁴`, `d = yⱼ − xᵢ`.
-fn kernel_sum(a: &Points, b: &Points, na: Vec3, nb: Vec3) -> f32 {
+/// `Σᵢ Σⱼ Wᵢ Wⱼ (n_a · d)(−n_b · d) / |d|⁴`, `d = yⱼ − xᵢ`, with the
+/// receiver `a` through the origin and the source `b` through `c`: there
+/// `n_a · d = n_a · yⱼ` (in `b.h`, times `Wⱼ`) and `−n_b · d = n_b · (xᵢ −
+/// c)`, one height per point.
+fn kernel_sum(a: &Points, b: &Points, nb: Vec3, c: Vec3) -> f32 {
     let chunks = b.chunks();
     let (mut total, mut comp) = (F::splat(0.0), F::splat(0.0));
-    let columns =
-        b.x.iter()
-            .zip(b.y.iter())
-            .zip(b.z.iter().zip(b.w.iter()))
-            .take(chunks);
-    let rows =
-        a.x.iter()
-            .zip(a.y.iter())
-            .zip(a.z.iter().zip(a.w.iter()))
-            .take(a.chunks());
+    let columns = b
+        .x
+        .iter()
+        .zip(b.y.iter())
+        .zip(b.z.iter().zip(b.h.iter()))
+        .take(chunks);
+    let rows = a
+        .x
+        .iter()
+        .zip(a.y.iter())
+        .zip(a.z.iter().zip(a.w.iter()))
+        .take(a.chunks());
     for ((ax, ay), (az, aw)) in rows {
         // One receiver chunk's points summed plainly, then added to the
         // compensated total.
         let mut part = F::splat(0.0);
-        for (((&x, &y), &z), &w) in
-            ax.0.iter()
-                .zip(ay.0.iter())
-                .zip(az.0.iter())
-                .zip(aw.0.iter())
+        for (((&x, &y), &z), &w) in ax.0.iter().zip(ay.0.iter()).zip(az.0.iter()).zip(aw.0.iter())
         {
             if w == 0.0 {
                 continue;
             }
+            let g = w * nb.dot(Vec3::new(x, y, z) - c);
             let mut acc = F::splat(0.0);
-            for ((&bx, &by), (&bz, &bw)) in columns.clone() {
+            for ((&bx, &by), (&bz, &bh)) in columns.clone() {
                 let (dx, dy, dz) = (bx - x, by - y, bz - z);
                 let r2 = dx * dx + dy * dy + dz * dz;
-                let ca = dx * na.x + dy * na.y + dz * na.z;
-                let cb = dx * nb.x + dy * nb.y + dz * nb.z;
-                acc = acc - bw * ca * cb / (r2 * r2);
+                acc = acc + bh / (r2 * r2);
             }
-            part = part + acc * w;
+            part = part + acc * g;
         }
         // Neumaier: the total over the receiver's chunks.
         let t = total + part;
@@ -327,13 +334,13 @@ pub(crate) fn separated(
     let mut pb = Points::EMPTY;
     let mut kernels = 0_u32;
     let mut q = |n: usize, kernels: &mut u32| -> Option<f32> {
-        if !pb.fill(b, n, d) {
+        if !pb.fill(b, n, d, a.normal) {
             return None;
         }
         let pa = receiver.at(a, n)?;
         let count = pa.count.saturating_mul(pb.count);
         *kernels = kernels.saturating_add(u32::try_from(count).unwrap_or(u32::MAX));
-        let f = kernel_sum(pa, &pb, a.normal, b.normal) / (PI * pa.area);
+        let f = kernel_sum(pa, &pb, b.normal, d) / (PI * pa.area);
         f.is_finite().then_some(f)
     };
     let n0 = start_order(separation, relative);
