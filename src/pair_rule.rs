@@ -217,31 +217,40 @@ impl Points {
 pub(crate) struct Receiver {
     sets: [Points; MAX_ORDER],
     filled: [bool; MAX_ORDER],
+    /// Scratch for the source's points (kept to save its initialisation).
+    source: Points,
 }
 
 impl Receiver {
     pub(crate) const EMPTY: Receiver = Receiver {
         sets: [Points::EMPTY; MAX_ORDER],
         filled: [false; MAX_ORDER],
+        source: Points::EMPTY,
     };
 
     /// Forgets the points (a new receiver).
     pub(crate) fn clear(&mut self) {
         self.filled = [false; MAX_ORDER];
     }
+}
 
-    fn at(&mut self, patch: &Patch, order: usize) -> Option<&Points> {
-        let i = order.checked_sub(1)?;
-        let filled = self.filled.get_mut(i)?;
-        let set = self.sets.get_mut(i)?;
-        if !*filled {
-            if !set.fill(patch, order, Vec3::ZERO, Vec3::ZERO) {
-                return None;
-            }
-            *filled = true;
+/// The receiver's points at `order`, filled on first use.
+fn points_at<'p>(
+    sets: &'p mut [Points; MAX_ORDER],
+    filled: &mut [bool; MAX_ORDER],
+    patch: &Patch,
+    order: usize,
+) -> Option<&'p Points> {
+    let i = order.checked_sub(1)?;
+    let filled = filled.get_mut(i)?;
+    let set = sets.get_mut(i)?;
+    if !*filled {
+        if !set.fill(patch, order, Vec3::ZERO, Vec3::ZERO) {
+            return None;
         }
-        Some(set)
+        *filled = true;
     }
+    Some(set)
 }
 
 /// `Σᵢ Σⱼ Wᵢ Wⱼ (n_a · d)(−n_b · d) / |d|⁴`, `d = yⱼ − xᵢ`, with the
@@ -251,23 +260,25 @@ impl Receiver {
 fn kernel_sum(a: &Points, b: &Points, nb: Vec3, c: Vec3) -> f32 {
     let chunks = b.chunks();
     let (mut total, mut comp) = (F::splat(0.0), F::splat(0.0));
-    let columns = b
-        .x
-        .iter()
-        .zip(b.y.iter())
-        .zip(b.z.iter().zip(b.h.iter()))
-        .take(chunks);
-    let rows = a
-        .x
-        .iter()
-        .zip(a.y.iter())
-        .zip(a.z.iter().zip(a.w.iter()))
-        .take(a.chunks());
+    let columns =
+        b.x.iter()
+            .zip(b.y.iter())
+            .zip(b.z.iter().zip(b.h.iter()))
+            .take(chunks);
+    let rows =
+        a.x.iter()
+            .zip(a.y.iter())
+            .zip(a.z.iter().zip(a.w.iter()))
+            .take(a.chunks());
     for ((ax, ay), (az, aw)) in rows {
         // One receiver chunk's points summed plainly, then added to the
         // compensated total.
         let mut part = F::splat(0.0);
-        for (((&x, &y), &z), &w) in ax.0.iter().zip(ay.0.iter()).zip(az.0.iter()).zip(aw.0.iter())
+        for (((&x, &y), &z), &w) in
+            ax.0.iter()
+                .zip(ay.0.iter())
+                .zip(az.0.iter())
+                .zip(aw.0.iter())
         {
             if w == 0.0 {
                 continue;
@@ -331,16 +342,20 @@ pub(crate) fn separated(
     if !(facing.a_over_b >= slack && facing.b_over_a >= slack) {
         return None;
     }
-    let mut pb = Points::EMPTY;
     let mut kernels = 0_u32;
+    let Receiver {
+        sets,
+        filled,
+        source: pb,
+    } = receiver;
     let mut q = |n: usize, kernels: &mut u32| -> Option<f32> {
         if !pb.fill(b, n, d, a.normal) {
             return None;
         }
-        let pa = receiver.at(a, n)?;
+        let pa = points_at(sets, filled, a, n)?;
         let count = pa.count.saturating_mul(pb.count);
         *kernels = kernels.saturating_add(u32::try_from(count).unwrap_or(u32::MAX));
-        let f = kernel_sum(pa, &pb, b.normal, d) / (PI * pa.area);
+        let f = kernel_sum(pa, pb, b.normal, d) / (PI * pa.area);
         f.is_finite().then_some(f)
     };
     let n0 = start_order(separation, relative);
