@@ -41,7 +41,7 @@ use crate::vec3::Vec3;
 /// 1, for 1 to [`MAX_ORDER`] points (the `f64` values to 9 digits, each
 /// parsed to the nearest `f32`).
 #[allow(clippy::excessive_precision)]
-const GAUSS: [&[(f32, f32)]; MAX_ORDER] = [
+const GAUSS: [&[(f32, f32)]; 8] = [
     &[(0.5, 1.0)],
     &[(0.211_324_87, 0.5), (0.788_675_13, 0.5)],
     &[
@@ -92,7 +92,21 @@ const GAUSS: [&[(f32, f32)]; MAX_ORDER] = [
 ];
 
 /// The highest order (points per parameter) of the product rule.
+#[cfg(not(target_arch = "arm"))]
 pub(crate) const MAX_ORDER: usize = 8;
+/// See the other definition: 3 on ARM, whose points take a few hundred
+/// bytes of stack instead of 2.5 KiB a set (the rest go to the contour
+/// sum or the adaptive quadrature).
+#[cfg(target_arch = "arm")]
+pub(crate) const MAX_ORDER: usize = 3;
+
+/// The receiver's point sets kept for its row: every order on hosts, one
+/// (refilled when the order changes) on ARM.
+#[cfg(not(target_arch = "arm"))]
+const CACHED: usize = MAX_ORDER;
+/// See the other definition.
+#[cfg(target_arch = "arm")]
+const CACHED: usize = 1;
 
 /// The most points of one patch at one order.
 const MAX_POINTS: usize = MAX_PIECES * MAX_ORDER * MAX_ORDER;
@@ -215,40 +229,42 @@ impl Points {
 /// The receiver's rule points at each order, filled when first needed
 /// and reused for every source of the receiver's row.
 pub(crate) struct Receiver {
-    sets: [Points; MAX_ORDER],
-    filled: [bool; MAX_ORDER],
+    sets: [Points; CACHED],
+    /// The order each set holds (0: none).
+    filled: [usize; CACHED],
     /// Scratch for the source's points (kept to save its initialisation).
     source: Points,
 }
 
 impl Receiver {
     pub(crate) const EMPTY: Receiver = Receiver {
-        sets: [Points::EMPTY; MAX_ORDER],
-        filled: [false; MAX_ORDER],
+        sets: [Points::EMPTY; CACHED],
+        filled: [0; CACHED],
         source: Points::EMPTY,
     };
 
     /// Forgets the points (a new receiver).
     pub(crate) fn clear(&mut self) {
-        self.filled = [false; MAX_ORDER];
+        self.filled = [0; CACHED];
     }
 }
 
 /// The receiver's points at `order`, filled on first use.
 fn points_at<'p>(
-    sets: &'p mut [Points; MAX_ORDER],
-    filled: &mut [bool; MAX_ORDER],
+    sets: &'p mut [Points; CACHED],
+    filled: &mut [usize; CACHED],
     patch: &Patch,
     order: usize,
 ) -> Option<&'p Points> {
-    let i = order.checked_sub(1)?;
+    let i = order.checked_sub(1)? % CACHED;
     let filled = filled.get_mut(i)?;
     let set = sets.get_mut(i)?;
-    if !*filled {
+    if *filled != order {
+        *filled = 0;
         if !set.fill(patch, order, Vec3::ZERO, Vec3::ZERO) {
             return None;
         }
-        *filled = true;
+        *filled = order;
     }
     Some(set)
 }

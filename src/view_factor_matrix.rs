@@ -183,8 +183,10 @@ pub fn view_factor_matrix<P: AsRef<[Vec3]>>(
 /// --example matrix_cost`); a near pair about 16 logarithms and
 /// arctangents per pair of parallel edges, 72 per pair of skew ones. The
 /// stack holds two tiles of prepared patches (32 patches a tile on 64-bit
-/// hosts, 4 on ARM) and the product rule's points: about 31 KiB on a
-/// 64-bit host, 20 KiB on ARM.
+/// hosts, 2 on ARM) and the product rule's points (every order to 8 of
+/// the receiver on hosts; on ARM orders to 3, one set at a time): about
+/// 31 KiB on a 64-bit host, under 2 KiB on ARM beside the adaptive
+/// quadrature's.
 pub fn view_factor_rows<P: AsRef<[Vec3]>, V: FnMut(usize, usize) -> f32>(
     polygons: &[P],
     rows: Range<usize>,
@@ -242,7 +244,7 @@ fn check<P: AsRef<[Vec3]>>(
 const TILE: usize = 32;
 /// See the other definition (less stack on the microcontrollers).
 #[cfg(target_arch = "arm")]
-const TILE: usize = 4;
+const TILE: usize = 2;
 
 /// The unoccluded factor of a pair, its estimate and its cost.
 #[derive(Clone, Copy)]
