@@ -172,57 +172,200 @@ impl Points {
     }
 
     /// The product rule of `order` points per parameter on `patch`'s
-    /// pieces, at `shift + (x − centre)`. `false` when the patch has no
-    /// pieces or a weight is not finite.
+    /// pieces, at `shift + (x − centre)`, with the heights over the plane
+    /// through the origin with normal `other`. `false` when the patch has
+    /// no pieces or a weight is not finite.
     fn fill(&mut self, patch: &Patch, order: usize, shift: Vec3, other: Vec3) -> bool {
-        let (Some((pieces, count)), Some(rule)) = (patch.pieces, GAUSS.get(order.wrapping_sub(1)))
-        else {
-            return false;
+        let arrays = Arrays {
+            x: &mut self.x,
+            y: &mut self.y,
+            z: &mut self.z,
+            w: &mut self.w,
+            h: Some(&mut self.h),
         };
-        let mut area = 0.0_f32;
-        let mut m = 0_usize;
-        {
-            let mut slots = self
-                .x
-                .iter_mut()
-                .zip(self.y.iter_mut())
-                .zip(self.z.iter_mut().zip(self.w.iter_mut()))
-                .zip(self.h.iter_mut())
-                .flat_map(|(((x, y), (z, w)), h)| {
-                    x.0.iter_mut()
-                        .zip(y.0.iter_mut())
-                        .zip(z.0.iter_mut().zip(w.0.iter_mut()))
-                        .zip(h.0.iter_mut())
-                });
-            for piece in pieces.iter().take(count) {
-                let base = shift + piece.p0;
-                let [j0, j1, j2] = piece.j;
-                for &(s, ws) in rule.iter() {
-                    let row = base + piece.e1 * s;
-                    let slope = piece.e2 + piece.g * s;
-                    let js = j0 + j1 * s;
-                    for &(t, wt) in rule.iter() {
-                        let Some((((x, y), (z, w)), h)) = slots.next() else {
-                            return false;
-                        };
-                        let p = row + slope * t;
-                        (*x, *y, *z) = (p.x, p.y, p.z);
-                        *w = ws * wt * (js + j2 * t);
-                        *h = *w * other.dot(p);
-                        area += *w;
-                        m = m.saturating_add(1);
-                    }
-                }
+        match generate(patch, order, shift, other, arrays) {
+            Some((count, area)) => {
+                (self.count, self.area) = (count, area);
+                true
             }
-            // Pad the last chunk: a point of the patch, weight 0.
-            let pad = shift + pieces.first().map_or(Vec3::ZERO, |p| p.p0);
-            for (((x, y), (z, w)), h) in slots.take((LANES - m % LANES) % LANES) {
-                (*x, *y, *z, *w, *h) = (pad.x, pad.y, pad.z, 0.0, 0.0);
+            None => false,
+        }
+    }
+
+    /// The points of `local` (a source's, about its centre) moved by
+    /// `shift`, with their heights over the plane through the origin with
+    /// normal `other`.
+    fn shifted(&mut self, local: &Local, shift: Vec3, other: Vec3) {
+        let chunks = local.count.div_ceil(LANES);
+        let out = self
+            .x
+            .iter_mut()
+            .zip(self.y.iter_mut())
+            .zip(self.z.iter_mut().zip(self.w.iter_mut()))
+            .zip(self.h.iter_mut());
+        let from = local
+            .x
+            .iter()
+            .zip(local.y.iter())
+            .zip(local.z.iter().zip(local.w.iter()));
+        for ((((x, y), (z, w)), h), (((&lx, &ly), (&lz, &lw)),)) in
+            out.zip(from.map(|v| (v,))).take(chunks)
+        {
+            *x = lx + shift.x;
+            *y = ly + shift.y;
+            *z = lz + shift.z;
+            *w = lw;
+            *h = lw * (*x * other.x + *y * other.y + *z * other.z);
+        }
+        (self.count, self.area) = (local.count, local.area);
+    }
+}
+
+/// The arrays [`generate`] fills.
+struct Arrays<'p> {
+    x: &'p mut [F],
+    y: &'p mut [F],
+    z: &'p mut [F],
+    w: &'p mut [F],
+    h: Option<&'p mut [F]>,
+}
+
+/// The product rule of `order` points per parameter on `patch`'s pieces
+/// into `out`, at `shift + (x − centre)` (with the heights over the plane
+/// through the origin with normal `other` where `out.h` is given), the
+/// last chunk padded with weight 0: the number of points and their total
+/// weight, or `None` when the patch has no pieces, the arrays are too
+/// short, or the total weight is not positive and finite.
+fn generate(
+    patch: &Patch,
+    order: usize,
+    shift: Vec3,
+    other: Vec3,
+    out: Arrays,
+) -> Option<(usize, f32)> {
+    let (pieces, count) = patch.pieces?;
+    let rule = GAUSS.get(order.checked_sub(1)?)?;
+    let mut area = 0.0_f32;
+    let mut m = 0_usize;
+    let mut none: [F; 0] = [];
+    let with_h = out.h.is_some();
+    let hs = out.h.unwrap_or(&mut none);
+    let mut slots = out
+        .x
+        .iter_mut()
+        .zip(out.y.iter_mut())
+        .zip(out.z.iter_mut().zip(out.w.iter_mut()))
+        .flat_map(|((x, y), (z, w))| {
+            x.0.iter_mut()
+                .zip(y.0.iter_mut())
+                .zip(z.0.iter_mut().zip(w.0.iter_mut()))
+        });
+    let mut heights = hs.iter_mut().flat_map(|h| h.0.iter_mut());
+    for piece in pieces.iter().take(count) {
+        let base = shift + piece.p0;
+        let [j0, j1, j2] = piece.j;
+        for &(s, ws) in rule.iter() {
+            let row = base + piece.e1 * s;
+            let slope = piece.e2 + piece.g * s;
+            let js = j0 + j1 * s;
+            for &(t, wt) in rule.iter() {
+                let ((x, y), (z, w)) = slots.next()?;
+                let p = row + slope * t;
+                (*x, *y, *z) = (p.x, p.y, p.z);
+                *w = ws * wt * (js + j2 * t);
+                if with_h {
+                    *heights.next()? = *w * other.dot(p);
+                }
+                area += *w;
+                m = m.saturating_add(1);
             }
         }
-        self.count = m;
-        self.area = area;
-        area > 0.0 && area.is_finite()
+    }
+    // Pad the last chunk: a point of the patch, weight 0.
+    let pad = shift + pieces.first().map_or(Vec3::ZERO, |p| p.p0);
+    let rest = (LANES - m % LANES) % LANES;
+    for ((x, y), (z, w)) in slots.take(rest) {
+        (*x, *y, *z, *w) = (pad.x, pad.y, pad.z, 0.0);
+    }
+    for h in heights.take(if with_h { rest } else { 0 }) {
+        *h = 0.0;
+    }
+    (area > 0.0 && area.is_finite()).then_some((m, area))
+}
+
+/// The lowest orders' points of a source, about its centre, kept for the
+/// rows of a tile (each source meets every receiver of the tile).
+#[derive(Clone, Copy)]
+pub(crate) struct Local {
+    x: [F; LOCAL_CHUNKS],
+    y: [F; LOCAL_CHUNKS],
+    z: [F; LOCAL_CHUNKS],
+    w: [F; LOCAL_CHUNKS],
+    count: usize,
+    area: f32,
+}
+
+/// The orders kept in [`Local`] sets (3 on hosts: most pairs need no
+/// more; none on ARM, to save stack).
+#[cfg(not(target_arch = "arm"))]
+pub(crate) const LOCAL_ORDERS: usize = 3;
+/// See the other definition.
+#[cfg(target_arch = "arm")]
+pub(crate) const LOCAL_ORDERS: usize = 0;
+
+/// The chunks of a [`Local`] set.
+const LOCAL_CHUNKS: usize = (MAX_PIECES * LOCAL_ORDERS * LOCAL_ORDERS).div_ceil(LANES);
+
+impl Local {
+    const EMPTY: Local = Local {
+        x: [F::splat(0.0); LOCAL_CHUNKS],
+        y: [F::splat(0.0); LOCAL_CHUNKS],
+        z: [F::splat(0.0); LOCAL_CHUNKS],
+        w: [F::splat(0.0); LOCAL_CHUNKS],
+        count: 0,
+        area: 0.0,
+    };
+}
+
+/// A source's [`Local`] sets, filled when first needed.
+#[derive(Clone, Copy)]
+pub(crate) struct Source {
+    sets: [Local; LOCAL_ORDERS],
+    /// Whether each set is filled (`Some(false)`: the patch has none).
+    filled: [Option<bool>; LOCAL_ORDERS],
+}
+
+impl Source {
+    pub(crate) const EMPTY: Source = Source {
+        sets: [Local::EMPTY; LOCAL_ORDERS],
+        filled: [None; LOCAL_ORDERS],
+    };
+
+    /// Forgets the sets (a new source).
+    pub(crate) fn clear(&mut self) {
+        self.filled = [None; LOCAL_ORDERS];
+    }
+
+    /// The set of `order` for `patch`, or `None` beyond the kept orders.
+    fn at(&mut self, patch: &Patch, order: usize) -> Option<&Local> {
+        let i = order.checked_sub(1)?;
+        let filled = self.filled.get_mut(i)?;
+        let set = self.sets.get_mut(i)?;
+        if filled.is_none() {
+            let arrays = Arrays {
+                x: &mut set.x,
+                y: &mut set.y,
+                z: &mut set.z,
+                w: &mut set.w,
+                h: None,
+            };
+            let got = generate(patch, order, Vec3::ZERO, Vec3::ZERO, arrays);
+            if let Some((count, area)) = got {
+                (set.count, set.area) = (count, area);
+            }
+            *filled = Some(got.is_some());
+        }
+        (*filled == Some(true)).then_some(&*set)
     }
 }
 
@@ -337,12 +480,14 @@ fn start_order(separation: f32, relative: f32) -> usize {
 /// farther than `2²⁴` or nearer than `2⁻²⁴` (where the unscaled kernel
 /// could leave the `f32` range), one patch reaching behind the other's
 /// plane) or does not reach `relative` by [`MAX_ORDER`]. `receiver` holds
-/// `a`'s points (cleared by the caller when `a` changes).
+/// `a`'s points (cleared by the caller when `a` changes), `source` `b`'s
+/// lowest orders (emptied by the caller when `b` changes).
 pub(crate) fn separated(
     a: &Patch,
     b: &Patch,
     facing: Facing,
     receiver: &mut Receiver,
+    source: &mut Source,
     relative: f32,
 ) -> Option<Rule> {
     a.pieces?;
@@ -365,7 +510,9 @@ pub(crate) fn separated(
         source: pb,
     } = receiver;
     let mut q = |n: usize, kernels: &mut u32| -> Option<f32> {
-        if !pb.fill(b, n, d, a.normal) {
+        if let Some(local) = source.at(b, n) {
+            pb.shifted(local, d, a.normal);
+        } else if !pb.fill(b, n, d, a.normal) {
             return None;
         }
         let pa = points_at(sets, filled, a, n)?;

@@ -32,7 +32,7 @@ use core::ops::Range;
 use crate::contour::contour;
 use crate::error::Error;
 use crate::math::Libm;
-use crate::pair_rule::{Receiver, separated};
+use crate::pair_rule::{Receiver, Source, separated};
 use crate::patch::{Facing, Patch, area};
 use crate::plane::polygon_normal;
 use crate::polygon_to_polygon::{Tolerance, polygon_to_polygon_with};
@@ -276,9 +276,10 @@ fn pair(
     b: &Patch,
     facing: Facing,
     receiver: &mut Receiver,
+    source: &mut Source,
     tolerance: &Tolerance,
 ) -> Result<PairValue, Error> {
-    if let Some(r) = separated(a, b, facing, receiver, tolerance.relative) {
+    if let Some(r) = separated(a, b, facing, receiver, source, tolerance.relative) {
         return Ok(PairValue {
             value: r.value,
             error: r.error,
@@ -338,6 +339,7 @@ fn fill_tile<P: AsRef<[Vec3]>>(
     prepare(polygons, tile.clone(), &mut mine)?;
     let mut theirs = [None; TILE];
     let mut receiver = Receiver::EMPTY;
+    let mut sources = [Source::EMPTY; TILE];
     let mut from = 0_usize;
     while from < n {
         let to = from.saturating_add(TILE).min(n);
@@ -349,6 +351,9 @@ fn fill_tile<P: AsRef<[Vec3]>>(
             continue;
         }
         prepare(polygons, columns.clone(), &mut theirs)?;
+        for s in sources.iter_mut() {
+            s.clear();
+        }
         for (i, a) in tile.clone().zip(mine.iter()) {
             let Some(a) = a else {
                 return Err(Error::RowRange);
@@ -356,7 +361,7 @@ fn fill_tile<P: AsRef<[Vec3]>>(
             receiver.clear();
             // The pair's receiver is its lower index's patch: `a` for the
             // columns after `i`, so the points it keeps serve those.
-            for (j, b) in columns.clone().zip(theirs.iter()) {
+            for ((j, b), source) in columns.clone().zip(theirs.iter()).zip(sources.iter_mut()) {
                 let Some(b) = b else {
                     return Err(Error::RowRange);
                 };
@@ -393,7 +398,7 @@ fn fill_tile<P: AsRef<[Vec3]>>(
                     continue;
                 }
                 let (fij, fji) = if i < j {
-                    let f = pair(a, b, facing, &mut receiver, tolerance)?;
+                    let f = pair(a, b, facing, &mut receiver, source, tolerance)?;
                     (f, f.reciprocal(a.area_ratio(b)))
                 } else {
                     let mut other = Receiver::EMPTY;
@@ -401,7 +406,8 @@ fn fill_tile<P: AsRef<[Vec3]>>(
                         a_over_b: facing.b_over_a,
                         b_over_a: facing.a_over_b,
                     };
-                    let f = pair(b, a, flipped, &mut other, tolerance)?;
+                    let mut none = Source::EMPTY;
+                    let f = pair(b, a, flipped, &mut other, &mut none, tolerance)?;
                     (f.reciprocal(b.area_ratio(a)), f)
                 };
                 summary = summary.merge(record(put, i, j, fij, vij));
