@@ -417,39 +417,57 @@ fn points_at<'p>(
 /// `n_a · d = n_a · yⱼ` (in `b.h`, times `Wⱼ`) and `−n_b · d = n_b · (xᵢ −
 /// c)`, one height per point.
 fn kernel_sum(a: &Points, b: &Points, nb: Vec3, c: Vec3) -> f32 {
-    let chunks = b.chunks();
-    let (mut total, mut comp) = (F::splat(0.0), F::splat(0.0));
+    // The source's full chunks, taken against one receiver point at a
+    // time; its last, partial chunk's points one at a time against the
+    // receiver's points in lanes (no lane evaluates padding but the
+    // receiver's own).
+    let full = b.count / LANES;
     let columns =
         b.x.iter()
             .zip(b.y.iter())
             .zip(b.z.iter().zip(b.h.iter()))
-            .take(chunks);
+            .take(full);
+    let last = (b.x.get(full), b.y.get(full), b.z.get(full), b.h.get(full));
+    let rest = b.count % LANES;
+    let (mut total, mut comp) = (F::splat(0.0), F::splat(0.0));
     let rows =
         a.x.iter()
             .zip(a.y.iter())
             .zip(a.z.iter().zip(a.w.iter()))
             .take(a.chunks());
-    for ((ax, ay), (az, aw)) in rows {
-        // One receiver chunk's points summed plainly, then added to the
-        // compensated total.
+    for ((&ax, &ay), (&az, &aw)) in rows {
+        // Wᵢ (n_b · (xᵢ − c)) for the chunk's receiver points.
+        let g = aw * ((ax - c.x) * nb.x + (ay - c.y) * nb.y + (az - c.z) * nb.z);
         let mut part = F::splat(0.0);
-        for (((&x, &y), &z), &w) in
-            ax.0.iter()
-                .zip(ay.0.iter())
-                .zip(az.0.iter())
-                .zip(aw.0.iter())
-        {
-            if w == 0.0 {
-                continue;
+        if full > 0 {
+            for (((&x, &y), &z), &gi) in
+                ax.0.iter()
+                    .zip(ay.0.iter())
+                    .zip(az.0.iter())
+                    .zip(g.0.iter())
+            {
+                if gi == 0.0 {
+                    continue;
+                }
+                let mut acc = F::splat(0.0);
+                for ((&bx, &by), (&bz, &bh)) in columns.clone() {
+                    let (dx, dy, dz) = (bx - x, by - y, bz - z);
+                    let r2 = dx * dx + dy * dy + dz * dz;
+                    acc = acc + bh / (r2 * r2);
+                }
+                part = part + acc * gi;
             }
-            let g = w * nb.dot(Vec3::new(x, y, z) - c);
-            let mut acc = F::splat(0.0);
-            for ((&bx, &by), (&bz, &bh)) in columns.clone() {
-                let (dx, dy, dz) = (bx - x, by - y, bz - z);
+        }
+        if let (Some(bx), Some(by), Some(bz), Some(bh)) = last {
+            let points =
+                bx.0.iter()
+                    .zip(by.0.iter())
+                    .zip(bz.0.iter().zip(bh.0.iter()));
+            for ((&x, &y), (&z, &h)) in points.take(rest) {
+                let (dx, dy, dz) = (ax - x, ay - y, az - z);
                 let r2 = dx * dx + dy * dy + dz * dz;
-                acc = acc + bh / (r2 * r2);
+                part = part + g * (F::splat(h) / (r2 * r2));
             }
-            part = part + acc * g;
         }
         // Neumaier: the total over the receiver's chunks.
         let t = total + part;
