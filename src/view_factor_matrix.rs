@@ -180,8 +180,9 @@ pub fn view_factor_matrix<P: AsRef<[Vec3]>>(
 /// quadrilaterals, `n` from 1 to 8 as the tolerance and the separation
 /// need (about 50 at `1e-2`, 100 at `1e-4`, 350 at `1e-6` for the
 /// floor–ceiling pairs of an 8 × 8-patch cube: `cargo run --release
-/// --example matrix_cost`); a near pair about 16 logarithms and
-/// arctangents per pair of parallel edges, 72 per pair of skew ones. The
+/// --example matrix_cost`); a near pair 4 logarithms and 4 arctangents per
+/// pair of parallel edges (none for perpendicular ones), 72 of each per
+/// pair of skew ones. The
 /// stack holds two tiles of prepared patches (32 patches a tile on 64-bit
 /// hosts, 2 on ARM) and the product rule's points (every order to 8 of
 /// the receiver on hosts; on ARM orders to 3, one set at a time): about
