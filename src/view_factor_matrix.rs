@@ -49,7 +49,7 @@ pub struct MatrixSummary {
     /// The point-to-point kernel evaluations spent by the separated-pair
     /// rule.
     pub kernel_evaluations: u64,
-    /// Pairs skipped by [`pair_is_culled`] (exact zeros, diagonal included).
+    /// Pairs skipped by [`pair_is_culled`](crate::pair_is_culled) (exact zeros, diagonal included).
     pub culled: u32,
     /// Pairs whose visibility hook returned 0.
     pub occluded: u32,
