@@ -172,8 +172,12 @@ macro_rules! hf_abi {
     };
 }
 
+#[cfg(feature = "rayon")]
+extern crate alloc;
+
 mod clip;
 mod compensated;
+mod contour;
 mod crescent;
 mod cull;
 mod disk_sampling;
@@ -184,6 +188,8 @@ mod error;
 pub mod fast;
 mod lanes;
 mod math;
+mod pair_rule;
+mod patch;
 mod plane;
 mod point_to_disk;
 mod point_to_disk_exact;
