@@ -71,6 +71,12 @@ pub enum Error {
     /// Slices that must match in length do not (a batch's receivers,
     /// normals and output).
     LengthMismatch,
+    /// The visible region of an occluded source needs more convex pieces
+    /// or vertices than its fixed capacity, or an occluder (or a
+    /// non-convex source to be cut into triangles) has more vertices than
+    /// the booleans take
+    /// ([`point_to_polygon_occluded`](crate::point_to_polygon_occluded)).
+    ShadowCapacity,
 }
 
 impl fmt::Display for Error {
@@ -99,6 +105,7 @@ impl fmt::Display for Error {
             Error::MatrixSize => "matrix buffer is not N x N for N polygons",
             Error::RowRange => "row range is reversed or out of bounds",
             Error::LengthMismatch => "slice lengths do not match",
+            Error::ShadowCapacity => "visible region exceeds the fixed capacity of its pieces",
         })
     }
 }

@@ -13,6 +13,8 @@
 //! | [`point_to_disk_exact`] | the exact point-to-disk form factor, any orientation, clipped to the receiver's tangent plane |
 //! | [`point_to_disk_visible`] | the same times the caller's visibility `vis(r, s)` |
 //! | [`point_to_polygon`] | the exact point-to-polygon form factor (Lambert's contour sum), clipped to the receiver's tangent plane |
+//! | [`point_to_polygon_occluded`] | the same with opaque occluders in the way: the exact shadowed factor (the source minus the occluders' shadows, by polygon booleans in fixed capacity) |
+//! | [`OccluderTree`], [`segment_is_blocked`], [`Obstruction`] | many occluders in a caller's buffer; the segment test, and it as a [`Visibility`] |
 //! | [`point_to_polygon_many`] | the same for one source and many receivers (a map or a form-factor row), in vector lanes |
 //! | [`point_to_polygon_disks`] | a polygon as disks sampled over its area, one visibility query each |
 //! | [`polygon_to_polygon`], [`polygon_to_polygon_with`] | the form factor between two polygons (adaptive quadrature of the exact point factor over the receiver), with an error estimate |
@@ -175,6 +177,8 @@ mod error;
 pub mod fast;
 mod lanes;
 mod math;
+mod occluded;
+mod occluder_tree;
 mod plane;
 mod point_to_disk;
 mod point_to_disk_exact;
@@ -183,7 +187,9 @@ mod point_to_polygon;
 mod point_to_polygon_many;
 mod polygon_normal;
 mod polygon_to_polygon;
+mod region;
 mod scale;
+mod segment;
 #[cfg(all(target_arch = "arm", not(target_abi = "eabihf")))]
 mod soft_sqrt;
 mod triangle_rule;
@@ -199,6 +205,8 @@ pub use error::Error;
 /// The fixed-capacity collections of [`clip_polygon`]'s output, re-exported
 /// so that `heapless::Vec<Vec3, N>` can be named without a dependency.
 pub use heapless;
+pub use occluded::{Occluders, point_to_polygon_occluded, point_to_polygon_occluded_by};
+pub use occluder_tree::{OccluderTree, TreeNode};
 pub use plane::PLANARITY_TOLERANCE;
 pub use point_to_disk::{point_to_disk, point_to_disk_visible};
 pub use point_to_disk_exact::point_to_disk_exact;
@@ -210,6 +218,7 @@ pub use polygon_to_polygon::{
     Estimate, LEAF_CAPACITY, Tolerance, polygon_to_polygon, polygon_to_polygon_in,
     polygon_to_polygon_with,
 };
+pub use segment::{Obstruction, segment_is_blocked};
 pub use vec3::Vec3;
 #[cfg(feature = "rayon")]
 pub use view_factor_matrix::view_factor_matrix_par;

@@ -1,0 +1,542 @@
+//! The exact form factor from a differential receiver to a polygon seen
+//! past opaque occluders: the source minus the occluders' shadows, by
+//! polygon booleans in fixed capacity, and Lambert's contour sum over
+//! what remains.
+
+use crate::error::Error;
+use crate::math::Libm;
+use crate::plane::polygon_normal;
+use crate::point_to_polygon::{point_to_polygon, unit_interval};
+use crate::region::{POLYGON_VERTICES, Poly, Region, clip, convex_parts};
+use crate::scale::{exponent_of, normal_pow2, unit};
+use crate::vec3::Vec3;
+
+/// A set of occluders that can be asked for the ones near a box.
+///
+/// Implemented by slices of polygons (`[P]` with `P: AsRef<[Vec3]>`: every
+/// occluder is offered) and by [`OccluderTree`](crate::OccluderTree)
+/// (only those whose bounding boxes overlap the box).
+pub trait Occluders {
+    /// Calls `visit` with every occluder whose bounding box may overlap
+    /// the axis-aligned box `[lo, hi]`; offering more is allowed (each is
+    /// tested again). `visit` returns `Ok(true)` to stop early.
+    ///
+    /// # Errors
+    ///
+    /// The first error of `visit`, which ends the visit.
+    fn visit_near<F: FnMut(&[Vec3]) -> Result<bool, Error>>(
+        &self,
+        lo: Vec3,
+        hi: Vec3,
+        visit: F,
+    ) -> Result<(), Error>;
+}
+
+impl<P: AsRef<[Vec3]>> Occluders for [P] {
+    #[inline]
+    fn visit_near<F: FnMut(&[Vec3]) -> Result<bool, Error>>(
+        &self,
+        _lo: Vec3,
+        _hi: Vec3,
+        mut visit: F,
+    ) -> Result<(), Error> {
+        for o in self {
+            if visit(o.as_ref())? {
+                break;
+            }
+        }
+        Ok(())
+    }
+}
+
+impl<P: AsRef<[Vec3]>, const N: usize> Occluders for [P; N] {
+    #[inline]
+    fn visit_near<F: FnMut(&[Vec3]) -> Result<bool, Error>>(
+        &self,
+        lo: Vec3,
+        hi: Vec3,
+        visit: F,
+    ) -> Result<(), Error> {
+        self.as_slice().visit_near(lo, hi, visit)
+    }
+}
+
+/// The form factor from a differential area at `receiver` to a planar
+/// polygon, with every occluder in `occluders` blocking the view, exact
+/// up to `f32` rounding.
+///
+/// ```text
+/// F = Σ over the convex pieces V of the visible region of point_to_polygon(p, n, V)
+///   = point_to_polygon(p, n, S) − Σ over the covered pieces C of point_to_polygon(p, n, C)
+/// visible region = S − ⋃ₖ shadow(Oₖ),
+/// shadow(O) = {y ∈ plane(S) : the segment p → y meets O strictly between p's parallel plane and S's plane}
+/// ```
+///
+/// Each occluder is cut to the part strictly between the plane through
+/// `p` parallel to the source and the source's plane (and in front of
+/// `p`'s tangent plane: what is behind it shadows only what is clipped
+/// away); its shadow is the cone from `p` through that part. The region is
+/// kept as disjoint convex pieces (a convex piece minus a convex shadow is
+/// at most one piece per shadow edge; non-convex polygons are cut into ear
+/// triangles first), in fixed capacity on the stack (64 visible pieces of
+/// at most 12 vertices, about 10 KiB; the covered pieces' factors are
+/// summed as they are found).
+///
+/// # Conventions
+///
+/// - The receiver and the source follow [`point_to_polygon`]: the source
+///   emits from its front (counter-clockwise seen from the front), the
+///   result is `0.0` exactly where that gives `0.0`.
+/// - Occluders are opaque and two-sided, any planar simple polygon, any
+///   number, any winding. An occluder touching the receiver's plane, standing
+///   on the source or sharing an edge with it is ordinary input; an occluder
+///   in the source's own plane, or one whose plane contains the receiver
+///   (seen edge-on), blocks nothing.
+/// - **Out of view changes nothing.** An occluder whose bounding box misses
+///   the box around the receiver and the source, or that lies wholly
+///   outside one face of the pyramid from the receiver over the source's
+///   bounding rectangle (in its plane), behind the tangent plane, beyond the
+///   receiver's parallel plane or behind the source, is skipped before any
+///   boolean; when every occluder is skipped, or none cuts the source, the
+///   result is bit-identical to [`point_to_polygon`]. A source wholly
+///   covered gives exactly `0.0`.
+///
+/// # Errors
+///
+/// Those of [`point_to_polygon`] for the receiver and the source, then for
+/// the first invalid occluder: [`Error::TooFewVertices`],
+/// [`Error::NonFinite`] (these two checked for every occluder), and, for
+/// an occluder not skipped as out of view, [`Error::ZeroArea`] and
+/// [`Error::NonPlanar`]. [`Error::ShadowCapacity`] when the visible region
+/// needs more pieces or vertices than the fixed capacity, or an occluder
+/// (or a non-convex source with an occluder in view) has more than 32
+/// vertices; [`Error::SelfIntersecting`] when a non-convex polygon that
+/// must be cut into triangles has no ear (it is not simple).
+///
+/// # Accuracy
+///
+/// Against an `f64` reference of the same booleans and closed forms for
+/// coaxial plates (`cargo test --release --test point_to_polygon_occluded
+/// -- --nocapture` prints the figures): see `docs/obstruction.md`.
+///
+/// # Cost
+///
+/// Per occluder out of view: a bounding-box test, and for those inside the
+/// box a plane test of each vertex; per occluder in view: its clips and one
+/// plane cut per shadow edge and piece; then one contour sum per visible
+/// piece (or per covered piece, plus the source's, when fewer).
+/// `cargo run --release --example occlusion_cost` measures it against
+/// [`point_to_polygon`].
+///
+/// # Example
+///
+/// ```
+/// use formfactor::{point_to_polygon, point_to_polygon_occluded, Vec3};
+/// let v = Vec3::new;
+/// // A unit square 2 above the receiver, emitting downwards.
+/// let panel = [v(-0.5, -0.5, 2.0), v(-0.5, 0.5, 2.0), v(0.5, 0.5, 2.0), v(0.5, -0.5, 2.0)];
+/// // A plate 0.2 × 0.2 at height 1: its shadow on the panel's plane is 0.4 × 0.4.
+/// let plate = [v(-0.1, -0.1, 1.0), v(0.1, -0.1, 1.0), v(0.1, 0.1, 1.0), v(-0.1, 0.1, 1.0)];
+/// let open = point_to_polygon(Vec3::ZERO, Vec3::Z, &panel)?;
+/// let f = point_to_polygon_occluded(Vec3::ZERO, Vec3::Z, &panel, &[&plate[..]])?;
+/// let shadow = [v(-0.2, -0.2, 2.0), v(-0.2, 0.2, 2.0), v(0.2, 0.2, 2.0), v(0.2, -0.2, 2.0)];
+/// let hidden = point_to_polygon(Vec3::ZERO, Vec3::Z, &shadow)?;
+/// assert!((f - (open - hidden)).abs() < 1e-6);
+/// # Ok::<(), formfactor::Error>(())
+/// ```
+pub fn point_to_polygon_occluded<P: AsRef<[Vec3]>>(
+    receiver: Vec3,
+    receiver_normal: Vec3,
+    source: &[Vec3],
+    occluders: &[P],
+) -> Result<f32, Error> {
+    if occluders.is_empty() {
+        return point_to_polygon(receiver, receiver_normal, source);
+    }
+    point_to_polygon_occluded_by(receiver, receiver_normal, source, occluders)
+}
+
+/// [`point_to_polygon_occluded`] for any [`Occluders`]: a slice, or an
+/// [`OccluderTree`](crate::OccluderTree) over many occluders, which offers
+/// only those near the view.
+///
+/// # Errors
+///
+/// Those of [`point_to_polygon_occluded`].
+pub fn point_to_polygon_occluded_by<O: Occluders + ?Sized>(
+    receiver: Vec3,
+    receiver_normal: Vec3,
+    source: &[Vec3],
+    occluders: &O,
+) -> Result<f32, Error> {
+    let f0 = point_to_polygon(receiver, receiver_normal, source)?;
+    let mut view = View::new(receiver, receiver_normal, source, f0);
+    let mut region = None;
+    let (lo, hi) = (view.lo, view.hi);
+    occluders.visit_near(lo, hi, |o| view.add(&mut region, o).map(|()| false))?;
+    view.finish(&region)
+}
+
+/// Vertex heights within this fraction of the vertex's largest coordinate
+/// count as on a face of the view (the reject test never skips an
+/// occluder that rounding has moved just outside).
+const MARGIN: f32 = 1.0 / 1_048_576.0;
+
+/// An occluder whose plane passes within this fraction of its distance
+/// from the receiver is seen edge-on and blocks nothing.
+const EDGE_ON: f32 = 1.0 / 4_194_304.0;
+
+/// Edges shorter than this fraction of their distance from the receiver
+/// give no shadow plane.
+const SHORT: f32 = 1.0 / 1_048_576.0;
+
+/// The view of one receiver onto one source, and its region so far.
+pub(crate) struct View<'a> {
+    source: &'a [Vec3],
+    /// The unoccluded factor.
+    f0: f32,
+    /// Nothing to occlude: the result is `f0` whatever the occluders
+    /// (dark, or the receiver in the source's plane, where nothing lies
+    /// strictly between the two).
+    open: bool,
+    /// Whether `geom` is computed.
+    ready: bool,
+    receiver: Vec3,
+    receiver_normal: Vec3,
+    /// The box around the receiver and the source (unscaled).
+    pub(crate) lo: Vec3,
+    pub(crate) hi: Vec3,
+    geom: Geometry,
+}
+
+/// The receiver-relative frame, scaled by `2^e` so that the source's
+/// farthest vertex has its largest coordinate near 1, and the faces of the
+/// view in it.
+struct Geometry {
+    p: Vec3,
+    e: i32,
+    factor: Option<f32>,
+    /// The receiver's unit normal.
+    n: Vec3,
+    /// The source's unit normal (towards the receiver).
+    m: Vec3,
+    /// The receiver's height over the source's plane, scaled.
+    depth: f32,
+    /// The faces of the pyramid over the source's bounding rectangle,
+    /// unit normals pointing in.
+    faces: [Vec3; 4],
+}
+
+impl Geometry {
+    #[inline]
+    fn rel(&self, x: Vec3) -> Vec3 {
+        match self.factor {
+            Some(f) => x * f - self.p,
+            None => x.scaled_by_pow2(self.e) - self.p,
+        }
+    }
+
+    /// Whether the vertices' convex hull misses the view: all of them
+    /// outside one face.
+    fn outside(&self, o: &[Vec3]) -> bool {
+        let mut code = 0x7f_u32;
+        for &x in o {
+            let r = self.rel(x);
+            let tol = MARGIN * r.max_abs();
+            let mut c = 0_u32;
+            if self.n.dot(r) < -tol {
+                c |= 1;
+            }
+            let h = self.m.dot(r);
+            if h > tol {
+                c |= 2;
+            }
+            if h + self.depth < -tol {
+                c |= 4;
+            }
+            for (k, f) in self.faces.iter().enumerate() {
+                if f.dot(r) < -tol {
+                    c |= 8 << k;
+                }
+            }
+            code &= c;
+            if code == 0 {
+                return false;
+            }
+        }
+        true
+    }
+}
+
+impl<'a> View<'a> {
+    /// The view of a validated receiver and source with factor `f0` (its
+    /// faces are computed when the first occluder reaches the box).
+    fn new(receiver: Vec3, receiver_normal: Vec3, source: &'a [Vec3], f0: f32) -> View<'a> {
+        let (mut lo, mut hi) = (receiver, receiver);
+        for &v in source {
+            lo = min3(lo, v);
+            hi = max3(hi, v);
+        }
+        View {
+            source,
+            f0,
+            open: !(f0 > 0.0),
+            ready: false,
+            receiver,
+            receiver_normal,
+            lo,
+            hi,
+            geom: Geometry {
+                p: Vec3::ZERO,
+                e: 0,
+                factor: None,
+                n: Vec3::Z,
+                m: Vec3::Z,
+                depth: 0.0,
+                faces: [Vec3::ZERO; 4],
+            },
+        }
+    }
+
+    /// Takes one occluder into account.
+    pub(crate) fn add(&mut self, region: &mut Option<Region>, o: &[Vec3]) -> Result<(), Error> {
+        if o.len() < 3 {
+            return Err(Error::TooFewVertices);
+        }
+        if self.open || self.misses_box(o) {
+            return Ok(());
+        }
+        if !o.iter().all(|v| v.is_finite()) {
+            return Err(Error::NonFinite);
+        }
+        if !self.ready {
+            self.ready = true;
+            match geometry(self.receiver, self.receiver_normal, self.source) {
+                Some(g) => self.geom = g,
+                None => {
+                    // The receiver in the source's plane: nothing between.
+                    self.open = true;
+                    return Ok(());
+                }
+            }
+        }
+        if self.geom.outside(o) {
+            return Ok(());
+        }
+        self.cast(region, o)
+    }
+
+    /// Whether the occluder's vertices, all finite, lie beyond one face of
+    /// the view's box: the first vertex picks the face, the others are
+    /// tested against it alone. A NaN or infinite vertex makes it `false`
+    /// (the caller then checks), so an invalid occluder is never skipped.
+    #[inline]
+    fn misses_box(&self, o: &[Vec3]) -> bool {
+        let Some(&v) = o.first() else {
+            return false;
+        };
+        let (lo, hi) = (self.lo, self.hi);
+        if v.x < lo.x {
+            all_beyond(o, |w| w.x < lo.x)
+        } else if v.x > hi.x {
+            all_beyond(o, |w| w.x > hi.x)
+        } else if v.y < lo.y {
+            all_beyond(o, |w| w.y < lo.y)
+        } else if v.y > hi.y {
+            all_beyond(o, |w| w.y > hi.y)
+        } else if v.z < lo.z {
+            all_beyond(o, |w| w.z < lo.z)
+        } else if v.z > hi.z {
+            all_beyond(o, |w| w.z > hi.z)
+        } else {
+            false
+        }
+    }
+
+    /// The shadow of an occluder that may be in view.
+    #[inline(never)]
+    fn cast(&self, region: &mut Option<Region>, o: &[Vec3]) -> Result<(), Error> {
+        let normal = polygon_normal::<Libm>(o)?;
+        let mut rel: Poly<POLYGON_VERTICES> = Poly::EMPTY;
+        for &x in o {
+            rel.push(self.geom.rel(x))?;
+        }
+        let g = &self.geom;
+        let region = match region {
+            Some(r) => r,
+            slot => {
+                let mut src: Poly<POLYGON_VERTICES> = Poly::EMPTY;
+                for &x in self.source {
+                    src.push(g.rel(x))?;
+                }
+                slot.insert(Region::new(src.as_slice(), g.m, g.n)?)
+            }
+        };
+        convex_parts(rel.as_slice(), normal, POLYGON_VERTICES - 3, |part| {
+            shadow(g, region, part, normal)
+        })
+    }
+
+    /// The form factor of what is left visible.
+    pub(crate) fn finish(&self, region: &Option<Region>) -> Result<f32, Error> {
+        let region = match region {
+            Some(r) if r.changed => r,
+            _ => return Ok(self.f0),
+        };
+        let visible = region.visible().len();
+        if visible == 0 {
+            return Ok(0.0);
+        }
+        // The covered pieces' sum is already paid for; the visible
+        // pieces' is taken where the difference would cancel (more than
+        // half the source covered) and they are few.
+        if visible <= 4 && region.covered_sum > 0.5 * self.f0 {
+            Ok(unit_interval(region.visible_sum()?))
+        } else {
+            Ok(unit_interval(self.f0 - region.covered_sum))
+        }
+    }
+}
+
+/// Removes from the region the shadow of one convex part of an occluder
+/// (receiver-relative, scaled), whose plane has unit normal `normal`.
+fn shadow(g: &Geometry, region: &mut Region, part: &[Vec3], normal: Vec3) -> Result<(), Error> {
+    let c: Poly<POLYGON_VERTICES> = Poly::from_slice(part)?;
+    let c = clip(&c, |x| g.n.dot(x))?;
+    let c = clip(&c, |x| -g.m.dot(x))?;
+    let c = clip(&c, |x| g.m.dot(x) + g.depth)?;
+    let v = c.as_slice();
+    let Some(&first) = v.first() else {
+        return Ok(());
+    };
+    if v.len() < 3 {
+        return Ok(());
+    }
+    let w = normal.dot(first);
+    if !(w.abs() > EDGE_ON * first.max_abs()) {
+        return Ok(());
+    }
+    let s = if w > 0.0 { 1.0 } else { -1.0 };
+    let mut planes: Poly<POLYGON_VERTICES> = Poly::EMPTY;
+    let mut a = v.last().copied().unwrap_or(first);
+    for &b in v {
+        // An edge that rounding made (a cut next to a vertex) has no
+        // direction: its plane is left out (the cone then grows by a
+        // sliver of that edge's size).
+        let e = b - a;
+        if e.max_abs() > SHORT * a.max_abs().max(b.max_abs())
+            && let Some(k) = unit::<Libm>(a.cross(e) * s)
+        {
+            planes.push(k)?;
+        }
+        a = b;
+    }
+    region.subtract(planes.as_slice())
+}
+
+/// The frame and the faces of the view, for a source with `f0 > 0`.
+fn geometry(receiver: Vec3, receiver_normal: Vec3, source: &[Vec3]) -> Option<Geometry> {
+    let n = unit::<Libm>(receiver_normal)?;
+    // Scale: the farthest source vertex near 1 (the quarter first, so that
+    // no difference overflows).
+    let (p4, mut reach) = (receiver * 0.25, 0.0_f32);
+    for &v in source {
+        reach = reach.max((v * 0.25 - p4).max_abs());
+    }
+    let e = exponent_of(reach).saturating_add(2).saturating_neg();
+    let factor = normal_pow2(e);
+    let p = receiver.scaled_by_pow2(e);
+    let mut g = Geometry {
+        p,
+        e,
+        factor,
+        n,
+        m: Vec3::Z,
+        depth: 0.0,
+        faces: [Vec3::ZERO; 4],
+    };
+    // The source's Newell normal, its longest edge, its centroid.
+    let (mut area, mut longest, mut best, mut centre) =
+        (Vec3::ZERO, Vec3::ZERO, 0.0_f32, Vec3::ZERO);
+    let mut a = g.rel(*source.last()?);
+    for &v in source {
+        let b = g.rel(v);
+        area += a.cross(b);
+        let e = b - a;
+        let l = e.length_squared();
+        if l > best {
+            best = l;
+            longest = e;
+        }
+        centre += b;
+        a = b;
+    }
+    let m = unit::<Libm>(area)?;
+    let centre = centre / source.len() as f32;
+    // The receiver's height over the source's plane (at least that of the
+    // centroid): at zero nothing lies strictly between the two planes.
+    let depth = -m.dot(centre);
+    if !(depth > 0.0) {
+        return None;
+    }
+    let u = unit::<Libm>(m.cross(longest))?;
+    let w = m.cross(u);
+    let (mut umin, mut umax, mut wmin, mut wmax) = (f32::MAX, f32::MIN, f32::MAX, f32::MIN);
+    for &v in source {
+        let r = g.rel(v);
+        let (x, y) = (u.dot(r), w.dot(r));
+        umin = umin.min(x);
+        umax = umax.max(x);
+        wmin = wmin.min(y);
+        wmax = wmax.max(y);
+    }
+    // Widened a little: the faces must not cut into the source by rounding.
+    let pad = MARGIN * ((umax - umin) + (wmax - wmin) + depth);
+    let (umin, umax, wmin, wmax) = (umin - pad, umax + pad, wmin - pad, wmax + pad);
+    let corner = |x: f32, y: f32| u * x + w * y - m * depth;
+    let corners = [
+        corner(umin, wmin),
+        corner(umax, wmin),
+        corner(umax, wmax),
+        corner(umin, wmax),
+    ];
+    let [.., mut prev] = corners;
+    for (face, &c) in g.faces.iter_mut().zip(corners.iter()) {
+        let k = unit::<Libm>(prev.cross(c))?;
+        *face = if k.dot(centre) < 0.0 { -k } else { k };
+        prev = c;
+    }
+    g.m = m;
+    g.depth = depth;
+    Some(g)
+}
+
+/// Whether every vertex passes `beyond` and all are finite (inf · 0 and
+/// NaN · 0 are NaN: the sum stays 0 for finite input).
+#[inline(always)]
+fn all_beyond(o: &[Vec3], beyond: impl Fn(Vec3) -> bool) -> bool {
+    let (mut out, mut bad) = (true, 0.0_f32);
+    for &w in o {
+        out &= beyond(w);
+        bad += w.x * 0.0 + w.y * 0.0 + w.z * 0.0;
+    }
+    out && bad == 0.0
+}
+
+#[inline]
+fn min3(a: Vec3, b: Vec3) -> Vec3 {
+    Vec3::new(
+        if b.x < a.x { b.x } else { a.x },
+        if b.y < a.y { b.y } else { a.y },
+        if b.z < a.z { b.z } else { a.z },
+    )
+}
+
+#[inline]
+fn max3(a: Vec3, b: Vec3) -> Vec3 {
+    Vec3::new(
+        if b.x > a.x { b.x } else { a.x },
+        if b.y > a.y { b.y } else { a.y },
+        if b.z > a.z { b.z } else { a.z },
+    )
+}
