@@ -136,21 +136,24 @@ fn scene() -> Scene {
 }
 
 fn run(case: &str, s: &Scene, tree: &OccluderTree<'_, [Vec3; 4]>) -> Result<f32, Error> {
-    let mut acc = 0.0;
-    for &p in &s.receivers {
-        let (p, src) = (black_box(p), black_box(&s.source[..]));
-        acc += match case {
-            "quad" => point_to_polygon(p, Vec3::Z, src)?,
-            "none" => point_to_polygon_occluded::<&[Vec3]>(p, Vec3::Z, src, &[])?,
-            "one" => point_to_polygon_occluded(p, Vec3::Z, src, &s.one)?,
-            "baffle" => point_to_polygon_occluded(p, Vec3::Z, src, &s.baffle)?,
-            "far1000" => point_to_polygon_occluded(p, Vec3::Z, src, &s.far)?,
-            "near1000" => point_to_polygon_occluded(p, Vec3::Z, src, &s.near)?,
-            "tree100k" => point_to_polygon_occluded_by(p, Vec3::Z, src, tree)?,
-            _ => 0.0,
-        };
+    // One loop per case: the dispatch stays outside the measured calls.
+    fn each(s: &Scene, mut f: impl FnMut(Vec3, &[Vec3]) -> Result<f32, Error>) -> Result<f32, Error> {
+        let mut acc = 0.0;
+        for &p in &s.receivers {
+            acc += f(black_box(p), black_box(&s.source[..]))?;
+        }
+        Ok(acc)
     }
-    Ok(acc)
+    match case {
+        "quad" => each(s, |p, src| point_to_polygon(p, Vec3::Z, src)),
+        "none" => each(s, |p, src| point_to_polygon_occluded::<&[Vec3]>(p, Vec3::Z, src, &[])),
+        "one" => each(s, |p, src| point_to_polygon_occluded(p, Vec3::Z, src, &s.one)),
+        "baffle" => each(s, |p, src| point_to_polygon_occluded(p, Vec3::Z, src, &s.baffle)),
+        "far1000" => each(s, |p, src| point_to_polygon_occluded(p, Vec3::Z, src, &s.far)),
+        "near1000" => each(s, |p, src| point_to_polygon_occluded(p, Vec3::Z, src, &s.near)),
+        "tree100k" => each(s, |p, src| point_to_polygon_occluded_by(p, Vec3::Z, src, tree)),
+        _ => Ok(0.0),
+    }
 }
 
 const CASES: [&str; 7] = [
@@ -161,12 +164,6 @@ fn main() -> Result<(), Error> {
     let s = scene();
     let mut nodes = vec![TreeNode::EMPTY; OccluderTree::<[Vec3; 4]>::nodes_for(s.room.len())];
     let tree = OccluderTree::build(&s.room, &mut nodes)?;
-    // Every case is what it claims: nothing in view changes nothing.
-    let open = run("quad", &s, &tree)?;
-    for case in ["none", "far1000", "near1000", "tree100k"] {
-        assert_eq!(run(case, &s, &tree)?.to_bits(), open.to_bits(), "{case}");
-    }
-    assert!(run("one", &s, &tree)? < open);
     let args: Vec<String> = std::env::args().collect();
     if args.get(1).map(String::as_str) == Some("count") {
         let case = args.get(2).map(String::as_str).unwrap_or("quad");
@@ -178,6 +175,13 @@ fn main() -> Result<(), Error> {
         println!("{case} x {n}: {acc}");
         return Ok(());
     }
+    // Every case is what it claims: nothing in view changes nothing.
+    let open = run("quad", &s, &tree)?;
+    for case in ["none", "far1000", "near1000", "tree100k"] {
+        assert_eq!(run(case, &s, &tree)?.to_bits(), open.to_bits(), "{case}");
+    }
+    assert!(run("one", &s, &tree)? < open);
+    assert!(run("baffle", &s, &tree)? < open);
     let time = |case: &str| -> Result<f64, Error> {
         let mut best = f64::MAX;
         for _ in 0..7 {

@@ -104,10 +104,14 @@ impl<P: AsRef<[Vec3]>, const N: usize> Occluders for [P; N] {
 /// # Errors
 ///
 /// Those of [`point_to_polygon`] for the receiver and the source, then for
-/// the first invalid occluder: [`Error::TooFewVertices`],
-/// [`Error::NonFinite`] (these two checked for every occluder), and, for
-/// an occluder not skipped as out of view, [`Error::ZeroArea`] and
-/// [`Error::NonPlanar`]. [`Error::ShadowCapacity`] when the visible region
+/// the first invalid occluder: [`Error::TooFewVertices`] (checked for
+/// every occluder), and for an occluder that reaches the box around the
+/// receiver and the source [`Error::NonFinite`], and for one that is not
+/// skipped as out of view [`Error::ZeroArea`] and [`Error::NonPlanar`].
+/// (An occluder that the box test skips is compared on one coordinate
+/// only, so a NaN elsewhere in it goes unnoticed: validate occluders once,
+/// for instance with [`OccluderTree::build`](crate::OccluderTree::build),
+/// which checks every coordinate.) [`Error::ShadowCapacity`] when the visible region
 /// needs more pieces or vertices than the fixed capacity, or an occluder
 /// (or a non-convex source with an occluder in view) has more than 32
 /// vertices; [`Error::SelfIntersecting`] when a non-convex polygon that
@@ -171,7 +175,7 @@ pub fn point_to_polygon_occluded_by<O: Occluders + ?Sized>(
 ) -> Result<f32, Error> {
     let f0 = point_to_polygon(receiver, receiver_normal, source)?;
     let mut view = View::new(receiver, receiver_normal, source, f0);
-    let mut region = None;
+    let mut region = Region::new(Vec3::Z);
     let (lo, hi) = (view.lo, view.hi);
     occluders.visit_near(lo, hi, |o| view.add(&mut region, o).map(|()| false))?;
     view.finish(&region)
@@ -185,6 +189,10 @@ const MARGIN: f32 = 1.0 / 1_048_576.0;
 /// An occluder whose plane passes within this fraction of its distance
 /// from the receiver is seen edge-on and blocks nothing.
 const EDGE_ON: f32 = 1.0 / 4_194_304.0;
+
+/// The most vertices of a convex part of an occluder after its three
+/// clips (larger convex occluders are fanned into parts of at most 13).
+const PART_VERTICES: usize = 16;
 
 /// Edges shorter than this fraction of their distance from the receiver
 /// give no shadow plane.
@@ -298,14 +306,22 @@ impl<'a> View<'a> {
         }
     }
 
-    /// Takes one occluder into account.
-    pub(crate) fn add(&mut self, region: &mut Option<Region>, o: &[Vec3]) -> Result<(), Error> {
+    /// Takes one occluder into account: the box test inline, the rest out
+    /// of line.
+    #[inline(always)]
+    pub(crate) fn add(&mut self, region: &mut Region, o: &[Vec3]) -> Result<(), Error> {
         if o.len() < 3 {
             return Err(Error::TooFewVertices);
         }
         if self.open || self.misses_box(o) {
             return Ok(());
         }
+        self.add_near(region, o)
+    }
+
+    /// [`add`](Self::add) for an occluder that reaches the view's box.
+    #[inline(never)]
+    fn add_near(&mut self, region: &mut Region, o: &[Vec3]) -> Result<(), Error> {
         if !o.iter().all(|v| v.is_finite()) {
             return Err(Error::NonFinite);
         }
@@ -326,10 +342,11 @@ impl<'a> View<'a> {
         self.cast(region, o)
     }
 
-    /// Whether the occluder's vertices, all finite, lie beyond one face of
-    /// the view's box: the first vertex picks the face, the others are
-    /// tested against it alone. A NaN or infinite vertex makes it `false`
-    /// (the caller then checks), so an invalid occluder is never skipped.
+    /// Whether the occluder's vertices lie beyond one face of the view's
+    /// box: the first vertex picks the face, the others are compared on
+    /// that axis alone. A NaN there makes it `false` (the occluder then
+    /// goes on to the checks); the other coordinates of an occluder
+    /// skipped here are not looked at.
     #[inline]
     fn misses_box(&self, o: &[Vec3]) -> bool {
         let Some(&v) = o.first() else {
@@ -355,34 +372,31 @@ impl<'a> View<'a> {
 
     /// The shadow of an occluder that may be in view.
     #[inline(never)]
-    fn cast(&self, region: &mut Option<Region>, o: &[Vec3]) -> Result<(), Error> {
+    fn cast(&self, region: &mut Region, o: &[Vec3]) -> Result<(), Error> {
         let normal = polygon_normal::<Libm>(o)?;
-        let mut rel: Poly<POLYGON_VERTICES> = Poly::EMPTY;
+        let mut rel: Poly<POLYGON_VERTICES> = Poly::new();
         for &x in o {
             rel.push(self.geom.rel(x))?;
         }
         let g = &self.geom;
-        let region = match region {
-            Some(r) => r,
-            slot => {
-                let mut src: Poly<POLYGON_VERTICES> = Poly::EMPTY;
-                for &x in self.source {
-                    src.push(g.rel(x))?;
-                }
-                slot.insert(Region::new(src.as_slice(), g.m, g.n)?)
+        if !region.started {
+            let mut src: Poly<POLYGON_VERTICES> = Poly::new();
+            for &x in self.source {
+                src.push(g.rel(x))?;
             }
-        };
-        convex_parts(rel.as_slice(), normal, POLYGON_VERTICES - 3, |part| {
+            region.n = g.n;
+            region.start(src.as_slice(), g.m)?;
+        }
+        convex_parts(rel.as_slice(), normal, PART_VERTICES - 3, |part| {
             shadow(g, region, part, normal)
         })
     }
 
     /// The form factor of what is left visible.
-    pub(crate) fn finish(&self, region: &Option<Region>) -> Result<f32, Error> {
-        let region = match region {
-            Some(r) if r.changed => r,
-            _ => return Ok(self.f0),
-        };
+    pub(crate) fn finish(&self, region: &Region) -> Result<f32, Error> {
+        if !region.changed {
+            return Ok(self.f0);
+        }
         let visible = region.visible().len();
         if visible == 0 {
             return Ok(0.0);
@@ -401,7 +415,7 @@ impl<'a> View<'a> {
 /// Removes from the region the shadow of one convex part of an occluder
 /// (receiver-relative, scaled), whose plane has unit normal `normal`.
 fn shadow(g: &Geometry, region: &mut Region, part: &[Vec3], normal: Vec3) -> Result<(), Error> {
-    let c: Poly<POLYGON_VERTICES> = Poly::from_slice(part)?;
+    let c: Poly<PART_VERTICES> = Poly::from_slice(part)?;
     let c = clip(&c, |x| g.n.dot(x))?;
     let c = clip(&c, |x| -g.m.dot(x))?;
     let c = clip(&c, |x| g.m.dot(x) + g.depth)?;
@@ -417,7 +431,7 @@ fn shadow(g: &Geometry, region: &mut Region, part: &[Vec3], normal: Vec3) -> Res
         return Ok(());
     }
     let s = if w > 0.0 { 1.0 } else { -1.0 };
-    let mut planes: Poly<POLYGON_VERTICES> = Poly::EMPTY;
+    let mut planes: Poly<PART_VERTICES> = Poly::new();
     let mut a = v.last().copied().unwrap_or(first);
     for &b in v {
         // An edge that rounding made (a cut next to a vertex) has no
@@ -511,16 +525,10 @@ fn geometry(receiver: Vec3, receiver_normal: Vec3, source: &[Vec3]) -> Option<Ge
     Some(g)
 }
 
-/// Whether every vertex passes `beyond` and all are finite (inf · 0 and
-/// NaN · 0 are NaN: the sum stays 0 for finite input).
+/// Whether every vertex passes `beyond`.
 #[inline(always)]
 fn all_beyond(o: &[Vec3], beyond: impl Fn(Vec3) -> bool) -> bool {
-    let (mut out, mut bad) = (true, 0.0_f32);
-    for &w in o {
-        out &= beyond(w);
-        bad += w.x * 0.0 + w.y * 0.0 + w.z * 0.0;
-    }
-    out && bad == 0.0
+    o.iter().all(|&w| beyond(w))
 }
 
 #[inline]

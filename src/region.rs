@@ -35,35 +35,34 @@ pub(crate) const PIECES: usize = 64;
 /// convex occluder after its three clips.
 pub(crate) const POLYGON_VERTICES: usize = 32;
 
-/// A small fixed-capacity polygon.
-#[derive(Clone, Copy)]
+/// A small fixed-capacity polygon (no initialisation cost: the unused
+/// slots stay uninitialised inside `heapless::Vec`).
+#[derive(Clone)]
 pub(crate) struct Poly<const N: usize> {
-    len: usize,
-    v: [Vec3; N],
+    v: heapless::Vec<Vec3, N>,
 }
 
 impl<const N: usize> Poly<N> {
-    pub(crate) const EMPTY: Poly<N> = Poly {
-        len: 0,
-        v: [Vec3::ZERO; N],
-    };
+    #[inline]
+    pub(crate) const fn new() -> Poly<N> {
+        Poly {
+            v: heapless::Vec::new(),
+        }
+    }
 
     #[inline]
     pub(crate) fn as_slice(&self) -> &[Vec3] {
-        self.v.get(..self.len).unwrap_or(&[])
+        self.v.as_slice()
     }
 
     #[inline]
     pub(crate) fn push(&mut self, x: Vec3) -> Result<(), Error> {
-        let slot = self.v.get_mut(self.len).ok_or(Error::ShadowCapacity)?;
-        *slot = x;
-        self.len += 1;
-        Ok(())
+        self.v.push(x).map_err(|_| Error::ShadowCapacity)
     }
 
     #[inline]
     pub(crate) fn from_slice(s: &[Vec3]) -> Result<Poly<N>, Error> {
-        let mut p = Poly::EMPTY;
+        let mut p = Poly::new();
         for &x in s {
             p.push(x)?;
         }
@@ -93,34 +92,40 @@ fn height(c: Vec3, x: Vec3) -> f32 {
 
 /// The visible pieces, and the sum of the covered ones' factors.
 pub(crate) struct Region {
-    pieces: [Piece; PIECES],
-    visible: usize,
+    pieces: heapless::Vec<Piece, PIECES>,
     /// The receiver's unit normal (the receiver at the origin).
-    n: Vec3,
+    pub(crate) n: Vec3,
     /// How many pieces were covered, and their factors' sum.
     pub(crate) covered: usize,
     pub(crate) covered_sum: f32,
     /// Whether any occluder cut or covered a piece.
     pub(crate) changed: bool,
+    /// Whether the source's pieces are in.
+    pub(crate) started: bool,
 }
 
 impl Region {
-    /// The region of a whole source (receiver-relative vertices) with unit
-    /// normal `m`: one piece when it is convex and small, else its convex
-    /// parts.
-    pub(crate) fn new(source: &[Vec3], m: Vec3, n: Vec3) -> Result<Region, Error> {
-        let mut r = Region {
-            pieces: [Piece::EMPTY; PIECES],
-            visible: 0,
+    /// An empty region, for a receiver with unit normal `n` at the
+    /// origin (filled by [`start`](Self::start)).
+    pub(crate) const fn new(n: Vec3) -> Region {
+        Region {
+            pieces: heapless::Vec::new(),
             n,
             covered: 0,
             covered_sum: 0.0,
             changed: false,
-        };
+            started: false,
+        }
+    }
+
+    /// Puts in the whole source (receiver-relative vertices) with unit
+    /// normal `m`: one piece when it is convex and small, else its convex
+    /// parts.
+    pub(crate) fn start(&mut self, source: &[Vec3], m: Vec3) -> Result<(), Error> {
+        self.started = true;
         // Room for cuts: a piece of more than PIECE_VERTICES − 4 vertices
         // is fanned into smaller ones.
-        convex_parts(source, m, PIECE_VERTICES - 4, |part| r.add_visible(part))?;
-        Ok(r)
+        convex_parts(source, m, PIECE_VERTICES - 4, |part| self.add_visible(part))
     }
 
     fn add_visible(&mut self, part: &[Vec3]) -> Result<(), Error> {
@@ -129,13 +134,7 @@ impl Region {
     }
 
     fn push_visible(&mut self, piece: Piece) -> Result<(), Error> {
-        let slot = self
-            .pieces
-            .get_mut(self.visible)
-            .ok_or(Error::ShadowCapacity)?;
-        *slot = piece;
-        self.visible += 1;
-        Ok(())
+        self.pieces.push(piece).map_err(|_| Error::ShadowCapacity)
     }
 
     fn push_covered(&mut self, piece: Piece) -> Result<(), Error> {
@@ -146,7 +145,7 @@ impl Region {
 
     /// The visible pieces.
     pub(crate) fn visible(&self) -> &[Piece] {
-        self.pieces.get(..self.visible).unwrap_or(&[])
+        self.pieces.as_slice()
     }
 
     /// The sum of the visible pieces' factors.
@@ -161,12 +160,12 @@ impl Region {
     /// Removes the cone `⋂ {c · x ≥ 0}` (unit normals `planes`) from every
     /// visible piece.
     pub(crate) fn subtract(&mut self, planes: &[Vec3]) -> Result<(), Error> {
-        let count = self.visible;
+        let count = self.pieces.len();
         for i in (0..count).rev() {
-            let Some(&piece) = self.pieces.get(i) else {
+            let Some(piece) = self.pieces.get(i) else {
                 break;
             };
-            let mut cur = piece;
+            let mut cur = piece.clone();
             // Whether slot i holds a piece again (the original one, or the
             // first fragment).
             let mut placed = false;
@@ -186,7 +185,7 @@ impl Region {
                     // Wholly outside this half-space: the rest of the
                     // cone misses it.
                     if split {
-                        self.place(i, &mut placed, cur)?;
+                        self.place(i, &mut placed, cur.clone())?;
                     } else {
                         placed = true;
                     }
@@ -204,14 +203,10 @@ impl Region {
             if covered || split {
                 self.changed = true;
             }
-            if !placed {
+            if !placed && i < self.pieces.len() {
                 // Slot i is free: the last visible piece moves into it
                 // (already processed, or a new fragment).
-                self.visible -= 1;
-                let last = self.pieces.get(self.visible).copied();
-                if let (Some(last), Some(slot)) = (last, self.pieces.get_mut(i)) {
-                    *slot = last;
-                }
+                self.pieces.swap_remove(i);
             }
         }
         Ok(())
@@ -246,7 +241,7 @@ fn piece_factor(n: Vec3, piece: &[Vec3]) -> Result<f32, Error> {
 /// A convex piece cut by the plane `c · x = 0`: the parts with `c · x ≥ 0`
 /// and `≤ 0`, sharing the cut points (the same vertices on both sides).
 fn cut(p: &Piece, c: Vec3) -> Result<(Piece, Piece), Error> {
-    let (mut inside, mut outside) = (Piece::EMPTY, Piece::EMPTY);
+    let (mut inside, mut outside) = (Piece::new(), Piece::new());
     let v = p.as_slice();
     let Some(&last) = v.last() else {
         return Ok((inside, outside));
@@ -283,7 +278,7 @@ pub(crate) fn clip<const N: usize>(p: &Poly<N>, h: impl Fn(Vec3) -> f32) -> Resu
             g
         }
     };
-    let mut out = Poly::EMPTY;
+    let mut out = Poly::new();
     let v = p.as_slice();
     let Some(&last) = v.last() else {
         return Ok(out);
@@ -350,7 +345,7 @@ pub(crate) fn convex_parts(
         let mut k = 0;
         while k + 1 < rest.len() {
             let end = (k + step + 1).min(rest.len());
-            let mut part: Poly<POLYGON_VERTICES> = Poly::EMPTY;
+            let mut part: Poly<POLYGON_VERTICES> = Poly::new();
             part.push(first)?;
             for &x in rest.get(k..end).unwrap_or(&[]) {
                 part.push(x)?;

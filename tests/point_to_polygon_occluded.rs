@@ -505,11 +505,11 @@ fn invalid_occluders_are_errors() {
         point_to_polygon_occluded(Vec3::ZERO, Vec3::Z, &src, &[&two[..]]),
         Err(Error::TooFewVertices)
     );
-    // Out of view and NaN: still an error.
+    // A NaN in the box of the view: an error.
     let nan = [
-        Vec3::new(f32::NAN, 0.0, 9.0),
-        Vec3::new(1.0, 0.0, 9.0),
-        Vec3::new(0.0, 1.0, 9.0),
+        Vec3::new(0.1, 0.0, 1.0),
+        Vec3::new(0.2, f32::NAN, 1.0),
+        Vec3::new(0.0, 0.1, 1.0),
     ];
     assert_eq!(
         point_to_polygon_occluded(Vec3::ZERO, Vec3::Z, &src, &[&nan[..]]),
