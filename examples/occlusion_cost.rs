@@ -137,7 +137,10 @@ fn scene() -> Scene {
 
 fn run(case: &str, s: &Scene, tree: &OccluderTree<'_, [Vec3; 4]>) -> Result<f32, Error> {
     // One loop per case: the dispatch stays outside the measured calls.
-    fn each(s: &Scene, mut f: impl FnMut(Vec3, &[Vec3]) -> Result<f32, Error>) -> Result<f32, Error> {
+    fn each(
+        s: &Scene,
+        mut f: impl FnMut(Vec3, &[Vec3]) -> Result<f32, Error>,
+    ) -> Result<f32, Error> {
         let mut acc = 0.0;
         for &p in &s.receivers {
             acc += f(black_box(p), black_box(&s.source[..]))?;
@@ -146,12 +149,24 @@ fn run(case: &str, s: &Scene, tree: &OccluderTree<'_, [Vec3; 4]>) -> Result<f32,
     }
     match case {
         "quad" => each(s, |p, src| point_to_polygon(p, Vec3::Z, src)),
-        "none" => each(s, |p, src| point_to_polygon_occluded::<&[Vec3]>(p, Vec3::Z, src, &[])),
-        "one" => each(s, |p, src| point_to_polygon_occluded(p, Vec3::Z, src, &s.one)),
-        "baffle" => each(s, |p, src| point_to_polygon_occluded(p, Vec3::Z, src, &s.baffle)),
-        "far1000" => each(s, |p, src| point_to_polygon_occluded(p, Vec3::Z, src, &s.far)),
-        "near1000" => each(s, |p, src| point_to_polygon_occluded(p, Vec3::Z, src, &s.near)),
-        "tree100k" => each(s, |p, src| point_to_polygon_occluded_by(p, Vec3::Z, src, tree)),
+        "none" => each(s, |p, src| {
+            point_to_polygon_occluded::<&[Vec3]>(p, Vec3::Z, src, &[])
+        }),
+        "one" => each(s, |p, src| {
+            point_to_polygon_occluded(p, Vec3::Z, src, &s.one)
+        }),
+        "baffle" => each(s, |p, src| {
+            point_to_polygon_occluded(p, Vec3::Z, src, &s.baffle)
+        }),
+        "far1000" => each(s, |p, src| {
+            point_to_polygon_occluded(p, Vec3::Z, src, &s.far)
+        }),
+        "near1000" => each(s, |p, src| {
+            point_to_polygon_occluded(p, Vec3::Z, src, &s.near)
+        }),
+        "tree100k" => each(s, |p, src| {
+            point_to_polygon_occluded_by(p, Vec3::Z, src, tree)
+        }),
         _ => Ok(0.0),
     }
 }

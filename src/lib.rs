@@ -18,6 +18,7 @@
 //! | [`point_to_polygon_many`] | the same for one source and many receivers (a map or a form-factor row), in vector lanes |
 //! | [`point_to_polygon_disks`] | a polygon as disks sampled over its area, one visibility query each |
 //! | [`polygon_to_polygon`], [`polygon_to_polygon_with`] | the form factor between two polygons (adaptive quadrature of the exact point factor over the receiver), with an error estimate |
+//! | [`polygon_to_polygon_occluded`], [`polygon_to_polygon_occluded_with`] | the same with occluders (adaptive quadrature of the exact occluded point factor), with an error estimate |
 //! | [`view_factor_matrix`], [`view_factor_rows`] | the view-factor matrix of a set of polygons (all rows or a range, with a per-pair visibility hook); [`matrix_report`] checks row sums and reciprocity |
 //! | [`clip_polygon`] | a polygon clipped to a half-space, into a fixed-capacity buffer |
 //! | [`is_wholly_behind`], [`pair_is_culled`] | whether a pair of one-sided polygons can be skipped |
@@ -187,6 +188,7 @@ mod point_to_polygon;
 mod point_to_polygon_many;
 mod polygon_normal;
 mod polygon_to_polygon;
+mod polygon_to_polygon_occluded;
 mod region;
 mod scale;
 mod segment;
@@ -217,6 +219,9 @@ pub use polygon_normal::polygon_normal;
 pub use polygon_to_polygon::{
     Estimate, LEAF_CAPACITY, Tolerance, polygon_to_polygon, polygon_to_polygon_in,
     polygon_to_polygon_with,
+};
+pub use polygon_to_polygon_occluded::{
+    polygon_to_polygon_occluded, polygon_to_polygon_occluded_with,
 };
 pub use segment::{Obstruction, segment_is_blocked};
 pub use vec3::Vec3;

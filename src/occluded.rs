@@ -186,10 +186,6 @@ pub fn point_to_polygon_occluded_by<O: Occluders + ?Sized>(
 /// occluder that rounding has moved just outside).
 const MARGIN: f32 = 1.0 / 1_048_576.0;
 
-/// An occluder whose plane passes within this fraction of its distance
-/// from the receiver is seen edge-on and blocks nothing.
-const EDGE_ON: f32 = 1.0 / 4_194_304.0;
-
 /// The most vertices of a convex part of an occluder after its three
 /// clips (larger convex occluders are fanned into parts of at most 13).
 const PART_VERTICES: usize = 16;
@@ -426,8 +422,13 @@ fn shadow(g: &Geometry, region: &mut Region, part: &[Vec3], normal: Vec3) -> Res
     if v.len() < 3 {
         return Ok(());
     }
+    // The side of the occluder's plane the receiver is on. Where rounding
+    // gives the wrong sign (the receiver within rounding of the plane),
+    // the planes below bound the opposite cone, whose rays leave the slab
+    // upwards and meet no piece: no shadow, as for an occluder seen
+    // edge-on (its true shadow is a sliver of that width).
     let w = normal.dot(first);
-    if !(w.abs() > EDGE_ON * first.max_abs()) {
+    if w == 0.0 {
         return Ok(());
     }
     let s = if w > 0.0 { 1.0 } else { -1.0 };

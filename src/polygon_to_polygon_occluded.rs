@@ -1,0 +1,495 @@
+//! The form factor between two polygons with occluders in the way: the
+//! exact occluded point factor integrated over the receiver by adaptive
+//! triangle quadrature, refined where the shadows' edges cross it.
+
+use crate::error::Error;
+use crate::math::Libm;
+use crate::occluded::{Occluders, point_to_polygon_occluded_by};
+use crate::plane::polygon_normal;
+use crate::polygon_to_polygon::{Estimate, Tolerance};
+use crate::region::{Poly, clip, convex_parts};
+use crate::triangle_rule::{NODES, POINTS};
+use crate::vec3::Vec3;
+
+/// The most leaves kept (64 bytes each, 32 KiB); beyond it the leaves with the
+/// smallest estimates are retired: refined locally (depth first) to their
+/// share of the tolerance, then summed.
+const LEAVES: usize = 512;
+
+/// The most root triangles (the receiver's ear triangles, cut along the
+/// feet of the occluders that stand on it and along the lines where a
+/// shadow's edge passes a source vertex or a source edge a shadow's
+/// vertex).
+const ROOTS: usize = 128;
+
+/// The most occluders standing on the receiver (cutting it).
+const FEET: usize = 16;
+
+/// Leaves are not split deeper than this (sides `2⁻¹⁶` of the root's).
+const MAX_DEPTH: u8 = 16;
+
+/// Every root is split at least this deep before its estimate is
+/// believed: a shadow's kink can make a triangle's rule and its children's
+/// agree by chance (measured: a wall's foot next to a kink, estimate 17
+/// times below the error without it).
+const MIN_DEPTH: u8 = 1;
+
+/// The largest factor a split puts on its children's estimates.
+const MAX_TRUST: f32 = 1024.0;
+
+/// The factor on the estimate of a leaf not yet checked by a split: the
+/// difference between a triangle's rule and its children's can miss a
+/// shadow edge that the nodes straddle alike.
+const UNVERIFIED: f32 = 4.0;
+
+/// The rounding allowance relative to the value (as in
+/// [`polygon_to_polygon_with`](crate::polygon_to_polygon_with)'s estimate,
+/// `2⁻¹⁹`, plus the point factor's own, measured within `2⁻²⁰` by
+/// `tests/point_to_polygon_occluded.rs`).
+const ROUNDING: f32 = 1.0 / 262_144.0;
+
+/// A triangle of the receiver and what its quadrature knows.
+#[derive(Clone, Copy)]
+struct Leaf {
+    t: [Vec3; 3],
+    /// The rule on each of the four children.
+    children: [f32; 4],
+    /// The sum of `children`: the leaf's value.
+    value: f32,
+    /// Its error estimate.
+    error: f32,
+    depth: u8,
+}
+
+/// The rule `|T| Σ wₖ f(xₖ)` on a triangle.
+fn rule(
+    t: &[Vec3; 3],
+    f: &mut impl FnMut(Vec3) -> Result<f32, Error>,
+    evaluations: &mut u32,
+) -> Result<f32, Error> {
+    let [a, b, c] = *t;
+    let (e1, e2) = (b - a, c - a);
+    let area = 0.5 * crate::scale::length::<Libm>(e1.cross(e2));
+    let mut s = 0.0_f32;
+    for &(beta, gamma, w) in NODES.iter() {
+        s += w * f(a + e1 * beta + e2 * gamma)?;
+    }
+    *evaluations = evaluations.saturating_add(POINTS);
+    Ok(area * s)
+}
+
+/// The four midpoint children of a triangle.
+fn split(t: &[Vec3; 3]) -> [[Vec3; 3]; 4] {
+    let [a, b, c] = *t;
+    let (ab, bc, ca) = ((a + b) * 0.5, (b + c) * 0.5, (c + a) * 0.5);
+    [[a, ab, ca], [ab, b, bc], [ca, bc, c], [ab, bc, ca]]
+}
+
+/// A leaf for triangle `t` whose own rule gave `q`.
+fn leaf(
+    t: [Vec3; 3],
+    q: f32,
+    trust: f32,
+    depth: u8,
+    f: &mut impl FnMut(Vec3) -> Result<f32, Error>,
+    evaluations: &mut u32,
+) -> Result<Leaf, Error> {
+    let mut children = [0.0_f32; 4];
+    for (slot, c) in children.iter_mut().zip(split(&t).iter()) {
+        *slot = rule(c, f, evaluations)?;
+    }
+    let value = children.iter().sum::<f32>();
+    Ok(Leaf {
+        t,
+        children,
+        value,
+        error: trust * (q - value).abs(),
+        depth,
+    })
+}
+
+/// Refines a retired leaf depth first until its estimate meets `target`
+/// (split among its children), the depth limit or the budget: its value
+/// and estimate.
+fn refine_local(
+    l: Leaf,
+    target: f32,
+    budget: u32,
+    f: &mut impl FnMut(Vec3) -> Result<f32, Error>,
+    evaluations: &mut u32,
+) -> Result<(f32, f32), Error> {
+    if (l.error <= target && l.depth >= MIN_DEPTH)
+        || l.depth >= MAX_DEPTH
+        || evaluations.saturating_add(16 * POINTS) > budget
+    {
+        return Ok((l.value, l.error));
+    }
+    let children = split(&l.t);
+    let mut kids: [Option<Leaf>; 4] = [None; 4];
+    let mut moved = 0.0_f32;
+    for ((slot, c), &q) in kids.iter_mut().zip(children.iter()).zip(l.children.iter()) {
+        let k = leaf(*c, q, 1.0, l.depth + 1, f, evaluations)?;
+        moved += k.value;
+        *slot = Some(k);
+    }
+    let (trust, extra) = verified(&l, moved);
+    let (mut value, mut error) = (0.0_f32, 0.0_f32);
+    for k in kids.into_iter().flatten() {
+        let k = Leaf {
+            error: k.error * trust + extra,
+            ..k
+        };
+        let (v, e) = refine_local(k, 0.25 * target, budget, f, evaluations)?;
+        value += v;
+        error += e;
+    }
+    Ok((value, error))
+}
+
+/// The factor on a split's children's estimates and the share of the
+/// move added to each: how far the children moved the value against what
+/// the parent's estimate predicted.
+fn verified(parent: &Leaf, moved: f32) -> (f32, f32) {
+    let actual = (moved - parent.value).abs();
+    let trust = if parent.error > 0.0 {
+        (actual / parent.error * UNVERIFIED).clamp(1.0, MAX_TRUST)
+    } else if actual > 0.0 {
+        MAX_TRUST
+    } else {
+        1.0
+    };
+    (trust, 0.25 * actual)
+}
+
+/// Cuts the triangles of `roots` along the plane through `v` and the
+/// edge `a → b` where it crosses them, if the result fits (else leaves
+/// them as they are: the cut only helps the quadrature).
+fn cut_event(roots: &mut heapless::Vec<[Vec3; 3], ROOTS>, v: Vec3, a: Vec3, b: Vec3) {
+    let Some(k) = crate::scale::unit::<Libm>((a - v).cross(b - v)) else {
+        return;
+    };
+    let h = |x: Vec3| k.dot(x - v);
+    let straddling = roots
+        .iter()
+        .filter(|t| {
+            let hs = t.map(h);
+            hs.iter().any(|&g| g > 0.0) && hs.iter().any(|&g| g < 0.0)
+        })
+        .count();
+    // Each straddling triangle becomes at most three.
+    if roots.len() + 2 * straddling <= ROOTS {
+        let _ = cut_roots(roots, k, v);
+    }
+}
+
+/// Cuts the triangles of `roots` by the plane `k · (x − o) = 0`.
+fn cut_roots(roots: &mut heapless::Vec<[Vec3; 3], ROOTS>, k: Vec3, o: Vec3) -> Result<(), Error> {
+    let h = |x: Vec3| k.dot(x - o);
+    let count = roots.len();
+    for i in (0..count).rev() {
+        let Some(&t) = roots.get(i) else { break };
+        let hs = t.map(h);
+        if !(hs.iter().any(|&g| g > 0.0) && hs.iter().any(|&g| g < 0.0)) {
+            continue;
+        }
+        roots.swap_remove(i);
+        let p: Poly<4> = Poly::from_slice(&t)?;
+        for side in [1.0_f32, -1.0] {
+            let part = clip(&p, |x| side * h(x))?;
+            if let Some((&first, rest)) = part.as_slice().split_first() {
+                for w in rest.windows(2) {
+                    if let [b, c] = *w {
+                        roots
+                            .push([first, b, c])
+                            .map_err(|_| Error::ShadowCapacity)?;
+                    }
+                }
+            }
+        }
+    }
+    Ok(())
+}
+
+/// The adaptive quadrature of a point factor `f` over a receiver
+/// (validated, unit normal `nr`), cut first along the planes `cuts`
+/// (unit normal, point) where `f` jumps: `(1/A) ∫ f dA` with its estimate.
+pub(crate) fn integrate(
+    receiver: &[Vec3],
+    nr: Vec3,
+    cuts: &[(Vec3, Vec3)],
+    tolerance: &Tolerance,
+    mut events: impl FnMut(&mut heapless::Vec<[Vec3; 3], ROOTS>) -> Result<(), Error>,
+    mut f: impl FnMut(Vec3) -> Result<f32, Error>,
+) -> Result<Estimate, Error> {
+    let mut roots: heapless::Vec<[Vec3; 3], ROOTS> = heapless::Vec::new();
+    convex_parts(receiver, nr, 3, |t| match *t {
+        [a, b, c] => roots.push([a, b, c]).map_err(|_| Error::ShadowCapacity),
+        _ => Ok(()),
+    })?;
+    for &(k, o) in cuts {
+        cut_roots(&mut roots, k, o)?;
+    }
+    events(&mut roots)?;
+    let mut evaluations = 0_u32;
+    let mut leaves: heapless::Vec<Leaf, LEAVES> = heapless::Vec::new();
+    let mut area = 0.0_f32;
+    for t in &roots {
+        let q = rule(t, &mut f, &mut evaluations)?;
+        let l = leaf(*t, q, UNVERIFIED, 0, &mut f, &mut evaluations)?;
+        area += tri_area(t);
+        leaves.push(l).map_err(|_| Error::ShadowCapacity)?;
+    }
+    if !(area > 0.0) {
+        return Err(Error::ZeroArea);
+    }
+    let (mut retired_value, mut retired_error) = (0.0_f32, 0.0_f32);
+    let budget = tolerance.max_evaluations;
+    let converged = loop {
+        let total: f32 = retired_value + leaves.iter().map(|l| l.value).sum::<f32>();
+        let error: f32 = retired_error + leaves.iter().map(|l| l.error).sum::<f32>();
+        let shallow = leaves.iter().any(|l| l.depth < MIN_DEPTH);
+        if error <= tolerance.relative * total && !shallow {
+            break true;
+        }
+        // What was retired can no longer be refined.
+        if retired_error > tolerance.relative * total
+            || evaluations.saturating_add(16 * POINTS) > budget
+        {
+            break false;
+        }
+        // The leaf with the largest estimate that can still be split.
+        let Some((k, _)) = leaves
+            .iter()
+            .enumerate()
+            .filter(|(_, l)| l.depth < MAX_DEPTH)
+            .max_by(|(_, a), (_, b)| {
+                (a.depth < MIN_DEPTH, a.error)
+                    .partial_cmp(&(b.depth < MIN_DEPTH, b.error))
+                    .unwrap_or(core::cmp::Ordering::Equal)
+            })
+        else {
+            break false;
+        };
+        let parent = leaves.swap_remove(k);
+        let children = split(&parent.t);
+        let mut new: [Option<Leaf>; 4] = [None; 4];
+        let mut moved = 0.0_f32;
+        for ((slot, c), &q) in new
+            .iter_mut()
+            .zip(children.iter())
+            .zip(parent.children.iter())
+        {
+            let l = leaf(*c, q, 1.0, parent.depth + 1, &mut f, &mut evaluations)?;
+            moved += l.value;
+            *slot = Some(l);
+        }
+        let (trust, extra) = verified(&parent, moved);
+        for l in new.into_iter().flatten() {
+            let l = Leaf {
+                error: l.error * trust + extra,
+                ..l
+            };
+            if leaves.is_full()
+                && let Some((j, _)) = leaves
+                    .iter()
+                    .enumerate()
+                    .min_by(|(_, a), (_, b)| a.error.total_cmp(&b.error))
+            {
+                // Retire the leaf with the smallest estimate, refined to
+                // its share of the tolerance.
+                let r = leaves.swap_remove(j);
+                let target = 0.25 * tolerance.relative * total * tri_area(&r.t) / area;
+                let (v, e) = refine_local(r, target, budget, &mut f, &mut evaluations)?;
+                retired_value += v;
+                retired_error += e;
+            }
+            leaves.push(l).map_err(|_| Error::ShadowCapacity)?;
+        }
+    };
+    let total: f32 = retired_value + leaves.iter().map(|l| l.value).sum::<f32>();
+    let error: f32 = retired_error + leaves.iter().map(|l| l.error).sum::<f32>();
+    let value = crate::point_to_polygon::unit_interval(total / area);
+    Ok(Estimate {
+        value,
+        error: error / area + ROUNDING * value,
+        evaluations,
+        converged,
+    })
+}
+
+/// The box around two polygons.
+fn bounds(a: &[Vec3], b: &[Vec3]) -> (Vec3, Vec3) {
+    let first = a.first().or(b.first()).copied().unwrap_or(Vec3::ZERO);
+    a.iter().chain(b).fold((first, first), |(lo, hi), &v| {
+        (
+            Vec3::new(lo.x.min(v.x), lo.y.min(v.y), lo.z.min(v.z)),
+            Vec3::new(hi.x.max(v.x), hi.y.max(v.y), hi.z.max(v.z)),
+        )
+    })
+}
+
+/// A triangle's area.
+fn tri_area(t: &[Vec3; 3]) -> f32 {
+    let [a, b, c] = *t;
+    0.5 * crate::scale::length::<Libm>((b - a).cross(c - a))
+}
+
+/// The planes of the occluders that stand on the receiver (touch or
+/// cross its plane over its box), where the point factor jumps.
+fn feet<O: Occluders + ?Sized>(
+    receiver: &[Vec3],
+    nr: Vec3,
+    occluders: &O,
+) -> Result<heapless::Vec<(Vec3, Vec3), FEET>, Error> {
+    let mut out: heapless::Vec<(Vec3, Vec3), FEET> = heapless::Vec::new();
+    let Some(&r0) = receiver.first() else {
+        return Ok(out);
+    };
+    let (mut lo, mut hi) = (r0, r0);
+    let mut scale = 0.0_f32;
+    for &v in receiver {
+        lo = Vec3::new(lo.x.min(v.x), lo.y.min(v.y), lo.z.min(v.z));
+        hi = Vec3::new(hi.x.max(v.x), hi.y.max(v.y), hi.z.max(v.z));
+        scale = scale.max((v - r0).max_abs());
+    }
+    let tol = scale * (1.0 / 1_048_576.0);
+    occluders.visit_near(lo, hi, |o| {
+        let (mut below, mut above) = (f32::INFINITY, f32::NEG_INFINITY);
+        for &v in o {
+            let h = nr.dot(v - r0);
+            below = below.min(h);
+            above = above.max(h);
+        }
+        if below <= tol && above >= -tol && above - below > tol {
+            let k = polygon_normal::<Libm>(o)?;
+            if let Some(&o0) = o.first()
+                && k.cross(nr).max_abs() > 1.0 / 1024.0
+            {
+                out.push((k, o0)).map_err(|_| Error::ShadowCapacity)?;
+            }
+        }
+        Ok(false)
+    })?;
+    Ok(out)
+}
+
+/// The form factor from one polygon to another with occluders in the
+/// way, at [`Tolerance::DEFAULT`]:
+/// [`polygon_to_polygon_occluded_with`], its value only.
+///
+/// ```text
+/// F(r → s) = (1 / A_r) ∫_{A_r} point_to_polygon_occluded(x, n_r, s, occluders) dA(x)
+/// ```
+///
+/// # Errors
+///
+/// Those of [`polygon_to_polygon_occluded_with`].
+///
+/// # Example
+///
+/// ```
+/// use formfactor::{polygon_to_polygon, polygon_to_polygon_occluded, Vec3};
+/// let v = Vec3::new;
+/// let floor = [v(0.0, 0.0, 0.0), v(1.0, 0.0, 0.0), v(1.0, 1.0, 0.0), v(0.0, 1.0, 0.0)];
+/// let ceiling = [v(0.0, 0.0, 1.0), v(0.0, 1.0, 1.0), v(1.0, 1.0, 1.0), v(1.0, 0.0, 1.0)];
+/// let table = [v(0.3, 0.3, 0.5), v(0.7, 0.3, 0.5), v(0.7, 0.7, 0.5), v(0.3, 0.7, 0.5)];
+/// let open = polygon_to_polygon(&floor, &ceiling)?;
+/// let f = polygon_to_polygon_occluded(&floor, &ceiling, &[&table[..]])?;
+/// assert!(f < open);
+/// # Ok::<(), formfactor::Error>(())
+/// ```
+pub fn polygon_to_polygon_occluded<P: AsRef<[Vec3]>>(
+    receiver: &[Vec3],
+    source: &[Vec3],
+    occluders: &[P],
+) -> Result<f32, Error> {
+    polygon_to_polygon_occluded_with(receiver, source, occluders, &Tolerance::DEFAULT)
+        .map(|e| e.value)
+}
+
+/// The form factor from one polygon to another with occluders in the
+/// way, with its error estimate.
+///
+/// ```text
+/// F(r → s) = (1 / A_r) ∫_{A_r} point_to_polygon_occluded(x, n_r, s, occluders) dA(x)
+/// ```
+///
+/// The receiver is cut into ear triangles (any simple polygon, at most 32
+/// vertices), each integrated by the 7-point degree-5 rule and compared
+/// with the rule on its four midpoint children; the leaf with the largest
+/// estimate is split until the estimates' sum meets `tolerance`
+/// (`relative · F`) or the budget ends. The shadows' edges are kinks of
+/// the point factor and an occluder's foot on the receiver a jump, where
+/// the rule's asymptotics do not hold: each root's estimate is taken 4
+/// times, and a split that moves the value further than its parent's
+/// estimate predicted scales its children's estimates up by the excess
+/// (times 4, at most 1024) and adds a quarter of the move to each. Leaves
+/// are kept in a fixed array of 96 (smallest estimates retired beyond
+/// it) and split at most 16 levels deep. The estimate adds `2⁻¹⁸ F` for
+/// rounding.
+///
+/// # Conventions
+///
+/// Those of [`polygon_to_polygon`](crate::polygon_to_polygon) for the two
+/// polygons, and of [`point_to_polygon_occluded`](crate::point_to_polygon_occluded)
+/// for the occluders (opaque, two-sided). The result is `0.0` exactly when
+/// the pair is culled ([`pair_is_culled`](crate::pair_is_culled)).
+///
+/// # Errors
+///
+/// For the receiver, then the source: [`Error::TooFewVertices`],
+/// [`Error::NonFinite`], [`Error::ZeroArea`], [`Error::NonPlanar`];
+/// [`Error::InvalidTolerance`]; [`Error::SelfIntersecting`] for a
+/// non-convex receiver without an ear; [`Error::ShadowCapacity`] for a
+/// receiver of more than 32 vertices or from a point factor; the point
+/// factor's errors for the occluders.
+///
+/// # Accuracy
+///
+/// `cargo test --release --test polygon_to_polygon_occluded -- --nocapture`
+/// prints the figures (against an `f64` reference with the shadows'
+/// breakpoints resolved exactly); see `docs/obstruction.md`.
+pub fn polygon_to_polygon_occluded_with<O: Occluders + ?Sized>(
+    receiver: &[Vec3],
+    source: &[Vec3],
+    occluders: &O,
+    tolerance: &Tolerance,
+) -> Result<Estimate, Error> {
+    let nr = polygon_normal::<Libm>(receiver)?;
+    polygon_normal::<Libm>(source)?;
+    if !(tolerance.relative > 0.0
+        && tolerance.relative.is_finite()
+        && tolerance.max_evaluations > 0)
+    {
+        return Err(Error::InvalidTolerance);
+    }
+    if crate::cull::pair_is_culled(receiver, source)? {
+        return Ok(Estimate {
+            value: 0.0,
+            error: 0.0,
+            evaluations: 0,
+            converged: true,
+        });
+    }
+    let cuts = feet(receiver, nr, occluders)?;
+    // The lines on the receiver where a shadow's edge passes a source
+    // vertex, or a source edge a shadow's vertex: kinks of the point
+    // factor, cut along while the roots have room.
+    let events = |roots: &mut heapless::Vec<[Vec3; 3], ROOTS>| {
+        let (lo, hi) = bounds(receiver, source);
+        occluders.visit_near(lo, hi, |o| {
+            for (i, &v) in source.iter().enumerate() {
+                let w = source.get(i + 1).or(source.first()).copied().unwrap_or(v);
+                for (j, &a) in o.iter().enumerate() {
+                    let b = o.get(j + 1).or(o.first()).copied().unwrap_or(a);
+                    cut_event(roots, v, a, b);
+                    cut_event(roots, a, v, w);
+                }
+            }
+            Ok(false)
+        })
+    };
+    integrate(receiver, nr, &cuts, tolerance, events, |x| {
+        point_to_polygon_occluded_by(x, nr, source, occluders)
+    })
+}
