@@ -20,6 +20,7 @@
 //! | [`polygon_to_polygon`], [`polygon_to_polygon_with`] | the form factor between two polygons (adaptive quadrature of the exact point factor over the receiver), with an error estimate |
 //! | [`polygon_to_polygon_occluded`], [`polygon_to_polygon_occluded_with`] | the same with occluders (adaptive quadrature of the exact occluded point factor), with an error estimate |
 //! | [`view_factor_matrix`], [`view_factor_rows`] | the view-factor matrix of a set of polygons (all rows or a range, with a per-pair visibility hook); [`matrix_report`] checks row sums and reciprocity |
+//! | [`view_factor_matrix_occluded`], [`view_factor_matrix_occluded_with`] | the matrix of a set that blocks its own views (a non-convex room, a box in a room), optionally with obstruction-only occluders |
 //! | [`clip_polygon`] | a polygon clipped to a half-space, into a fixed-capacity buffer |
 //! | [`is_wholly_behind`], [`pair_is_culled`] | whether a pair of one-sided polygons can be skipped |
 //! | [`with_visibility`] | an unoccluded form factor scaled by a coarse visibility estimate |
@@ -197,6 +198,7 @@ mod soft_sqrt;
 mod triangle_rule;
 mod vec3;
 mod view_factor_matrix;
+mod view_factor_matrix_occluded;
 mod visibility;
 
 pub use clip::clip_polygon;
@@ -229,6 +231,9 @@ pub use vec3::Vec3;
 pub use view_factor_matrix::view_factor_matrix_par;
 pub use view_factor_matrix::{
     MatrixReport, MatrixSummary, matrix_report, view_factor_matrix, view_factor_rows,
+};
+pub use view_factor_matrix_occluded::{
+    view_factor_matrix_occluded, view_factor_matrix_occluded_with,
 };
 pub use visibility::{Unoccluded, Visibility, with_visibility};
 

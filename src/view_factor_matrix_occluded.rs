@@ -1,0 +1,264 @@
+//! The view-factor matrix of a set of polygons that block each other's
+//! views (a non-convex room, a box inside a room), with optional
+//! obstruction-only occluders.
+
+use crate::cull::pair_is_culled;
+use crate::error::Error;
+use crate::math::Libm;
+use crate::occluded::Occluders;
+use crate::plane::polygon_normal;
+use crate::polygon_to_polygon::{Estimate, Tolerance, polygon_to_polygon_with};
+use crate::polygon_to_polygon_occluded::polygon_to_polygon_occluded_with;
+use crate::vec3::Vec3;
+use crate::view_factor_matrix::MatrixSummary;
+
+/// The most occluders kept for one pair after the shaft test; a pair with
+/// more candidates is integrated against all of them.
+const CANDIDATES: usize = 256;
+
+/// The view-factor matrix of a set of polygons in which every polygon
+/// blocks the views of every other pair, at [`Tolerance::DEFAULT`].
+///
+/// ```text
+/// matrix[i · N + j] = F(i → j) with every polygon k ≠ i, j as an occluder
+/// ```
+///
+/// [`view_factor_matrix_occluded_with`] without extra occluders.
+///
+/// # Errors
+///
+/// Those of [`view_factor_matrix_occluded_with`].
+///
+/// # Example
+///
+/// ```
+/// use formfactor::{matrix_report, view_factor_matrix_occluded, Vec3};
+/// let v = Vec3::new;
+/// // Floor and ceiling of a unit cube, and a plate between them, facing down.
+/// let floor = [v(0.0, 0.0, 0.0), v(1.0, 0.0, 0.0), v(1.0, 1.0, 0.0), v(0.0, 1.0, 0.0)];
+/// let ceiling = [v(0.0, 0.0, 1.0), v(0.0, 1.0, 1.0), v(1.0, 1.0, 1.0), v(1.0, 0.0, 1.0)];
+/// let plate = [v(0.3, 0.3, 0.5), v(0.3, 0.7, 0.5), v(0.7, 0.7, 0.5), v(0.7, 0.3, 0.5)];
+/// let set = [&floor[..], &ceiling[..], &plate[..]];
+/// let mut f = [0.0_f32; 9];
+/// view_factor_matrix_occluded(&set, &mut f)?;
+/// assert!(f[1] < 0.199_824_9); // the plate hides part of the ceiling
+/// let report = matrix_report(&set, &f)?;
+/// assert!(report.max_reciprocity_error < 1e-5);
+/// # Ok::<(), formfactor::Error>(())
+/// ```
+pub fn view_factor_matrix_occluded<P: AsRef<[Vec3]>>(
+    polygons: &[P],
+    matrix: &mut [f32],
+) -> Result<MatrixSummary, Error> {
+    view_factor_matrix_occluded_with::<P, P>(polygons, &[], matrix, &Tolerance::DEFAULT)
+}
+
+/// The view-factor matrix of a set of polygons that block each other's
+/// views, with extra occluders that are not patches (obstruction-only
+/// surfaces: they block, but have no row or column).
+///
+/// ```text
+/// matrix[i · N + j] = F(i → j) occluded by { polygons[k] : k ≠ i, j } ∪ extra
+///     = 0 exactly where pair_is_culled(i, j)
+/// ```
+///
+/// Per pair, the occluders are first tested against the pair's shaft
+/// (the convex hull of the two polygons): one that a plane through an
+/// edge of one polygon and a vertex of the other (or either polygon's own
+/// plane) separates from both polygons cannot block, and is left out.
+/// A pair with no occluder left is integrated by
+/// [`polygon_to_polygon_with`] (exactly as in
+/// [`view_factor_matrix`](crate::view_factor_matrix)); the others by
+/// [`polygon_to_polygon_occluded_with`] over the ones left. Both
+/// directions of a pair are computed (reciprocity is a check, not an
+/// assumption).
+///
+/// # Errors
+///
+/// In this order: [`Error::MatrixSize`] unless `matrix.len() == N²`; the
+/// errors of [`polygon_normal`](crate::polygon_normal) for the first
+/// invalid polygon; [`Error::InvalidTolerance`]; then those of the pairs'
+/// quadratures. On an error the matrix may be partly filled.
+pub fn view_factor_matrix_occluded_with<P: AsRef<[Vec3]>, Q: AsRef<[Vec3]>>(
+    polygons: &[P],
+    extra: &[Q],
+    matrix: &mut [f32],
+    tolerance: &Tolerance,
+) -> Result<MatrixSummary, Error> {
+    let n = polygons.len();
+    if n.checked_mul(n) != Some(matrix.len()) {
+        return Err(Error::MatrixSize);
+    }
+    for p in polygons {
+        polygon_normal::<Libm>(p.as_ref())?;
+    }
+    if !(tolerance.relative > 0.0 && tolerance.relative.is_finite())
+        || tolerance.max_evaluations == 0
+    {
+        return Err(Error::InvalidTolerance);
+    }
+    let mut summary = MatrixSummary::default();
+    for (i, row) in matrix.chunks_exact_mut(n.max(1)).enumerate() {
+        let Some(receiver) = polygons.get(i) else {
+            break;
+        };
+        let receiver = receiver.as_ref();
+        for (j, (entry, source)) in row.iter_mut().zip(polygons).enumerate() {
+            let source = source.as_ref();
+            *entry = 0.0;
+            if i == j || pair_is_culled(receiver, source)? {
+                summary.culled = summary.culled.saturating_add(1);
+                continue;
+            }
+            let e = pair(polygons, extra, i, j, receiver, source, tolerance)?;
+            *entry = e.value;
+            summary.evaluations = summary.evaluations.saturating_add(u64::from(e.evaluations));
+            if !e.converged {
+                summary.unconverged = summary.unconverged.saturating_add(1);
+            }
+            if e.value > 0.0 {
+                summary.max_relative_error = summary.max_relative_error.max(e.error / e.value);
+            }
+        }
+    }
+    Ok(summary)
+}
+
+/// One entry: the occluders in the pair's shaft, then the quadrature.
+fn pair<P: AsRef<[Vec3]>, Q: AsRef<[Vec3]>>(
+    polygons: &[P],
+    extra: &[Q],
+    i: usize,
+    j: usize,
+    receiver: &[Vec3],
+    source: &[Vec3],
+    tolerance: &Tolerance,
+) -> Result<Estimate, Error> {
+    let mut kept: heapless::Vec<u32, CANDIDATES> = heapless::Vec::new();
+    let mut overflow = false;
+    let all = polygons
+        .iter()
+        .map(AsRef::as_ref)
+        .chain(extra.iter().map(AsRef::as_ref));
+    for (k, o) in all.enumerate() {
+        if k == i || k == j || !in_shaft(receiver, source, o) {
+            continue;
+        }
+        if kept.push(k as u32).is_err() {
+            overflow = true;
+            break;
+        }
+    }
+    if kept.is_empty() {
+        return polygon_to_polygon_with(receiver, source, tolerance);
+    }
+    let set = Picked {
+        polygons,
+        extra,
+        kept: &kept,
+        all: overflow,
+        skip: (i, j),
+    };
+    polygon_to_polygon_occluded_with(receiver, source, &set, tolerance)
+}
+
+/// The occluders of one pair: those kept by the shaft test (or all but
+/// the pair itself, when more were found than kept).
+struct Picked<'a, P, Q> {
+    polygons: &'a [P],
+    extra: &'a [Q],
+    kept: &'a [u32],
+    all: bool,
+    skip: (usize, usize),
+}
+
+impl<P: AsRef<[Vec3]>, Q: AsRef<[Vec3]>> Picked<'_, P, Q> {
+    fn get(&self, k: usize) -> Option<&[Vec3]> {
+        match self.polygons.get(k) {
+            Some(p) => Some(p.as_ref()),
+            None => self
+                .extra
+                .get(k.saturating_sub(self.polygons.len()))
+                .map(AsRef::as_ref),
+        }
+    }
+}
+
+impl<P: AsRef<[Vec3]>, Q: AsRef<[Vec3]>> Occluders for Picked<'_, P, Q> {
+    fn visit_near<F: FnMut(&[Vec3]) -> Result<bool, Error>>(
+        &self,
+        _lo: Vec3,
+        _hi: Vec3,
+        mut visit: F,
+    ) -> Result<(), Error> {
+        if self.all {
+            let total = self.polygons.len().saturating_add(self.extra.len());
+            for k in (0..total).filter(|&k| k != self.skip.0 && k != self.skip.1) {
+                if let Some(o) = self.get(k)
+                    && visit(o)?
+                {
+                    break;
+                }
+            }
+        } else {
+            for &k in self.kept {
+                if let Some(o) = self.get(k as usize)
+                    && visit(o)?
+                {
+                    break;
+                }
+            }
+        }
+        Ok(())
+    }
+}
+
+/// Whether `o` may reach into the convex hull of `r` and `s` (false only
+/// when a separating plane is found among the polygons' own planes and
+/// the planes through an edge of one and a vertex of the other).
+fn in_shaft(r: &[Vec3], s: &[Vec3], o: &[Vec3]) -> bool {
+    let scale = r
+        .iter()
+        .chain(s)
+        .chain(o)
+        .fold(0.0_f32, |m, v| m.max(v.max_abs()));
+    let tol = scale * (1.0 / 262_144.0);
+    let separates = |a: Vec3, k: Vec3| -> bool {
+        let kl = k.max_abs();
+        if !(kl > 0.0) {
+            return false;
+        }
+        let t = tol * kl;
+        let side = |v: &Vec3| k.dot(*v - a);
+        let (mut lo, mut hi) = (f32::INFINITY, f32::NEG_INFINITY);
+        for v in r.iter().chain(s) {
+            let h = side(v);
+            lo = lo.min(h);
+            hi = hi.max(h);
+        }
+        let (mut olo, mut ohi) = (f32::INFINITY, f32::NEG_INFINITY);
+        for v in o {
+            let h = side(v);
+            olo = olo.min(h);
+            ohi = ohi.max(h);
+        }
+        (lo >= -t && ohi <= t) || (hi <= t && olo >= -t)
+    };
+    for (p, q) in [(r, s), (s, r)] {
+        // The polygon's own plane.
+        if let (Some(&a), Ok(m)) = (p.first(), polygon_normal::<Libm>(p))
+            && separates(a, m)
+        {
+            return false;
+        }
+        for (e, &a) in p.iter().enumerate() {
+            let b = p.get(e + 1).or(p.first()).copied().unwrap_or(a);
+            for &v in q {
+                if separates(a, (b - a).cross(v - a)) {
+                    return false;
+                }
+            }
+        }
+    }
+    true
+}
