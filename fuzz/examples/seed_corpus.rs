@@ -18,6 +18,7 @@ use formfactor_fuzz::inputs::{
     ClipInput, CullingInput, DifferentialInput, DiskInput, DiskSamplingInput, PointInput,
     PolygonInput,
 };
+use formfactor_fuzz::occlusion::OccludedInput;
 use formfactor_fuzz::{DISK_CASES, Encode, POLYGON_CASES, RawPolygon, bits, default_pose};
 
 /// The bits of `0.5` as a fraction: `unit01` maps `2^31` to exactly `0.5`,
@@ -264,4 +265,49 @@ fn main() {
         write(&d, &format!("case_{i}"), &input);
     }
     println!("seeds written to {}", root.display());
+
+    // Occluded point factor: the first published polygon with a plate
+    // between (raw), one with a NaN occluder, and constructed scenes.
+    let d = dir("point_to_polygon_occluded");
+    let plate = [
+        Vec3::new(-0.1, -0.1, 0.5),
+        Vec3::new(0.1, -0.1, 0.5),
+        Vec3::new(0.1, 0.1, 0.5),
+        Vec3::new(-0.1, 0.1, 0.5),
+    ];
+    for (name, count, bad) in [("plate", 1_u8, false), ("none", 0, false), ("nan", 1, true)] {
+        let mut occ = RawPolygon::from_vertices(&plate);
+        if bad {
+            occ.verts[1] = nan;
+        }
+        let input = OccludedInput {
+            receiver: zero,
+            normal: z,
+            source: raw(0),
+            occluders: [occ.clone(), occ],
+            count,
+            scene: [HALF; 20],
+        };
+        write(&d, name, &input);
+    }
+    for k in 0..4_u32 {
+        let mut scene = [HALF; 20];
+        for (i, s) in scene.iter_mut().enumerate() {
+            *s = (i as u32 + 1)
+                .wrapping_mul(0x9E37_79B9)
+                .wrapping_add(k.wrapping_mul(0x85EB_CA6B));
+        }
+        let input = OccludedInput {
+            receiver: zero,
+            normal: z,
+            source: raw(0),
+            occluders: [
+                RawPolygon::from_vertices(&plate),
+                RawPolygon::from_vertices(&plate),
+            ],
+            count: 2,
+            scene,
+        };
+        write(&d, &format!("scene_{k}"), &input);
+    }
 }

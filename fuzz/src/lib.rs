@@ -14,6 +14,8 @@ use arbitrary::Arbitrary;
 use formfactor::{Error, Vec3};
 
 pub mod inputs;
+/// The input of the `point_to_polygon_occluded` target.
+pub mod occlusion;
 
 /// The crate's independent `f64` oracle, shared with its tests (not copied).
 #[allow(clippy::should_implement_trait)] // Its `V3::add` / `sub` are plain methods.
@@ -875,3 +877,29 @@ pub const DISK_CASES: [DiskCase; 5] = [
         digits: 1e-6,
     },
 ];
+
+/// A convex occluder on a `2⁻¹⁶` grid from 8 fractions: its centre in
+/// `[-1, 1]² × [0.05, 1.95]`, its normal, its size `[0.02, 0.8]` and its
+/// vertex count (3–6, points of an ellipse), for the
+/// `point_to_polygon_occluded` target.
+pub fn convex_occluder(s: &[u32]) -> Vec<Vec3> {
+    let g = |k: usize| s.get(k).copied().unwrap_or(0);
+    let centre = V3::new(
+        range(g(0), -1.0, 1.0),
+        range(g(1), -1.0, 1.0),
+        range(g(2), 0.05, 1.95),
+    );
+    let m = direction([g(3), g(4), g(5)]);
+    let size = range(g(6), 0.02, 0.8);
+    let k = 3 + (g(7) % 4) as usize;
+    let (u, w) = frame(m);
+    (0..k)
+        .map(|i| {
+            let t = 2.0 * core::f64::consts::PI * i as f64 / k as f64;
+            let q = centre
+                .add(u.scale(size * t.cos()))
+                .add(w.scale(0.7 * size * t.sin()));
+            Vec3::new(snap(q.x) as f32, snap(q.y) as f32, snap(q.z) as f32)
+        })
+        .collect()
+}
