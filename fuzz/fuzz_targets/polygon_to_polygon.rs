@@ -74,8 +74,7 @@ fn convex(c: V3, m: V3, size: f64, k: usize, phase: f64) -> Vec<V3> {
     (0..k)
         .map(|i| {
             let a = phase + core::f64::consts::TAU * i as f64 / k as f64;
-            c.add(u.scale(size * a.cos()))
-                .add(w.scale(0.7 * size * a.sin()))
+            c.add(u.scale(size * a.cos())).add(w.scale(0.7 * size * a.sin()))
         })
         .collect()
 }
@@ -111,13 +110,7 @@ fn constructed(input: &Input) -> (Vec<Vec3>, Vec<Vec3>) {
     let nr = direction([p[2], p[3], p[4]]);
     let dir = nr.add(direction([p[5], p[6], p[7]]).scale(0.7)).unit();
     let dist = range(p[8], 0.3, 5.0);
-    let r = convex(
-        V3::default(),
-        nr,
-        range(p[9], 0.2, 2.0),
-        k1,
-        range(p[10], 0.0, 6.3),
-    );
+    let r = convex(V3::default(), nr, range(p[9], 0.2, 2.0), k1, range(p[10], 0.0, 6.3));
     let ns = dir
         .scale(-1.0)
         .add(direction([p[11], p[12], p[13]]).scale(0.7))
