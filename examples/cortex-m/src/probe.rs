@@ -6,7 +6,7 @@
 use formfactor::{
     Tolerance, Unoccluded, Vec3, clip_polygon, is_wholly_behind, pair_is_culled, point_to_disk,
     point_to_disk_exact, point_to_disk_visible, point_to_point, point_to_polygon,
-    point_to_polygon_disks, polygon_to_polygon_with, projected_solid_angle, view_factor_rows,
+    point_to_polygon_disks, point_to_polygon_occluded, polygon_to_polygon_with, projected_solid_angle, view_factor_rows,
     with_visibility,
 };
 
@@ -41,6 +41,7 @@ pub const FUNCTIONS: &[&str] = &[
     "polygon_to_polygon",
     "view_factor_rows",
     "point_to_disk_exact",
+    "point_to_polygon_occluded",
 ];
 
 /// The functions the probe calls: `FORMFACTOR_PROBE_ONLY`, a
@@ -138,6 +139,19 @@ static POLY: [Vec3; 8] = [
     Vec3::ZERO,
     Vec3::ZERO,
 ];
+/// An occluder (a plate between the receiver and `POLY`), passed up to
+/// eight times: `OCCLUDERS` of them.
+static OCC: [Vec3; 8] = [
+    Vec3::new(-0.1, -0.1, 0.5),
+    Vec3::new(0.1, -0.1, 0.5),
+    Vec3::new(0.1, 0.1, 0.5),
+    Vec3::new(-0.1, 0.1, 0.5),
+    Vec3::ZERO,
+    Vec3::ZERO,
+    Vec3::ZERO,
+    Vec3::ZERO,
+];
+static OCCLUDERS: usize = 8;
 static OTHER: [Vec3; 8] = [
     Vec3::new(-1.0, -1.0, 0.0),
     Vec3::new(1.0, -1.0, 0.0),
@@ -177,6 +191,18 @@ pub fn exercise<const EMPTY: bool>() {
     }
     if !EMPTY && const { on("point_to_polygon") } {
         sink_result(point_to_polygon(p, n, poly));
+    }
+    if !EMPTY && const { on("point_to_polygon_occluded") } {
+        let (occ, occ_len) = polygon(&OCC, &LEN);
+        let occ = occ.get(..occ_len).unwrap_or(&occ[..]);
+        let all: [&[Vec3]; 8] = [occ; 8];
+        let count = input(&OCCLUDERS).min(8);
+        sink_result(point_to_polygon_occluded(
+            p,
+            n,
+            poly,
+            all.get(..count).unwrap_or(&all[..]),
+        ));
     }
     if !EMPTY && const { on("point_to_polygon_disks") } {
         sink_result(point_to_polygon_disks(p, n, poly, sub, &mut hook));
