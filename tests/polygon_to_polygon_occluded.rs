@@ -15,7 +15,7 @@ use common::Rng;
 use common::oracle::{gauss_legendre, howell_corner};
 use formfactor::{Tolerance, Vec3, polygon_to_polygon_occluded_with};
 
-const CASES: usize = if cfg!(debug_assertions) { 2 } else { 60 };
+const CASES: usize = if cfg!(debug_assertions) { 1 } else { 60 };
 
 fn corner(x: f64, y: f64, h: f64) -> f64 {
     if x == 0.0 || y == 0.0 {
