@@ -33,7 +33,12 @@ fn main() {
         }
     }
     // The plate: its top faces up, its bottom down.
-    let top = vec![v(0.25, 0.25, 0.5), v(0.75, 0.25, 0.5), v(0.75, 0.75, 0.5), v(0.25, 0.75, 0.5)];
+    let top = vec![
+        v(0.25, 0.25, 0.5),
+        v(0.75, 0.25, 0.5),
+        v(0.75, 0.75, 0.5),
+        v(0.25, 0.75, 0.5),
+    ];
     let mut bottom = top.clone();
     bottom.reverse();
     set.push(top);
@@ -46,7 +51,10 @@ fn main() {
     let report = matrix_report(&set, &m).expect("valid matrix");
     let mut worst_row = 0.0_f64;
     for i in 0..count {
-        let s: f64 = m[i * count..(i + 1) * count].iter().map(|&x| f64::from(x)).sum();
+        let s: f64 = m[i * count..(i + 1) * count]
+            .iter()
+            .map(|&x| f64::from(x))
+            .sum();
         worst_row = worst_row.max((s - 1.0).abs());
     }
     println!("{count} patches: {t:.2} s, {summary:?}");

@@ -38,8 +38,18 @@ fn panel(x: f32, y: f32, s: f32) -> Vec<Vec3> {
 
 fn main() {
     let panels = [panel(1.2, 1.5, 0.6), panel(2.9, 1.5, 0.6)];
-    let table = vec![v(0.6, 1.1, 0.75), v(1.8, 1.1, 0.75), v(1.8, 1.9, 0.75), v(0.6, 1.9, 0.75)];
-    let partition = vec![v(2.2, 0.3, 0.0), v(2.2, 1.8, 0.0), v(2.2, 1.8, 1.5), v(2.2, 0.3, 1.5)];
+    let table = vec![
+        v(0.6, 1.1, 0.75),
+        v(1.8, 1.1, 0.75),
+        v(1.8, 1.9, 0.75),
+        v(0.6, 1.9, 0.75),
+    ];
+    let partition = vec![
+        v(2.2, 0.3, 0.0),
+        v(2.2, 1.8, 0.0),
+        v(2.2, 1.8, 1.5),
+        v(2.2, 0.3, 1.5),
+    ];
     let occluders = vec![table.clone(), partition];
     let mut nodes = vec![TreeNode::EMPTY; OccluderTree::<Vec<Vec3>>::nodes_for(occluders.len())];
     let tree = OccluderTree::build(&occluders, &mut nodes).expect("valid occluders");
@@ -70,7 +80,8 @@ fn main() {
         let c = [
             (255.0 * (1.6 * t).min(1.0)) as u8,
             (255.0 * (1.6 * t - 0.6).clamp(0.0, 1.0)) as u8,
-            (255.0 * ((0.5 - t).clamp(0.0, 1.0) * 1.2 + (2.5 * t - 1.5).clamp(0.0, 1.0)).min(1.0)) as u8,
+            (255.0 * ((0.5 - t).clamp(0.0, 1.0) * 1.2 + (2.5 * t - 1.5).clamp(0.0, 1.0)).min(1.0))
+                as u8,
         ];
         // Rows top-down with y up.
         let (x, y) = (i % NX, NY - 1 - i / NX);
@@ -81,19 +92,26 @@ fn main() {
     let mut enc = png::Encoder::new(std::io::BufWriter::new(file), NX as u32, NY as u32);
     enc.set_color(png::ColorType::Rgb);
     enc.set_depth(png::BitDepth::Eight);
-    enc.write_header().and_then(|mut w| w.write_image_data(&rgb)).expect("write the PNG");
+    enc.write_header()
+        .and_then(|mut w| w.write_image_data(&rgb))
+        .expect("write the PNG");
     println!("wrote {path}");
 
     // Under the table's centre: no panel is visible.
     let under = v(1.2, 1.5, 0.0);
     for s in &panels {
-        assert_eq!(point_to_polygon_occluded_by(under, Vec3::Z, s, &tree).unwrap(), 0.0);
+        assert_eq!(
+            point_to_polygon_occluded_by(under, Vec3::Z, s, &tree).unwrap(),
+            0.0
+        );
     }
     // Far from both occluders, in the room's corner: nothing in view.
     let corner = v(3.8, 2.9, 0.0);
     for s in &panels {
         assert_eq!(
-            point_to_polygon_occluded_by(corner, Vec3::Z, s, &tree).unwrap().to_bits(),
+            point_to_polygon_occluded_by(corner, Vec3::Z, s, &tree)
+                .unwrap()
+                .to_bits(),
             point_to_polygon(corner, Vec3::Z, s).unwrap().to_bits()
         );
     }

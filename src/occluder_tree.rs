@@ -233,17 +233,19 @@ impl<P: AsRef<[Vec3]>> Occluders for OccluderTree<'_, P> {
         if self.nodes.is_empty() {
             return Ok(());
         }
+        // Children are tested before they are pushed: only nodes whose
+        // boxes overlap the query are ever on the stack.
         let mut stack = [0_u32; STACK];
-        let mut depth = 1_usize;
+        let mut depth = match self.nodes.first() {
+            Some(root) if !root.misses(lo, hi) => 1_usize,
+            _ => 0,
+        };
         while let Some(k) = depth.checked_sub(1) {
             depth = k;
             let Some(&i) = stack.get(k) else { break };
             let Some(node) = self.nodes.get(i as usize) else {
                 continue;
             };
-            if node.misses(lo, hi) {
-                continue;
-            }
             if node.b == LEAF {
                 if let Some(o) = self.occluders.get(node.a as usize)
                     && visit(o.as_ref())?
@@ -253,7 +255,11 @@ impl<P: AsRef<[Vec3]>> Occluders for OccluderTree<'_, P> {
                 continue;
             }
             for child in [node.b, node.a] {
-                if let Some(slot) = stack.get_mut(depth) {
+                let near = self
+                    .nodes
+                    .get(child as usize)
+                    .is_some_and(|c| !c.misses(lo, hi));
+                if near && let Some(slot) = stack.get_mut(depth) {
                     *slot = child;
                     depth += 1;
                 }
