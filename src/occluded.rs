@@ -4,11 +4,12 @@
 //! what remains.
 
 use crate::error::Error;
+use crate::math::Backend;
 use crate::math::Libm;
 use crate::plane::polygon_normal;
 use crate::point_to_polygon::{point_to_polygon, unit_interval};
 use crate::region::{POLYGON_VERTICES, Poly, Region, clip, convex_parts};
-use crate::scale::{exponent_of, normal_pow2, unit};
+use crate::scale::{exponent_of, normal_pow2};
 use crate::vec3::Vec3;
 
 /// A set of occluders that can be asked for the ones near a box.
@@ -100,6 +101,8 @@ impl<P: AsRef<[Vec3]>, const N: usize> Occluders for [P; N] {
 ///   boolean; when every occluder is skipped, or none cuts the source, the
 ///   result is bit-identical to [`point_to_polygon`]. A source wholly
 ///   covered gives exactly `0.0`.
+/// - The order of the occluders changes the result by rounding only (the
+///   pieces differ), and may decide whether the capacity suffices.
 ///
 /// # Errors
 ///
@@ -411,11 +414,21 @@ impl<'a> View<'a> {
 /// Removes from the region the shadow of one convex part of an occluder
 /// (receiver-relative, scaled), whose plane has unit normal `normal`.
 fn shadow(g: &Geometry, region: &mut Region, part: &[Vec3], normal: Vec3) -> Result<(), Error> {
-    let c: Poly<PART_VERTICES> = Poly::from_slice(part)?;
-    let c = clip(&c, |x| g.n.dot(x))?;
-    let c = clip(&c, |x| -g.m.dot(x))?;
-    let c = clip(&c, |x| g.m.dot(x) + g.depth)?;
-    let v = c.as_slice();
+    // The three clips, skipped when the part is wholly inside them (the
+    // common case: an occluder between the receiver and the source).
+    let inside = part
+        .iter()
+        .all(|&x| g.n.dot(x) >= 0.0 && g.m.dot(x) <= 0.0 && g.m.dot(x) + g.depth >= 0.0);
+    let clipped: Poly<PART_VERTICES>;
+    let v = if inside {
+        part
+    } else {
+        let c: Poly<PART_VERTICES> = Poly::from_slice(part)?;
+        let c = clip(&c, |x| g.n.dot(x))?;
+        let c = clip(&c, |x| -g.m.dot(x))?;
+        clipped = clip(&c, |x| g.m.dot(x) + g.depth)?;
+        clipped.as_slice()
+    };
     let Some(&first) = v.first() else {
         return Ok(());
     };
@@ -440,7 +453,7 @@ fn shadow(g: &Geometry, region: &mut Region, part: &[Vec3], normal: Vec3) -> Res
         // sliver of that edge's size).
         let e = b - a;
         if e.max_abs() > SHORT * a.max_abs().max(b.max_abs())
-            && let Some(k) = unit::<Libm>(a.cross(e) * s)
+            && let Some(k) = unit(a.cross(e) * s)
         {
             planes.push(k)?;
         }
@@ -451,7 +464,7 @@ fn shadow(g: &Geometry, region: &mut Region, part: &[Vec3], normal: Vec3) -> Res
 
 /// The frame and the faces of the view, for a source with `f0 > 0`.
 fn geometry(receiver: Vec3, receiver_normal: Vec3, source: &[Vec3]) -> Option<Geometry> {
-    let n = unit::<Libm>(receiver_normal)?;
+    let n = unit(receiver_normal)?;
     // Scale: the farthest source vertex near 1 (the quarter first, so that
     // no difference overflows).
     let (p4, mut reach) = (receiver * 0.25, 0.0_f32);
@@ -486,7 +499,7 @@ fn geometry(receiver: Vec3, receiver_normal: Vec3, source: &[Vec3]) -> Option<Ge
         centre += b;
         a = b;
     }
-    let m = unit::<Libm>(area)?;
+    let m = unit(area)?;
     let centre = centre / source.len() as f32;
     // The receiver's height over the source's plane (at least that of the
     // centroid): at zero nothing lies strictly between the two planes.
@@ -494,7 +507,7 @@ fn geometry(receiver: Vec3, receiver_normal: Vec3, source: &[Vec3]) -> Option<Ge
     if !(depth > 0.0) {
         return None;
     }
-    let u = unit::<Libm>(m.cross(longest))?;
+    let u = unit(m.cross(longest))?;
     let w = m.cross(u);
     let (mut umin, mut umax, mut wmin, mut wmax) = (f32::MAX, f32::MIN, f32::MAX, f32::MIN);
     for &v in source {
@@ -517,7 +530,7 @@ fn geometry(receiver: Vec3, receiver_normal: Vec3, source: &[Vec3]) -> Option<Ge
     ];
     let [.., mut prev] = corners;
     for (face, &c) in g.faces.iter_mut().zip(corners.iter()) {
-        let k = unit::<Libm>(prev.cross(c))?;
+        let k = unit(prev.cross(c))?;
         *face = if k.dot(centre) < 0.0 { -k } else { k };
         prev = c;
     }
@@ -530,6 +543,18 @@ fn geometry(receiver: Vec3, receiver_normal: Vec3, source: &[Vec3]) -> Option<Ge
 #[inline(always)]
 fn all_beyond(o: &[Vec3], beyond: impl Fn(Vec3) -> bool) -> bool {
     o.iter().all(|&w| beyond(w))
+}
+
+/// The unit vector along `v`: the plain quotient where `v · v` is safely
+/// normal (the scaled frame's vectors), the exactly scaled one elsewhere.
+#[inline]
+fn unit(v: Vec3) -> Option<Vec3> {
+    let l2 = v.length_squared();
+    if l2 > 1.0e-30 && l2 < 1.0e30 {
+        Some(v / Libm::sqrt(l2))
+    } else {
+        crate::scale::unit::<Libm>(v)
+    }
 }
 
 #[inline]

@@ -172,11 +172,13 @@ impl Region {
             let mut covered = true;
             let mut split = false;
             for &c in planes {
+                // The heights once per plane, for the test and the cut.
+                let mut h = [0.0_f32; PIECE_VERTICES];
                 let (mut any_in, mut any_out) = (false, false);
-                for &x in cur.as_slice() {
-                    let g = height(c, x);
-                    any_in |= g > 0.0;
-                    any_out |= g < 0.0;
+                for (g, &x) in h.iter_mut().zip(cur.as_slice()) {
+                    *g = height(c, x);
+                    any_in |= *g > 0.0;
+                    any_out |= *g < 0.0;
                 }
                 if !any_out {
                     continue;
@@ -192,7 +194,7 @@ impl Region {
                     covered = false;
                     break;
                 }
-                let (inside, outside) = cut(&cur, c)?;
+                let (inside, outside) = cut(&cur, &h)?;
                 self.place(i, &mut placed, outside)?;
                 split = true;
                 cur = inside;
@@ -238,17 +240,18 @@ fn piece_factor(n: Vec3, piece: &[Vec3]) -> Result<f32, Error> {
     }
 }
 
-/// A convex piece cut by the plane `c · x = 0`: the parts with `c · x ≥ 0`
-/// and `≤ 0`, sharing the cut points (the same vertices on both sides).
-fn cut(p: &Piece, c: Vec3) -> Result<(Piece, Piece), Error> {
+/// A convex piece cut by a plane through the origin, given the vertices'
+/// heights `h` over it: the parts with `h ≥ 0` and `≤ 0`, sharing the cut
+/// points (the same vertices on both sides).
+fn cut(p: &Piece, h: &[f32; PIECE_VERTICES]) -> Result<(Piece, Piece), Error> {
     let (mut inside, mut outside) = (Piece::new(), Piece::new());
     let v = p.as_slice();
-    let Some(&last) = v.last() else {
+    let n = v.len();
+    let (Some(&last), Some(&hl)) = (v.last(), h.get(n.wrapping_sub(1))) else {
         return Ok((inside, outside));
     };
-    let (mut a, mut ga) = (last, height(c, last));
-    for &b in v {
-        let gb = height(c, b);
+    let (mut a, mut ga) = (last, hl);
+    for (&b, &gb) in v.iter().zip(h.iter()) {
         if ga >= 0.0 {
             inside.push(a)?;
         }

@@ -1,5 +1,6 @@
-//! `OccluderTree` against the slice it is built over (the same result, bit
-//! for bit, for the point factor and the segment test), `segment_is_blocked`
+//! `OccluderTree` against the slice it is built over (the same point
+//! factor up to the rounding of a different order of the occluders, the
+//! same segment answers), `segment_is_blocked`
 //! against an independent `f64` ray–polygon test, `Obstruction` with the
 //! disk sampling, and the tree's errors.
 
@@ -27,7 +28,7 @@ fn plates(rng: &mut Rng, count: usize) -> Vec<[Vec3; 4]> {
 }
 
 #[test]
-fn the_tree_gives_the_slices_results_bit_for_bit() {
+fn the_tree_gives_the_slices_results() {
     let mut rng = Rng(0x7EE_2026);
     let occ = plates(&mut rng, if cfg!(debug_assertions) { 200 } else { 2000 });
     let mut nodes = vec![TreeNode::EMPTY; OccluderTree::<[Vec3; 4]>::nodes_for(occ.len())];
@@ -49,13 +50,16 @@ fn the_tree_gives_the_slices_results_bit_for_bit() {
         let b = point_to_polygon_occluded_by(p, Vec3::Z, &src, &tree);
         match (a, b) {
             (Ok(a), Ok(b)) => {
-                assert_eq!(a.to_bits(), b.to_bits(), "{p:?}");
+                // The tree offers the occluders in another order: the
+                // pieces differ, by rounding only.
+                assert!((a - b).abs() <= 1e-6 + 4e-6 * a, "{a} vs {b} for {p:?}");
                 let open = formfactor::point_to_polygon(p, Vec3::Z, &src).unwrap();
                 if a < open {
                     shadowed += 1;
                 }
             }
-            (Err(Error::ShadowCapacity), Err(Error::ShadowCapacity)) => capacity += 1,
+            // The capacity can run out in one order and not in the other.
+            (Err(Error::ShadowCapacity), _) | (_, Err(Error::ShadowCapacity)) => capacity += 1,
             other => panic!("{other:?} for {p:?}"),
         }
         let q = Vec3::new(
