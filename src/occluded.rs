@@ -424,9 +424,9 @@ fn shadow(g: &Geometry, region: &mut Region, part: &[Vec3], normal: Vec3) -> Res
         part
     } else {
         let c: Poly<PART_VERTICES> = Poly::from_slice(part)?;
-        let c = clip(&c, |x| g.n.dot(x))?;
-        let c = clip(&c, |x| -g.m.dot(x))?;
-        clipped = clip(&c, |x| g.m.dot(x) + g.depth)?;
+        let c = clip(&c, g.n, 0.0)?;
+        let c = clip(&c, -g.m, 0.0)?;
+        clipped = clip(&c, g.m, g.depth)?;
         clipped.as_slice()
     };
     let Some(&first) = v.first() else {

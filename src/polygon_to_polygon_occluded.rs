@@ -195,7 +195,7 @@ fn cut_roots(roots: &mut heapless::Vec<[Vec3; 3], ROOTS>, k: Vec3, o: Vec3) -> R
         roots.swap_remove(i);
         let p: Poly<4> = Poly::from_slice(&t)?;
         for side in [1.0_f32, -1.0] {
-            let part = clip(&p, |x| side * h(x))?;
+            let part = clip(&p, k * side, -side * k.dot(o))?;
             if let Some((&first, rest)) = part.as_slice().split_first() {
                 for w in rest.windows(2) {
                     if let [b, c] = *w {

@@ -269,12 +269,14 @@ fn cut(p: &Piece, h: &[f32; PIECE_VERTICES]) -> Result<(Piece, Piece), Error> {
     Ok((inside, outside))
 }
 
-/// A convex polygon clipped to `h(x) ≥ 0` for an affine `h`
-/// (Sutherland–Hodgman), into a fixed buffer; heights within rounding of
-/// zero (as in [`height`]) count as on the plane.
-pub(crate) fn clip<const N: usize>(p: &Poly<N>, h: impl Fn(Vec3) -> f32) -> Result<Poly<N>, Error> {
+/// A convex polygon clipped to `k · x + offset ≥ 0` (Sutherland–Hodgman),
+/// into a fixed buffer; heights within rounding of zero (as in
+/// [`height`]) count as on the plane. Not generic over the plane: one copy
+/// serves every caller (flash on the firmware targets).
+#[inline(never)]
+pub(crate) fn clip<const N: usize>(p: &Poly<N>, k: Vec3, offset: f32) -> Result<Poly<N>, Error> {
     let h = |x: Vec3| {
-        let g = h(x);
+        let g = k.dot(x) + offset;
         if g.abs() <= SNAP * x.max_abs() {
             0.0
         } else {
