@@ -21,8 +21,8 @@ pub struct TreeNode {
 
 const LEAF: u32 = u32::MAX;
 
-/// The deepest a query's stack goes: median splits give depth
-/// `⌈log₂ N⌉ + 1`, below 64 for any `N` that fits a `u32`.
+/// The deepest a query's stack goes: splits within the middle third give
+/// depth below `1.71 log₂ N + 2`, below 64 for any `N ≤ 2³¹`.
 const STACK: usize = 64;
 
 impl TreeNode {
@@ -59,7 +59,7 @@ impl TreeNode {
 ///
 /// ```text
 /// nodes needed = 2 N − 1  (N ≥ 1 occluders),   32 bytes each
-/// build: O(N log N) (median splits on the longest axis of the centres)
+/// build: O(N log N) (the best of 9 splits per node by surface-area cost)
 /// query: the nodes whose boxes overlap the query box, O(log N + k)
 /// ```
 ///
@@ -178,26 +178,27 @@ fn build_range(
     let here = *next;
     *next += 1;
     let part = leaves.get_mut(a..b).unwrap_or(&mut []);
-    // The longest axis of the centres.
-    let (mut lo, mut hi) = (
-        Vec3::new(f32::MAX, f32::MAX, f32::MAX),
-        Vec3::new(f32::MIN, f32::MIN, f32::MIN),
-    );
-    for l in part.iter() {
-        let c = Vec3::new(l.centre(0), l.centre(1), l.centre(2));
-        lo = Vec3::new(lo.x.min(c.x), lo.y.min(c.y), lo.z.min(c.z));
-        hi = Vec3::new(hi.x.max(c.x), hi.y.max(c.y), hi.z.max(c.z));
+    // The split (the median or a third either side of it, on each axis)
+    // of the smallest surface-area cost `Σ area(half box) · count`:
+    // tighter nodes, fewer overlaps with a query. Splits stay within the
+    // middle third, so the depth stays below `1.71 log₂ N` (< 64).
+    let len = part.len();
+    let mut best = (f32::INFINITY, 0_usize, len / 2);
+    for axis in 0..3 {
+        for at in [len / 2, len / 3, len - len / 3] {
+            if at == 0 || at >= len {
+                continue;
+            }
+            part.select_nth_unstable_by(at, |p, q| p.centre(axis).total_cmp(&q.centre(axis)));
+            let (l, r) = part.split_at(at);
+            let cost = surface(l) * at as f32 + surface(r) * (len - at) as f32;
+            if cost < best.0 {
+                best = (cost, axis, at);
+            }
+        }
     }
-    let d = hi - lo;
-    let axis = if d.x >= d.y && d.x >= d.z {
-        0
-    } else if d.y >= d.z {
-        1
-    } else {
-        2
-    };
-    let mid = (b - a) / 2;
-    if mid < part.len() {
+    let (_, axis, mid) = best;
+    if mid > 0 && mid < len {
         part.select_nth_unstable_by(mid, |p, q| p.centre(axis).total_cmp(&q.centre(axis)));
     }
     let left = build_range(inners, leaves, inner, a, a + mid, next);
@@ -221,6 +222,20 @@ fn build_range(
         };
     }
     here as u32
+}
+
+/// The surface area of the box around some nodes.
+fn surface(nodes: &[TreeNode]) -> f32 {
+    let Some(first) = nodes.first() else {
+        return 0.0;
+    };
+    let (mut lo, mut hi) = (first.lo, first.hi);
+    for n in nodes {
+        lo = Vec3::new(lo.x.min(n.lo.x), lo.y.min(n.lo.y), lo.z.min(n.lo.z));
+        hi = Vec3::new(hi.x.max(n.hi.x), hi.y.max(n.hi.y), hi.z.max(n.hi.z));
+    }
+    let d = hi - lo;
+    d.x * d.y + d.y * d.z + d.z * d.x
 }
 
 impl<P: AsRef<[Vec3]>> Occluders for OccluderTree<'_, P> {
