@@ -15,10 +15,14 @@
 //! | [`point_to_disk_exact`] | the exact point-to-disk form factor, any orientation, clipped to the receiver's tangent plane |
 //! | [`point_to_disk_visible`] | the same times the caller's visibility `vis(r, s)` |
 //! | [`point_to_polygon`] | the exact point-to-polygon form factor (Lambert's contour sum), clipped to the receiver's tangent plane |
+//! | [`point_to_polygon_occluded`] | the same with opaque occluders in the way: the exact shadowed factor (the source minus the occluders' shadows, by polygon booleans in fixed capacity) |
+//! | [`OccluderTree`], [`segment_is_blocked`], [`Obstruction`] | many occluders in a caller's buffer; the segment test, and it as a [`Visibility`] |
 //! | [`point_to_polygon_many`] | the same for one source and many receivers (a map or a form-factor row), in vector lanes |
 //! | [`point_to_polygon_disks`] | a polygon as disks sampled over its area, one visibility query each |
 //! | [`polygon_to_polygon`], [`polygon_to_polygon_with`] | the form factor between two polygons (adaptive quadrature of the exact point factor over the receiver), with an error estimate |
+//! | [`polygon_to_polygon_occluded`], [`polygon_to_polygon_occluded_with`] | the same with occluders (adaptive quadrature of the exact occluded point factor), with an error estimate |
 //! | [`view_factor_matrix`], [`view_factor_rows`] | the view-factor matrix of a set of polygons (all rows or a range, with a per-pair visibility hook); [`matrix_report`] checks row sums and reciprocity |
+//! | [`view_factor_matrix_occluded`], [`view_factor_matrix_occluded_with`] | the matrix of a set that blocks its own views (a non-convex room, a box in a room), optionally with obstruction-only occluders |
 //! | [`clip_polygon`] | a polygon clipped to a half-space, into a fixed-capacity buffer |
 //! | [`is_wholly_behind`], [`pair_is_culled`] | whether a pair of one-sided polygons can be skipped |
 //! | [`with_visibility`] | an unoccluded form factor scaled by a coarse visibility estimate |
@@ -188,6 +192,8 @@ mod error;
 pub mod fast;
 mod lanes;
 mod math;
+mod occluded;
+mod occluder_tree;
 mod pair_rule;
 mod patch;
 mod plane;
@@ -198,12 +204,16 @@ mod point_to_polygon;
 mod point_to_polygon_many;
 mod polygon_normal;
 mod polygon_to_polygon;
+mod polygon_to_polygon_occluded;
+mod region;
 mod scale;
+mod segment;
 #[cfg(all(target_arch = "arm", not(target_abi = "eabihf")))]
 mod soft_sqrt;
 mod triangle_rule;
 mod vec3;
 mod view_factor_matrix;
+mod view_factor_matrix_occluded;
 mod visibility;
 mod winding;
 
@@ -215,6 +225,8 @@ pub use error::{Argument, Error, LocatedError};
 /// The fixed-capacity collections of [`clip_polygon`]'s output, re-exported
 /// so that `heapless::Vec<Vec3, N>` can be named without a dependency.
 pub use heapless;
+pub use occluded::{Occluders, point_to_polygon_occluded, point_to_polygon_occluded_by};
+pub use occluder_tree::{OccluderTree, TreeNode};
 pub use plane::PLANARITY_TOLERANCE;
 pub use point_to_disk::{point_to_disk, point_to_disk_visible};
 pub use point_to_disk_exact::point_to_disk_exact;
@@ -226,11 +238,18 @@ pub use polygon_to_polygon::{
     Estimate, LEAF_CAPACITY, Tolerance, polygon_to_polygon, polygon_to_polygon_in,
     polygon_to_polygon_with,
 };
+pub use polygon_to_polygon_occluded::{
+    polygon_to_polygon_occluded, polygon_to_polygon_occluded_with,
+};
+pub use segment::{Obstruction, segment_is_blocked};
 pub use vec3::Vec3;
 #[cfg(feature = "rayon")]
 pub use view_factor_matrix::view_factor_matrix_par;
 pub use view_factor_matrix::{
     MatrixReport, MatrixSummary, matrix_report, view_factor_matrix, view_factor_rows,
+};
+pub use view_factor_matrix_occluded::{
+    view_factor_matrix_occluded, view_factor_matrix_occluded_with,
 };
 pub use visibility::{Unoccluded, Visibility, with_visibility};
 pub use winding::reverse_winding;
