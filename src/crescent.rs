@@ -32,6 +32,7 @@
 //! a plain `f32` dot product (or a rounded unit normal) would blur.
 
 use crate::compensated::dot_accurate;
+use crate::kahan::KahanSum;
 use crate::math::Backend;
 use crate::plane::ReceiverFrame;
 use crate::scale::frame_length;
@@ -69,7 +70,7 @@ pub(crate) fn crescent_sum<M: Backend>(
     let &first = vertices.get(start)?;
     let height = |r: Vec3| dot_accurate(normal, r) / normal_len;
     let (mut a, mut ra, mut ha) = (first, Vec3::ZERO, 0.0_f32);
-    let (mut sum, mut mass) = (0.0_f32, 0.0_f32);
+    let (mut sum, mut mass) = (KahanSum::new(0.0), 0.0_f32);
     // The first vertex (which only starts the first edge), the others, and
     // the first again, by index: one copy of the loop and of its height.
     let mut j = start;
@@ -97,11 +98,12 @@ pub(crate) fn crescent_sum<M: Backend>(
                 (rb - piece, 0.0, piece, hb)
             };
             let d = arc::<M>(unit, r1, h1, e, h2)?;
-            sum += d;
+            sum.add(d);
             mass += d.abs();
         }
         (a, ra, ha) = (b, rb, hb);
     }
+    let sum = sum.value();
     (sum > 0.0 && mass <= MASS_RATIO * sum).then_some(sum)
 }
 

@@ -173,6 +173,7 @@ mod error;
 #[cfg(feature = "micromath")]
 #[cfg_attr(docsrs, doc(cfg(feature = "micromath")))]
 pub mod fast;
+mod kahan;
 mod lanes;
 mod math;
 mod plane;

@@ -49,6 +49,7 @@ use core::f32::consts::PI;
 use crate::compensated::cross_split;
 use crate::crescent::crescent_sum;
 use crate::error::Error;
+use crate::kahan::KahanSum;
 use crate::math::{Backend, Libm};
 use crate::plane::{ReceiverFrame, Scan};
 use crate::scale::{exponent_of, frame_length, frame_length_of, unit};
@@ -355,28 +356,40 @@ fn plain_sum<M: Backend>(frame: &ReceiverFrame, n: Vec3, vertices: &[Vec3]) -> O
     let (&last, _) = vertices.split_last()?;
     let mut a = last * pre;
     let mut ra = (a - p) * post;
-    let (mut sum, mut perimeter) = (0.0_f32, 0.0_f32);
-    for &b in vertices {
-        let b = b * pre;
-        let rb = (b - p) * post;
-        let e = (b - a) * post;
-        let c = ra.cross(e);
-        let c2 = c.length_squared();
-        if !(c2 >= 1.0e-30 && c2 * 4096.0 >= ra.length_squared() * e.length_squared()) {
-            return None;
+    let (mut sum, mut perimeter) = (KahanSum::new(0.0), 0.0_f32);
+    // Plain sums of up to BLOCK terms, compensated from block to block:
+    // a quad's sum is the plain one.
+    for block in vertices.chunks(BLOCK) {
+        let mut part = 0.0_f32;
+        for &b in block {
+            let b = b * pre;
+            let rb = (b - p) * post;
+            let e = (b - a) * post;
+            let c = ra.cross(e);
+            let c2 = c.length_squared();
+            if !(c2 >= 1.0e-30 && c2 * 4096.0 >= ra.length_squared() * e.length_squared()) {
+                return None;
+            }
+            let cl = M::sqrt(c2);
+            let theta = M::atan2(cl, ra.dot(rb));
+            part -= n.dot(c) / cl * theta;
+            perimeter += theta;
+            (a, ra) = (b, rb);
         }
-        let cl = M::sqrt(c2);
-        let theta = M::atan2(cl, ra.dot(rb));
-        sum -= n.dot(c) / cl * theta;
-        perimeter += theta;
-        (a, ra) = (b, rb);
+        sum.add(part);
     }
+    let sum = sum.value();
     if perimeter <= PLAIN_PERIMETER * sum {
         Some(unit_interval(sum * (0.5 / PI)))
     } else {
         None
     }
 }
+
+/// The most terms [`plain_sum`] adds in plain `f32` before the block's
+/// sum goes into the compensated total: its summation error is then below
+/// `(BLOCK + 2) ε` of the terms' magnitudes for any vertex count.
+const BLOCK: usize = 16;
 
 /// The largest ratio of the edges' angles' total to `Σ w θ = 2π F` for
 /// which [`plain_sum`] is kept. Beyond it the terms cancel: a small source
@@ -556,8 +569,9 @@ const SERIES_LIMIT: f32 = 1.5;
 /// sources straddling the horizon or small against their distance keep
 /// their accuracy.
 struct Sum {
-    segments: f32,
-    fan: f32,
+    /// `Σ w (θ − sin θ) − n · (uₐ × u_b)`, one term per piece, compensated:
+    /// a polygon of many vertices has as many terms.
+    total: KahanSum<f32>,
     /// The receiver's unit normal.
     n: Vec3,
     /// The anchor's unit direction `q̂`.
@@ -568,8 +582,7 @@ impl Sum {
     #[inline]
     fn new(n: Vec3, q: &Anchor) -> Sum {
         Sum {
-            segments: 0.0,
-            fan: 0.0,
+            total: KahanSum::new(0.0),
             n,
             q: q.dir,
         }
@@ -581,7 +594,7 @@ impl Sum {
     fn edge<M: Backend>(&mut self, (c, cl): (Vec3, f32), s: f32, d: f32, a: &Point, b: &Point) {
         if !(cl > 0.0) {
             // A degenerate edge through the receiver: no area.
-            self.fan += self.n.dot(a.u.cross(b.u));
+            self.total.add(-self.n.dot(a.u.cross(b.u)));
             return;
         }
         self.arc::<M>(-self.n.dot(c) / cl, c, M::atan2(s, d), a, b);
@@ -618,8 +631,8 @@ impl Sum {
     /// One piece of an arc: its segment and its chord's fan triangle.
     #[inline(always)]
     fn piece(&mut self, w: f32, theta: f32, a: &Point, b: &Point) {
-        self.segments += w * theta_minus_sin(theta);
-        self.fan += self.n.dot(a.u.cross(b.u));
+        self.total
+            .add(w * theta_minus_sin(theta) - self.n.dot(a.u.cross(b.u)));
     }
 
     /// [`arc`](Self::arc) for an arc halved `levels` times: its
@@ -681,7 +694,7 @@ impl Sum {
 
     #[inline]
     fn total(&self) -> f32 {
-        self.segments - self.fan
+        self.total.value()
     }
 }
 

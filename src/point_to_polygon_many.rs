@@ -35,6 +35,7 @@
 use core::f32::consts::PI;
 
 use crate::error::Error;
+use crate::kahan::KahanSum;
 use crate::lanes::{
     F, LANES, Mask, V3, atan2, dot_accurate, inverse_pow2, select, select3, sqrt, theta_minus_sin,
 };
@@ -559,8 +560,9 @@ struct Sums {
     n: V3,
     /// The anchors' unit directions `q̂`.
     q: V3,
-    segments: F,
-    fan: F,
+    /// `Σ w (θ − sin θ) − n · (uₐ × u_b)`, compensated (as the scalar
+    /// path's): a polygon of many vertices has as many terms.
+    total: KahanSum<F>,
     /// Lanes that need the scalar path.
     careful: Mask,
 }
@@ -589,8 +591,7 @@ impl Sums {
             seg = select(long, seg2, seg);
             tri = select(long, tri2, tri);
         }
-        self.segments = self.segments + select(m, seg, F::splat(0.0));
-        self.fan = self.fan + select(m, tri, F::splat(0.0));
+        self.total.add(select(m, seg - tri, F::splat(0.0)));
     }
 
     /// The horizon edge from `x` to `y` (in the tangent plane, weight ±1
@@ -768,7 +769,7 @@ fn crescent(source: &Source, p: V3, n: V3, m: V3, s: F, lanes: Mask) -> (F, Mask
     let mut ra = rel(first);
     let mut ha = height(ra);
     let mut a = first;
-    let (mut sum, mut mass) = (zero, zero);
+    let (mut sum, mut mass) = (KahanSum::new(zero), zero);
     let mut fail = Mask::splat(false);
     let mut tiny = Mask::splat(false);
     let next = vs.iter().skip(1).chain(core::iter::once(&first));
@@ -793,11 +794,12 @@ fn crescent(source: &Source, p: V3, n: V3, m: V3, s: F, lanes: Mask) -> (F, Mask
             fail = fail.or(ok.not().and(active));
             tiny = tiny.or(small.and(active));
             let d = select(active, d, zero);
-            sum = sum + d;
+            sum.add(d);
             mass = mass + d.abs();
         }
         (a, ra, ha) = (b, rb, hb);
     }
+    let sum = sum.value();
     let applies = sum
         .gt(zero)
         .and(mass.le(sum * MASS_RATIO))
@@ -908,8 +910,7 @@ fn regrouped(source: &Source, p: V3, n: V3, s: F, lit: Mask) -> (F, Mask) {
     let mut sums = Sums {
         n,
         q: q.dir,
-        segments: zero,
-        fan: zero,
+        total: KahanSum::new(zero),
         careful,
     };
     // Stream the clip round the polygon from vertex 0; an exit pairs with
@@ -986,7 +987,7 @@ fn regrouped(source: &Source, p: V3, n: V3, s: F, lit: Mask) -> (F, Mask) {
     if close.any() {
         sums.horizon(close, &exit, &entry);
     }
-    let total = sums.segments - sums.fan;
+    let total = sums.total.value();
     let f = (total * (0.5 / PI)).map(unit_interval);
     // No NaN ever leaves: a non-finite sum (not expected on the lanes'
     // domain) goes to the scalar path.
