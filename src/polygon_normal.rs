@@ -77,42 +77,280 @@ pub fn polygon_normal(vertices: &[Vec3]) -> Result<Vec3, Error> {
 
 /// Whether no two edges meet except neighbours at their shared vertex,
 /// in the plane coordinates that drop `m`'s largest component.
+///
+/// The same pairs are decided as by testing every pair of edges, by the
+/// same [`segments_meet`], but only where they can meet: the edges are
+/// grouped into runs of consecutive edges (a binary hierarchy of runs of
+/// [`LEAF`], 2 [`LEAF`], 4 [`LEAF`], … edges, implicit in the indices, no
+/// storage), and two runs whose bounding boxes are apart are skipped
+/// whole. A pair that `segments_meet` finds meeting (crossing, or touching
+/// within rounding) has overlapping closed bounding boxes, and so has
+/// every pair of runs holding it: nothing is missed. Each pair of sibling
+/// runs is visited depth first, the larger split, with a fixed stack.
 fn is_simple(vertices: &[Vec3], m: Vec3) -> bool {
-    let (ax, ay, az) = (m.x.abs(), m.y.abs(), m.z.abs());
-    let project = |v: Vec3| -> (f32, f32) {
-        if az >= ax && az >= ay {
-            (v.x, v.y)
-        } else if ax >= ay {
-            (v.y, v.z)
-        } else {
-            (v.z, v.x)
-        }
-    };
+    let outline = Outline::new(vertices, m);
     let n = vertices.len();
-    let edge = |i: usize| {
-        let a = vertices.get(i).copied().unwrap_or(Vec3::ZERO);
-        let b = vertices.get((i + 1) % n).copied().unwrap_or(Vec3::ZERO);
-        (project(a), project(b))
-    };
     for i in 0..n {
-        let (a, b) = edge(i);
-        // The next edge: it may only share the vertex b, not fold back.
-        let (_, c) = edge((i + 1) % n);
+        let (a, b, c) = (outline.point(i), outline.point(i + 1), outline.point(i + 2));
+        // The next edge may only share the vertex b, not fold back.
         if orientation(a, b, c) == 0 && folds_back(a, b, c) {
             return false;
         }
-        for j in (i + 2)..n {
-            // Edges i and j are neighbours when j is i's predecessor.
-            if i == 0 && j == n - 1 {
-                continue;
-            }
-            let (c, d) = edge(j);
-            if segments_meet(a, b, c, d) {
+    }
+    // Within each leaf run, then between the two halves of every larger
+    // run, level by level.
+    let mut level = 0_u32;
+    while let Some(size) = LEAF.checked_shl(level) {
+        let count = n.div_ceil(size);
+        for i in 0..count {
+            let run = Run { level, index: i };
+            let meets = match run.halves() {
+                None => outline.meet_within(run.edges(n)),
+                Some((left, right)) => !right.is_empty(n) && outline.runs_meet(left, right),
+            };
+            if meets {
                 return false;
             }
         }
+        if count <= 1 {
+            break;
+        }
+        level += 1;
     }
     true
+}
+
+/// The edges in the smallest runs of [`is_simple`]'s hierarchy, tested
+/// pair by pair: 8.
+const LEAF: usize = 8;
+
+/// The most pairs of runs waiting in [`Outline::runs_meet`]'s stack. Each
+/// split adds one; a chain of splits is at most as long as the two runs'
+/// levels together, 46 for up to `8 · 2²³` (6.7e7) edges. Past that the
+/// pair that does not fit is tested edge by edge (the same result, more
+/// work).
+const STACK: usize = 48;
+
+/// A run of consecutive edges: `LEAF · 2^level` of them from edge
+/// `index · LEAF · 2^level` (fewer at the end of the polygon).
+#[derive(Clone, Copy)]
+struct Run {
+    level: u32,
+    index: usize,
+}
+
+impl Run {
+    /// The edge indices `[start, end)`, within `0..n`.
+    fn edges(self, n: usize) -> (usize, usize) {
+        let size = LEAF.checked_shl(self.level).unwrap_or(usize::MAX);
+        let start = self.index.saturating_mul(size).min(n);
+        (start, start.saturating_add(size).min(n))
+    }
+
+    fn is_empty(self, n: usize) -> bool {
+        let (start, end) = self.edges(n);
+        start >= end
+    }
+
+    /// Its two halves, or `None` for a leaf.
+    fn halves(self) -> Option<(Run, Run)> {
+        let level = self.level.checked_sub(1)?;
+        let index = self.index.saturating_mul(2);
+        Some((
+            Run { level, index },
+            Run {
+                level,
+                index: index.saturating_add(1),
+            },
+        ))
+    }
+}
+
+/// A polygon's vertices projected to the plane of two coordinates.
+struct Outline<'a> {
+    vertices: &'a [Vec3],
+    /// Which coordinate is dropped: 0 (x), 1 (y) or 2 (z).
+    drop: u8,
+}
+
+/// The chords of two runs and their normals: the axes, besides `x` and
+/// `y`, along which [`Outline::apart`] looks for a gap.
+const AXES: usize = 4;
+
+/// A run's vertices' smallest and largest values along `x`, `y` and the
+/// [`AXES`], and their largest coordinate magnitude.
+struct Extent {
+    lo: [f32; AXES + 2],
+    hi: [f32; AXES + 2],
+    big: f32,
+}
+
+impl Outline<'_> {
+    /// Drops the largest component of `m`.
+    fn new(vertices: &[Vec3], m: Vec3) -> Outline<'_> {
+        let (ax, ay, az) = (m.x.abs(), m.y.abs(), m.z.abs());
+        let drop = if az >= ax && az >= ay {
+            2
+        } else if ax >= ay {
+            0
+        } else {
+            1
+        };
+        Outline { vertices, drop }
+    }
+
+    /// Vertex `i` (modulo the count), projected.
+    fn point(&self, i: usize) -> (f32, f32) {
+        let n = self.vertices.len().max(1);
+        let v = self.vertices.get(i % n).copied().unwrap_or(Vec3::ZERO);
+        match self.drop {
+            2 => (v.x, v.y),
+            0 => (v.y, v.z),
+            _ => (v.z, v.x),
+        }
+    }
+
+    /// Whether edges `i` and `j` (from vertex `i` to `i + 1`) are
+    /// neighbours: they share a vertex by construction.
+    fn neighbours(&self, i: usize, j: usize) -> bool {
+        let n = self.vertices.len();
+        let (lo, hi) = if i < j { (i, j) } else { (j, i) };
+        hi - lo == 1 || (lo == 0 && hi + 1 == n)
+    }
+
+    /// Whether edges `i` and `j`, not neighbours, meet.
+    fn edges_meet(&self, i: usize, j: usize) -> bool {
+        i != j
+            && !self.neighbours(i, j)
+            && segments_meet(
+                self.point(i),
+                self.point(i + 1),
+                self.point(j),
+                self.point(j + 1),
+            )
+    }
+
+    /// Whether two edges of the range `[start, end)` meet.
+    fn meet_within(&self, (start, end): (usize, usize)) -> bool {
+        (start..end).any(|i| (i + 1..end).any(|j| self.edges_meet(i, j)))
+    }
+
+    /// Whether an edge of `a` meets one of `b`, edge by edge.
+    fn meet_between(&self, (a0, a1): (usize, usize), (b0, b1): (usize, usize)) -> bool {
+        (a0..a1).any(|i| (b0..b1).any(|j| self.edges_meet(i, j)))
+    }
+
+    /// The direction from the first vertex of the edges `[start, end)` to
+    /// the last, `(0, 0)` when it is not finite.
+    fn chord(&self, (start, end): (usize, usize)) -> (f32, f32) {
+        let (a, b) = (self.point(start), self.point(end));
+        let d = (b.0 - a.0, b.1 - a.1);
+        if d.0.is_finite() && d.1.is_finite() {
+            d
+        } else {
+            (0.0, 0.0)
+        }
+    }
+
+    /// The extents of the vertices `start ..= end` of the edges
+    /// `[start, end)` along the axes `x`, `y` and each of `axes`.
+    fn extent(&self, (start, end): (usize, usize), axes: &[(f32, f32); AXES]) -> Extent {
+        let mut e = Extent {
+            lo: [f32::INFINITY; AXES + 2],
+            hi: [f32::NEG_INFINITY; AXES + 2],
+            big: 0.0,
+        };
+        for i in start..=end {
+            let (x, y) = self.point(i);
+            let along = |d: &(f32, f32)| d.0 * x + d.1 * y;
+            let values = [x, y].into_iter().chain(axes.iter().map(along));
+            for ((lo, hi), v) in e.lo.iter_mut().zip(e.hi.iter_mut()).zip(values) {
+                *lo = lo.min(v);
+                *hi = hi.max(v);
+            }
+            e.big = e.big.max(x.abs()).max(y.abs());
+        }
+        e
+    }
+
+    /// Whether no edge of `[a0, a1)` can meet one of `[b0, b1)`: their
+    /// vertices' extents are apart along `x` or `y` (exact comparisons) or
+    /// along a run's chord or its normal, by more than the rounding of the
+    /// projections and of the orientation tests. Closed segments that
+    /// meet, or come within the rounding of the orientation tests, have
+    /// extents that overlap (within that allowance) along every axis, so
+    /// no pair that [`segments_meet`] would find meeting is skipped.
+    fn apart(&self, a: (usize, usize), b: (usize, usize)) -> bool {
+        let (ua, ub) = (self.chord(a), self.chord(b));
+        let axes = [ua, (-ua.1, ua.0), ub, (-ub.1, ub.0)];
+        let (ea, eb) = (self.extent(a, &axes), self.extent(b, &axes));
+        let big = ea.big.max(eb.big);
+        let slack = |k: usize| -> f32 {
+            match k.checked_sub(2).and_then(|j| axes.get(j)) {
+                // Each projection is within 2ε |d|₁ big of exact (plus the
+                // subnormal floor), and a contact that the orientation
+                // tests accept within rounding may leave a vertex up to
+                // about 46ε big off the other segment: 64ε |d|₁ big covers
+                // both runs' rounding and the contact.
+                Some(d) => 64.0 * f32::EPSILON * (d.0.abs() + d.1.abs()) * big + f32::MIN_POSITIVE,
+                None => 0.0,
+            }
+        };
+        (0..AXES + 2).any(|k| {
+            let m = slack(k);
+            let (Some(&alo), Some(&ahi), Some(&blo), Some(&bhi)) =
+                (ea.lo.get(k), ea.hi.get(k), eb.lo.get(k), eb.hi.get(k))
+            else {
+                return false;
+            };
+            ahi + m < blo || bhi + m < alo
+        })
+    }
+
+    /// Whether an edge of run `a` meets one of run `b` (disjoint runs):
+    /// pairs of runs whose boxes overlap are split, the larger first, down
+    /// to leaves tested edge by edge.
+    fn runs_meet(&self, a: Run, b: Run) -> bool {
+        let n = self.vertices.len();
+        let mut stack = [(a, b); STACK];
+        let mut waiting = 1_usize;
+        while let Some(top) = waiting.checked_sub(1) {
+            waiting = top;
+            let Some(&(a, b)) = stack.get(top) else {
+                break;
+            };
+            let (ea, eb) = (a.edges(n), b.edges(n));
+            if ea.0 >= ea.1 || eb.0 >= eb.1 {
+                continue;
+            }
+            if self.apart(ea, eb) {
+                continue;
+            }
+            // Split the larger run (either, when both are leaves).
+            let split = if a.level >= b.level {
+                a.halves().map(|(l, r)| ((l, b), (r, b)))
+            } else {
+                b.halves().map(|(l, r)| ((a, l), (a, r)))
+            };
+            match split {
+                Some((first, second)) if waiting + 2 <= STACK => {
+                    if let Some(slot) = stack.get_mut(waiting) {
+                        *slot = second;
+                    }
+                    if let Some(slot) = stack.get_mut(waiting + 1) {
+                        *slot = first;
+                    }
+                    waiting += 2;
+                }
+                _ => {
+                    if self.meet_between(ea, eb) {
+                        return true;
+                    }
+                }
+            }
+        }
+        false
+    }
 }
 
 /// The sign of the turn `a → b → c`: 1, −1, or 0 when the `f32`

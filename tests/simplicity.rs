@@ -1,0 +1,282 @@
+//! The simplicity test of `polygon_normal` against an exact oracle, and
+//! its cost on polygons of 10⁵ vertices.
+//!
+//! The oracle tests every pair of edges in exact integer arithmetic on
+//! small integer coordinates (where the crate's `f32` orientation tests are
+//! exact too, so both must agree on every polygon, touching and collinear
+//! contacts included). `cargo test --release --test simplicity --
+//! --nocapture` prints the times.
+
+mod common;
+
+use common::Rng;
+use formfactor::{Error, Vec3, polygon_normal};
+use std::f64::consts::PI;
+use std::time::Instant;
+
+type P = (i64, i64);
+
+fn orient(a: P, b: P, c: P) -> i64 {
+    ((b.0 - a.0) * (c.1 - a.1) - (b.1 - a.1) * (c.0 - a.0)).signum()
+}
+
+/// `c` within the closed box of `a`, `b` (for collinear points: on the
+/// segment).
+fn on(a: P, b: P, c: P) -> bool {
+    c.0 >= a.0.min(b.0) && c.0 <= a.0.max(b.0) && c.1 >= a.1.min(b.1) && c.1 <= a.1.max(b.1)
+}
+
+fn meet(a: P, b: P, c: P, d: P) -> bool {
+    let (o1, o2, o3, o4) = (
+        orient(a, b, c),
+        orient(a, b, d),
+        orient(c, d, a),
+        orient(c, d, b),
+    );
+    (o1 * o2 < 0 && o3 * o4 < 0)
+        || (o1 == 0 && on(a, b, c))
+        || (o2 == 0 && on(a, b, d))
+        || (o3 == 0 && on(c, d, a))
+        || (o4 == 0 && on(c, d, b))
+}
+
+/// Exact: no two edges meet except neighbours at their shared vertex, and
+/// no edge folds back over the next.
+fn simple_exact(p: &[P]) -> bool {
+    let n = p.len();
+    let e = |i: usize| (p[i % n], p[(i + 1) % n]);
+    for i in 0..n {
+        let ((a, b), (_, c)) = (e(i), e(i + 1));
+        // Collinear with c back over a → b.
+        if orient(a, b, c) == 0 && (b.0 - a.0) * (c.0 - b.0) + (b.1 - a.1) * (c.1 - b.1) < 0 {
+            return false;
+        }
+        for j in i + 2..n {
+            if i == 0 && j == n - 1 {
+                continue;
+            }
+            let ((a, b), (c, d)) = (e(i), e(j));
+            if meet(a, b, c, d) {
+                return false;
+            }
+        }
+    }
+    true
+}
+
+fn to_vec3(p: &[P]) -> Vec<Vec3> {
+    p.iter()
+        .map(|&(x, y)| Vec3::new(x as f32, y as f32, 3.0))
+        .collect()
+}
+
+#[test]
+fn agrees_with_the_exact_oracle_on_random_integer_polygons() {
+    // Random vertices on a small grid: many crossings, touches, collinear
+    // overlaps and repeated vertices; up to 40 vertices so that the
+    // hierarchy of runs (8, 16, 32 edges) is exercised.
+    let mut rng = Rng(0x5150_11c1);
+    let (mut simple, mut refused) = (0, 0);
+    let cases = if cfg!(debug_assertions) {
+        20_000
+    } else {
+        200_000
+    };
+    for case in 0..cases {
+        let n = 3 + (rng.next_u64() % 38) as usize;
+        let grid = 2 + (rng.next_u64() % 12) as i64;
+        let p: Vec<P> = (0..n)
+            .map(|_| {
+                (
+                    (rng.next_u64() % grid as u64) as i64,
+                    (rng.next_u64() % grid as u64) as i64,
+                )
+            })
+            .collect();
+        let got = polygon_normal(&to_vec3(&p));
+        match got {
+            Ok(_) | Err(Error::SelfIntersecting) => {
+                let want = simple_exact(&p);
+                assert_eq!(got.is_ok(), want, "case {case}: {p:?}: {got:?}");
+                if want {
+                    simple += 1;
+                } else {
+                    refused += 1;
+                }
+            }
+            Err(_) => {} // zero area: no simplicity decision
+        }
+    }
+    // Both outcomes are exercised.
+    assert!(
+        simple > 100 && refused > 100,
+        "simple {simple}, refused {refused}"
+    );
+}
+
+#[test]
+fn agrees_with_the_exact_oracle_on_perturbed_simple_polygons() {
+    // Star-shaped simple polygons on a fine grid (simple by construction,
+    // up to 200 vertices), then one vertex moved: sometimes a new crossing
+    // far away in the vertex order, sometimes still simple.
+    let mut rng = Rng(77);
+    let (mut simple, mut refused) = (0, 0);
+    let cases = if cfg!(debug_assertions) {
+        2_000
+    } else {
+        20_000
+    };
+    for case in 0..cases {
+        let n = 3 + (rng.next_u64() % 198) as usize;
+        let mut p: Vec<P> = (0..n)
+            .map(|k| {
+                let t = 2.0 * PI * (k as f64 + 0.5 * rng.unit()) / n as f64;
+                let r = rng.range(200.0, 1000.0);
+                ((r * t.cos()).round() as i64, (r * t.sin()).round() as i64)
+            })
+            .collect();
+        if case % 2 == 1 {
+            let k = (rng.next_u64() % n as u64) as usize;
+            p[k] = (
+                (rng.range(-1000.0, 1000.0)) as i64,
+                (rng.range(-1000.0, 1000.0)) as i64,
+            );
+        }
+        let got = polygon_normal(&to_vec3(&p));
+        if matches!(got, Ok(_) | Err(Error::SelfIntersecting)) {
+            let want = simple_exact(&p);
+            assert_eq!(got.is_ok(), want, "case {case}: {p:?}: {got:?}");
+            if want {
+                simple += 1;
+            } else {
+                refused += 1;
+            }
+        }
+    }
+    assert!(
+        simple > 100 && refused > 100,
+        "simple {simple}, refused {refused}"
+    );
+}
+
+/// A regular n-gon of radius 1 (every other vertex at `inner` when given:
+/// a star with n / 2 spikes), counter-clockwise seen from +z.
+fn ngon(n: usize, inner: Option<f64>) -> Vec<Vec3> {
+    (0..n)
+        .map(|k| {
+            let t = 2.0 * PI * k as f64 / n as f64;
+            let r = match inner {
+                Some(f) if k % 2 == 1 => f,
+                _ => 1.0,
+            };
+            Vec3::new((r * t.cos()) as f32, (r * t.sin()) as f32, 0.5)
+        })
+        .collect()
+}
+
+/// A star of `spikes` spikes (radius 0.4 to 1), each straight side cut
+/// into `per` edges.
+fn subdivided_star(spikes: usize, per: usize) -> Vec<Vec3> {
+    let corner = |k: usize| {
+        let t = PI * k as f64 / spikes as f64;
+        let r = if k % 2 == 0 { 1.0 } else { 0.4 };
+        (r * t.cos(), r * t.sin())
+    };
+    let mut v = Vec::new();
+    for k in 0..2 * spikes {
+        let (a, b) = (corner(k), corner(k + 1));
+        for j in 0..per {
+            let s = j as f64 / per as f64;
+            v.push(Vec3::new(
+                (a.0 + s * (b.0 - a.0)) as f32,
+                (a.1 + s * (b.1 - a.1)) as f32,
+                0.5,
+            ));
+        }
+    }
+    v
+}
+
+/// A gear: `teeth` teeth of `per` vertices each (radius 0.9 to 1).
+fn gear(teeth: usize, per: usize) -> Vec<Vec3> {
+    let n = teeth * per;
+    (0..n)
+        .map(|k| {
+            let t = 2.0 * PI * k as f64 / n as f64;
+            let r = if (k % per) < per / 2 { 1.0 } else { 0.9 };
+            Vec3::new((r * t.cos()) as f32, (r * t.sin()) as f32, 0.5)
+        })
+        .collect()
+}
+
+/// A spiral strip of `turns` turns, `n` vertices: out along one arm, back
+/// along the other (simple; every stretch of edges lies beside others).
+fn spiral(n: usize, turns: f64) -> Vec<Vec3> {
+    let half = n / 2;
+    let arm = |k: usize, offset: f64| {
+        let s = k as f64 / half as f64;
+        let t = 2.0 * PI * turns * s;
+        let r = 0.1 + s + offset;
+        Vec3::new((r * t.cos()) as f32, (r * t.sin()) as f32, 0.5)
+    };
+    let width = 0.5 / turns;
+    let mut v: Vec<Vec3> = (0..half).map(|k| arm(k, 0.0)).collect();
+    v.extend((0..half).rev().map(|k| arm(k, width)));
+    v
+}
+
+fn timed(name: &str, poly: &[Vec3], want_simple: bool) -> f64 {
+    let start = Instant::now();
+    let got = polygon_normal(poly);
+    let seconds = start.elapsed().as_secs_f64();
+    println!(
+        "polygon_normal on a {name} of {} vertices: {:.2} ms, {:?}",
+        poly.len(),
+        seconds * 1e3,
+        got.map(|_| "simple")
+    );
+    assert_eq!(got.is_ok(), want_simple, "{name}: {got:?}");
+    seconds
+}
+
+#[test]
+fn many_vertices_are_decided_fast() {
+    let n = if cfg!(debug_assertions) {
+        10_000
+    } else {
+        100_000
+    };
+    let mut worst = 0.0_f64;
+    worst = worst.max(timed("regular polygon", &ngon(n, None), true));
+    worst = worst.max(timed(
+        "star of 100 spikes",
+        &subdivided_star(100, n / 200),
+        true,
+    ));
+    worst = worst.max(timed("gear", &gear(n / 50, 50), true));
+    // A crossing far apart in the vertex order: the last vertex pulled
+    // across the first edges; and a bow-tie (two vertices swapped).
+    let mut crossed = ngon(n, None);
+    if let Some(last) = crossed.last_mut() {
+        *last = Vec3::new(-1.5, 0.0, 0.5);
+    }
+    worst = worst.max(timed("regular polygon, one vertex across", &crossed, false));
+    let mut swapped = gear(n / 50, 50);
+    swapped.swap(n / 4, 3 * n / 4);
+    worst = worst.max(timed("gear, two vertices swapped", &swapped, false));
+    // The quadratic test took 34 s on a 10⁵-gon; allow a slow shared host.
+    if !cfg!(debug_assertions) {
+        assert!(worst < 1.0, "worst {worst} s");
+    }
+    // The hierarchy's hard cases, where stretches of consecutive edges lie
+    // beside many others: a spiral strip (cost about turns · n), and a
+    // zigzag star of n / 2 spikes 0.2 long, 6e-5 rad apart (every edge
+    // within 0.2 of about 3 % of the others: cost about 0.03 n² / 2 pair
+    // tests; 4 s against the quadratic test's 34 s). Below the quadratic
+    // test's time, on a slow shared host.
+    timed("spiral strip of 20 turns", &spiral(n, 20.0), true);
+    let zigzag = timed("zigzag star", &ngon(n, Some(0.8)), true);
+    if !cfg!(debug_assertions) {
+        assert!(zigzag < 20.0, "zigzag {zigzag} s");
+    }
+}
