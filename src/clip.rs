@@ -46,6 +46,14 @@ use crate::vec3::Vec3;
 /// for a zero `plane_normal`, and [`Error::CapacityExceeded`] when the
 /// output needs more than `N` vertices (never a silent truncation).
 ///
+/// # Cost
+///
+/// Linear in the vertex count `n`: two passes over the vertices (the
+/// finiteness and overflow checks, then the clip), one height per vertex
+/// and one interpolation per crossing edge; the output, at most `N`
+/// vertices (`1.5 n` at most for any input), lives in the returned
+/// `heapless::Vec`.
+///
 /// # Example
 ///
 /// ```

@@ -1,6 +1,7 @@
 //! A polygon approximated as a set of disks, one visibility query each.
 
 use crate::error::Error;
+use crate::kahan::KahanSum;
 use crate::math::{Backend, Libm};
 use crate::plane::{ReceiverFrame, check_vertices, polygon_normal};
 use crate::point_to_point::{HEADROOM, Separation, pair};
@@ -53,10 +54,16 @@ use crate::visibility::{Visibility, checked_fraction};
 ///
 /// # Cost
 ///
-/// `(n − 2) · subdivisions²` disk evaluations and as many visibility
-/// queries, each disk about one [`point_to_disk`](crate::point_to_disk)
-/// (the README's Cortex-M table gives its instruction count). At the cap,
-/// a quad is 131 072 disks: bound `subdivisions` by what a watchdog allows.
+/// `(n − 2) · subdivisions²` disk evaluations for `n` vertices and as many
+/// visibility queries, each disk about one
+/// [`point_to_disk`](crate::point_to_disk) (the README's Cortex-M table
+/// gives its instruction count), after an `O(n)` validation. At the cap, a
+/// quad is 131 072 disks: bound `subdivisions` by what a watchdog allows.
+/// The disks' sum is compensated (Kahan's summation), so its rounding
+/// stays about `2ε` of the terms whatever their count: on a 10⁵-gon at 16
+/// subdivisions (2.6e7 disks) the result is within 2.1e-4 of the exact
+/// value, the method's own error, where a plain `f32` sum lost 2.5 %
+/// (`cargo test --release --test many_vertices disk -- --nocapture`).
 pub fn point_to_polygon_disks<V: Visibility + ?Sized>(
     receiver: Vec3,
     receiver_normal: Vec3,
@@ -146,7 +153,9 @@ pub(crate) fn sampled<M: Backend>(
         return Err(Error::TooFewVertices);
     };
     let r0 = rel(w0);
-    let mut sum = 0.0_f32;
+    // Compensated: (n − 2) · subdivisions² terms (2.6e7 for a 10⁵-gon at
+    // 16 subdivisions, where a plain f32 sum lost 2.5 %).
+    let mut sum = KahanSum::new(0.0);
     for (&w1, &w2) in rest.iter().zip(rest.iter().skip(1)) {
         let (e1, e2) = (rel(w1) - r0, rel(w2) - r0);
         let t = e1.cross(e2);
@@ -179,12 +188,14 @@ pub(crate) fn sampled<M: Backend>(
             let row = k.saturating_sub(i);
             for j in 0..row {
                 let (fi, fj) = (i as f32, j as f32);
-                sum += orientation * disk((fi + 1.0 / 3.0) * inv_k, (fj + 1.0 / 3.0) * inv_k)?;
+                sum.add(orientation * disk((fi + 1.0 / 3.0) * inv_k, (fj + 1.0 / 3.0) * inv_k)?);
                 if j.saturating_add(1) < row {
-                    sum += orientation * disk((fi + 2.0 / 3.0) * inv_k, (fj + 2.0 / 3.0) * inv_k)?;
+                    sum.add(
+                        orientation * disk((fi + 2.0 / 3.0) * inv_k, (fj + 2.0 / 3.0) * inv_k)?,
+                    );
                 }
             }
         }
     }
-    Ok(unit_interval(sum))
+    Ok(unit_interval(sum.value()))
 }

@@ -130,6 +130,32 @@ use crate::vec3::Vec3;
 ///   (no cancellation: the fan terms are formed from anchor-relative
 ///   coordinates), and so do edges passing close to the receiving point
 ///   (the clip points are formed from the edge's moment `rₐ × e`).
+/// - any vertex count from 3 to at least 10⁵ (tessellated disks, CAD
+///   outlines): the contour sums are compensated (Kahan's summation), so
+///   the sum of `n` terms adds about `2ε` of their magnitudes, not `n ε`.
+///   On regular n-gons and 0.6-ratio stars of 3 to 10⁵ vertices, wholly
+///   above the tangent plane, clipped steeply, low across the horizon (the
+///   crescent sum) and wide (`F` = 0.81), every result within
+///   `64 (ulp + 2⁻²⁴)` of the exact `f64` form factor (the closed form of a
+///   regular n-gon seen from its axis, or an `f64` contour sum on the same
+///   vertices): at most 3.0e-6 relative, about 1/15 of the bound (the
+///   coaxial 10⁵-gon of radius 0.5 at height 1: 1.5e-8, where a plain sum
+///   drifted to 3.5e-4); `cargo test --release --test many_vertices --
+///   --nocapture` prints every figure. The remaining growth with `n` (a
+///   random walk of the fan terms' rounding, at most 3e-6 at 10⁵) stays
+///   well inside the bound through 10⁵ vertices; beyond that it is not
+///   measured.
+///
+/// # Cost
+///
+/// Linear in the vertex count `n`, with no allocation: one pass over the
+/// vertices for the validation, the frame and the survey, and one for the
+/// sum (two, where the plain sum gives way to the regrouped one), each edge
+/// one square root and one `atan2` (the crescent sum: a six-point rule per
+/// edge instead). Measured by `examples/accuracy/scripts/bench.sh`
+/// (callgrind, x86-64): 1648 instructions for a quad in front of the
+/// receiver, 2657 for a clipped quad, 3276 on the report's generic mix of 3–8
+/// vertices; the README's Cortex-M table has the firmware figures.
 ///
 /// # Example
 ///

@@ -86,8 +86,19 @@ use crate::vec3::Vec3;
 /// receiver within `8 × floor + 64 (ulp + 2⁻²⁴)` (at most 0.50 of it, in
 /// the near-edge family, as the scalar function), and at most `3 · 10⁻⁷`
 /// from [`point_to_polygon`]'s result (`1.8 · 10⁻⁷` on the maps and rows).
+/// The bound holds for any vertex count from 3 to at least 10⁵: the
+/// lanes' regrouped and crescent sums are compensated as the scalar
+/// function's are (with a plain sum a wide 10⁵-gon reached 1.4e-5
+/// relative, over its bound of 9.4e-6); on the n-gons and stars of
+/// `tests/many_vertices.rs` every result within `64 (ulp + 2⁻²⁴)` of the
+/// exact `f64` value, at most 3.0e-6 relative (`cargo test --release
+/// --test many_vertices -- --nocapture`).
 ///
 /// # Cost
+///
+/// Linear in the vertex count `n` per receiver: the source is validated
+/// once (`O(n)`), then each chunk of receivers takes one survey pass and
+/// one sum pass over the vertices (`O(n)` per receiver, in the lanes).
 ///
 /// Measured by the `throughput` bin of `examples/accuracy` (wall-clock,
 /// best of 25 interleaved rounds; the README has the table): in a default

@@ -36,13 +36,31 @@ use crate::vec3::Vec3;
 ///
 /// # Cost
 ///
+/// The validation is linear in the vertex count `n`. The simplicity test
+/// groups the edges into runs of 8, 16, 32, … consecutive edges and
+/// compares two runs edge by edge only where their vertices' extents
+/// overlap along `x`, `y`, and both runs' chords and chord normals; each
+/// pair of edges is tested at most once, by the same orientation tests as
+/// every pair would be. Where stretches of consecutive edges are thin or
+/// compact (tessellated curves, stars, gears, CAD outlines) each run
+/// overlaps a bounded number of others at every level, and the cost grows
+/// as `n log n`; where stretches lie beside many others it grows with
+/// their number (a spiral strip of `t` turns: about `t n`), up to the
+/// `n (n − 3) / 2` pairs of the worst case. No allocation: a fixed stack
+/// of 48 pairs of runs (384 bytes on 32-bit targets). Measured on 10⁵
+/// vertices (`cargo test --release --test simplicity -- --nocapture`, a
+/// shared 2-core x86-64 host): a regular polygon, a 100-spike star with
+/// subdivided sides, a gear of 2000 teeth and a zigzag star of 50 000
+/// spikes each 0.04–0.05 s, a spiral strip of 20 turns 0.3 s (testing
+/// every pair took 34 s on the regular polygon, 139 s on the same loaded
+/// host).
+///
 /// The form factors do not run this check on every call: with the
-/// validation it repeats it costs 0.71 of a
-/// [`point_to_polygon`](crate::point_to_polygon) call on a quad (1196
-/// x86-64 instructions) and 0.80 on the report's generic mix of 3–8
-/// vertices, as `examples/accuracy/scripts/bench.sh` measures; the
-/// simplicity test alone grows as the `n (n − 3) / 2` pairs of edges.
-/// Validate a polygon once, where it is built.
+/// validation it repeats it costs 1.05 of a
+/// [`point_to_polygon`](crate::point_to_polygon) call on a quad (1726
+/// x86-64 instructions) and 1.10 on the report's generic mix of 3–8
+/// vertices, as `examples/accuracy/scripts/bench.sh` measures. Validate a
+/// polygon once, where it is built.
 ///
 /// # Example
 ///
@@ -90,12 +108,14 @@ pub fn polygon_normal(vertices: &[Vec3]) -> Result<Vec3, Error> {
 fn is_simple(vertices: &[Vec3], m: Vec3) -> bool {
     let outline = Outline::new(vertices, m);
     let n = vertices.len();
+    let (mut a, mut b) = (outline.point(0), outline.point(1));
     for i in 0..n {
-        let (a, b, c) = (outline.point(i), outline.point(i + 1), outline.point(i + 2));
+        let c = outline.point(i + 2);
         // The next edge may only share the vertex b, not fold back.
         if orientation(a, b, c) == 0 && folds_back(a, b, c) {
             return false;
         }
+        (a, b) = (b, c);
     }
     // Within each leaf run, then between the two halves of every larger
     // run, level by level.
@@ -199,10 +219,11 @@ impl Outline<'_> {
         Outline { vertices, drop }
     }
 
-    /// Vertex `i` (modulo the count), projected.
+    /// Vertex `i` (for `i < 2n`: `i − n` from `n` on), projected.
     fn point(&self, i: usize) -> (f32, f32) {
-        let n = self.vertices.len().max(1);
-        let v = self.vertices.get(i % n).copied().unwrap_or(Vec3::ZERO);
+        let n = self.vertices.len();
+        let i = if i >= n { i - n } else { i };
+        let v = self.vertices.get(i).copied().unwrap_or(Vec3::ZERO);
         match self.drop {
             2 => (v.x, v.y),
             0 => (v.y, v.z),
@@ -218,26 +239,40 @@ impl Outline<'_> {
         hi - lo == 1 || (lo == 0 && hi + 1 == n)
     }
 
-    /// Whether edges `i` and `j`, not neighbours, meet.
-    fn edges_meet(&self, i: usize, j: usize) -> bool {
-        i != j
-            && !self.neighbours(i, j)
-            && segments_meet(
-                self.point(i),
-                self.point(i + 1),
-                self.point(j),
-                self.point(j + 1),
-            )
+    /// Whether edge `i` (from `p` to `q`) meets an edge of `[b0, b1)`
+    /// other than itself and its neighbours.
+    fn edge_meets(
+        &self,
+        i: usize,
+        (p, q): ((f32, f32), (f32, f32)),
+        (b0, b1): (usize, usize),
+    ) -> bool {
+        let mut c = self.point(b0);
+        for j in b0..b1 {
+            let d = self.point(j + 1);
+            if i != j && !self.neighbours(i, j) && segments_meet(p, q, c, d) {
+                return true;
+            }
+            c = d;
+        }
+        false
     }
 
-    /// Whether two edges of the range `[start, end)` meet.
+    /// Whether two edges of the range `[start, end)` meet (edge `i`
+    /// against `i + 2` on: `i + 1` is its neighbour).
     fn meet_within(&self, (start, end): (usize, usize)) -> bool {
-        (start..end).any(|i| (i + 1..end).any(|j| self.edges_meet(i, j)))
+        (start..end).any(|i| {
+            let edge = (self.point(i), self.point(i + 1));
+            self.edge_meets(i, edge, (i + 2, end))
+        })
     }
 
     /// Whether an edge of `a` meets one of `b`, edge by edge.
-    fn meet_between(&self, (a0, a1): (usize, usize), (b0, b1): (usize, usize)) -> bool {
-        (a0..a1).any(|i| (b0..b1).any(|j| self.edges_meet(i, j)))
+    fn meet_between(&self, (a0, a1): (usize, usize), b: (usize, usize)) -> bool {
+        (a0..a1).any(|i| {
+            let edge = (self.point(i), self.point(i + 1));
+            self.edge_meets(i, edge, b)
+        })
     }
 
     /// The direction from the first vertex of the edges `[start, end)` to
@@ -323,7 +358,12 @@ impl Outline<'_> {
             if ea.0 >= ea.1 || eb.0 >= eb.1 {
                 continue;
             }
-            if self.apart(ea, eb) {
+            // Runs that share a vertex always overlap: split them at once.
+            let touching = ea.1 == eb.0
+                || eb.1 == ea.0
+                || (ea.0 == 0 && eb.1 == n)
+                || (eb.0 == 0 && ea.1 == n);
+            if !touching && self.apart(ea, eb) {
                 continue;
             }
             // Split the larger run (either, when both are leaves).

@@ -98,6 +98,7 @@ fn check(
     tolerance: impl Fn(f64) -> f64,
 ) {
     let nr = v32(normal);
+    let (mut worst, mut worst_ratio) = (0.0_f64, 0.0_f64);
     for &n in counts() {
         let vs = poly(n);
         let want = oracle(n, &vs);
@@ -113,6 +114,8 @@ fn check(
             ("point_to_polygon", single),
             ("point_to_polygon_many", many),
         ] {
+            worst = worst.max((got - want).abs() / want);
+            worst_ratio = worst_ratio.max((got - want).abs() / tol);
             assert!(
                 (got - want).abs() <= tol,
                 "{name}, {n} vertices, {what}: {got:e} vs {want:e}, error {:e} > {tol:e}",
@@ -120,6 +123,7 @@ fn check(
             );
         }
     }
+    println!("{name:<22} worst relative error {worst:.2e}, {worst_ratio:.3} of the tolerance");
 }
 
 /// The `f64` contour sum on the same `f32` vertices.
@@ -278,4 +282,37 @@ fn non_convex_stars() {
         contour(steep),
         bound,
     );
+}
+
+#[test]
+fn disk_sampling_sums_every_disk() {
+    // point_to_polygon_disks over a tessellated disk: (n − 2) · s² disks
+    // (2.6e7 at 10⁵ vertices and 16 subdivisions, where a plain f32 sum
+    // lost 2.5 %). The method's own error at 16 subdivisions is about
+    // 2e-4 here; within 1e-3 of the closed form at every count.
+    let (counts, s): (&[usize], u16) = if cfg!(debug_assertions) {
+        (&[4, 64, 1000], 8)
+    } else {
+        (&[4, 64, 1000, 10_000, 100_000], 16)
+    };
+    for &n in counts {
+        let vs = ngon(n, V3::new(0.0, 0.0, 1.0), 0.5, None);
+        let want = regular_ngon(n, 0.5, 1.0, 0.0);
+        let got = formfactor::point_to_polygon_disks(
+            Vec3::ZERO,
+            Vec3::Z,
+            &vs,
+            s,
+            &mut formfactor::Unoccluded,
+        )
+        .expect("valid polygon") as f64;
+        println!(
+            "point_to_polygon_disks, {n} vertices, {s} subdivisions: {:+.2e}",
+            (got - want) / want
+        );
+        assert!(
+            (got - want).abs() <= 1e-3 * want,
+            "{n} vertices: {got} vs {want}"
+        );
+    }
 }

@@ -179,7 +179,7 @@ fn ngon(n: usize, inner: Option<f64>) -> Vec<Vec3> {
 fn subdivided_star(spikes: usize, per: usize) -> Vec<Vec3> {
     let corner = |k: usize| {
         let t = PI * k as f64 / spikes as f64;
-        let r = if k % 2 == 0 { 1.0 } else { 0.4 };
+        let r = if k.is_multiple_of(2) { 1.0 } else { 0.4 };
         (r * t.cos(), r * t.sin())
     };
     let mut v = Vec::new();
