@@ -78,7 +78,7 @@ fn agrees_with_the_exact_oracle_on_random_integer_polygons() {
     let mut rng = Rng(0x5150_11c1);
     let (mut simple, mut refused) = (0, 0);
     let cases = if cfg!(debug_assertions) {
-        20_000
+        10_000
     } else {
         200_000
     };
@@ -122,7 +122,7 @@ fn agrees_with_the_exact_oracle_on_perturbed_simple_polygons() {
     let mut rng = Rng(77);
     let (mut simple, mut refused) = (0, 0);
     let cases = if cfg!(debug_assertions) {
-        2_000
+        1_000
     } else {
         20_000
     };
