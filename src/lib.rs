@@ -44,7 +44,8 @@
 //!   vertices, zero area: `Err`.
 //!
 //! - **Simple polygons.** The polygon functions do not test every call for
-//!   self-intersection (it costs `n (n − 3) / 2` edge pairs). For a
+//!   self-intersection (it grows faster than the vertex count `n`: as
+//!   `n log n` for most outlines, up to `n (n − 3) / 2` edge pairs). For a
 //!   polygon whose edges cross, [`point_to_polygon`] returns Lambert's
 //!   contour sum itself: each region of the plane counted with its winding
 //!   number about the Newell normal (the vector area's direction, which
