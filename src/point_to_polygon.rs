@@ -138,10 +138,11 @@ use crate::vec3::Vec3;
 ///   crescent sum) and wide (`F` = 0.81), every result within
 ///   `64 (ulp + 2⁻²⁴)` of the exact `f64` form factor (the closed form of a
 ///   regular n-gon seen from its axis, or an `f64` contour sum on the same
-///   vertices): at most 3.0e-6 relative, about 1/15 of the bound (the
+///   vertices): at most 3.0e-6 relative and 0.08 of the bound (the
 ///   coaxial 10⁵-gon of radius 0.5 at height 1: 1.5e-8, where a plain sum
-///   drifted to 3.5e-4); `cargo test --release --test many_vertices --
-///   --nocapture` prints every figure. The remaining growth with `n` (a
+///   drifted to 3.5e-4), and a small far n-gon (`F` = 1e-6) within 64 ulp
+///   (at most 0.24 of that); `cargo test --release --test many_vertices
+///   -- --nocapture` prints every figure. The remaining growth with `n` (a
 ///   random walk of the fan terms' rounding, at most 3e-6 at 10⁵) stays
 ///   well inside the bound through 10⁵ vertices; beyond that it is not
 ///   measured.
