@@ -47,7 +47,7 @@ use crate::vec3::Vec3;
 /// as `n log n`; where stretches lie beside many others it grows with
 /// their number (a spiral strip of `t` turns: about `t n`), up to the
 /// `n (n − 3) / 2` pairs of the worst case. No allocation: a fixed stack
-/// of 48 pairs of runs (384 bytes on 32-bit targets). Measured on 10⁵
+/// of 48 pairs of runs (768 bytes on 32-bit targets). Measured on 10⁵
 /// vertices (`cargo test --release --test simplicity -- --nocapture`, a
 /// shared 2-core x86-64 host): a regular polygon, a 100-spike star with
 /// subdivided sides, a gear of 2000 teeth and a zigzag star of 50 000
