@@ -280,3 +280,61 @@ fn many_vertices_are_decided_fast() {
         assert!(zigzag < 20.0, "zigzag {zigzag} s");
     }
 }
+
+#[test]
+fn the_decision_does_not_depend_on_where_the_vertex_list_starts() {
+    // Testing every pair decides the same whatever vertex comes first;
+    // the hierarchy of runs groups the edges differently for each start,
+    // so a pair its pruning skipped wrongly would show as a difference.
+    // Near-contacts within rounding: vertices near a few lines, moved by
+    // a few ulp, on coordinates that are not small integers.
+    let mut rng = Rng(0xdec1_de);
+    let cases = if cfg!(debug_assertions) { 300 } else { 3_000 };
+    let (mut simple, mut refused) = (0, 0);
+    for case in 0..cases {
+        let n = 10 + (rng.next_u64() % 60) as usize;
+        let scale = 10f64.powf(rng.range(-3.0, 3.0));
+        let star = rng.unit() < 0.5;
+        let p: Vec<Vec3> = (0..n)
+            .map(|k| {
+                let (x, y) = if star {
+                    // Star-shaped, with radii that repeat: contacts along rays.
+                    let t = 2.0 * PI * k as f64 / n as f64;
+                    let r = [1.0, 0.5, 0.75][(rng.next_u64() % 3) as usize];
+                    (r * t.cos(), r * t.sin())
+                } else {
+                    // On a coarse lattice, scaled: collinear runs and touches.
+                    (
+                        (rng.next_u64() % 5) as f64 * 0.3,
+                        (rng.next_u64() % 5) as f64 * 0.7,
+                    )
+                };
+                let mut ulps = |v: f32| {
+                    let k = (rng.next_u64() % 5) as f32 - 2.0;
+                    v * (1.0 + k * f32::EPSILON)
+                };
+                let (x, y) = ((x * scale) as f32, (y * scale) as f32);
+                Vec3::new(ulps(x), ulps(y), 0.25)
+            })
+            .collect();
+        let first = polygon_normal(&p);
+        if !matches!(first, Ok(_) | Err(Error::SelfIntersecting)) {
+            continue;
+        }
+        if first.is_ok() {
+            simple += 1;
+        } else {
+            refused += 1;
+        }
+        for k in 1..n {
+            let mut q = p.clone();
+            q.rotate_left(k);
+            let got = polygon_normal(&q);
+            assert_eq!(got.is_ok(), first.is_ok(), "case {case}, start {k}: {p:?}");
+        }
+    }
+    assert!(
+        simple > 20 && refused > 20,
+        "simple {simple}, refused {refused}"
+    );
+}
