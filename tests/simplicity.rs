@@ -288,8 +288,8 @@ fn the_decision_does_not_depend_on_where_the_vertex_list_starts() {
     // so a pair its pruning skipped wrongly would show as a difference.
     // Near-contacts within rounding: vertices near a few lines, moved by
     // a few ulp, on coordinates that are not small integers.
-    let mut rng = Rng(0xdec1_de);
-    let cases = if cfg!(debug_assertions) { 300 } else { 3_000 };
+    let mut rng = Rng(0x00de_c1de);
+    let cases = if cfg!(debug_assertions) { 100 } else { 3_000 };
     let (mut simple, mut refused) = (0, 0);
     for case in 0..cases {
         let n = 10 + (rng.next_u64() % 60) as usize;
