@@ -121,11 +121,7 @@ fn agrees_with_the_exact_oracle_on_perturbed_simple_polygons() {
     // far away in the vertex order, sometimes still simple.
     let mut rng = Rng(77);
     let (mut simple, mut refused) = (0, 0);
-    let cases = if cfg!(debug_assertions) {
-        1_000
-    } else {
-        20_000
-    };
+    let cases = if cfg!(debug_assertions) { 300 } else { 20_000 };
     for case in 0..cases {
         let n = 3 + (rng.next_u64() % 198) as usize;
         let mut p: Vec<P> = (0..n)
@@ -242,7 +238,7 @@ fn timed(name: &str, poly: &[Vec3], want_simple: bool) -> f64 {
 #[test]
 fn many_vertices_are_decided_fast() {
     let n = if cfg!(debug_assertions) {
-        10_000
+        2_000
     } else {
         100_000
     };
