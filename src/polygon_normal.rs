@@ -56,9 +56,9 @@ use crate::vec3::Vec3;
 /// host).
 ///
 /// The form factors do not run this check on every call: with the
-/// validation it repeats it costs 1.05 of a
-/// [`point_to_polygon`](crate::point_to_polygon) call on a quad (1726
-/// x86-64 instructions) and 1.10 on the report's generic mix of 3–8
+/// validation it repeats it costs 1.00 of a
+/// [`point_to_polygon`](crate::point_to_polygon) call on a quad (1640
+/// x86-64 instructions) and 1.00 on the report's generic mix of 3–8
 /// vertices, as `examples/accuracy/scripts/bench.sh` measures. Validate a
 /// polygon once, where it is built.
 ///
@@ -241,6 +241,7 @@ impl Outline<'_> {
 
     /// Whether edge `i` (from `p` to `q`) meets an edge of `[b0, b1)`
     /// other than itself and its neighbours.
+    #[inline(always)]
     fn edge_meets(
         &self,
         i: usize,
