@@ -43,6 +43,11 @@
 //! angular length and cancel).
 //! Anything else (clipped and steep, small against its distance, seen
 //! edge-on, an edge near the receiver) takes the regrouped sum.
+//!
+//! Each of the three sums is compensated (Kahan's summation, `kahan.rs`;
+//! the plain sum by blocks of 16 terms), so that a polygon of many
+//! vertices keeps the accuracy of a quad: a plain running sum of `n`
+//! terms loses up to `n ε`.
 
 use core::f32::consts::PI;
 
