@@ -100,11 +100,12 @@ pub fn polygon_normal(vertices: &[Vec3]) -> Result<Vec3, Error> {
 /// same [`segments_meet`], but only where they can meet: the edges are
 /// grouped into runs of consecutive edges (a binary hierarchy of runs of
 /// [`LEAF`], 2 [`LEAF`], 4 [`LEAF`], … edges, implicit in the indices, no
-/// storage), and two runs whose bounding boxes are apart are skipped
-/// whole. A pair that `segments_meet` finds meeting (crossing, or touching
-/// within rounding) has overlapping closed bounding boxes, and so has
-/// every pair of runs holding it: nothing is missed. Each pair of sibling
-/// runs is visited depth first, the larger split, with a fixed stack.
+/// storage), and two runs whose vertices' extents are apart
+/// ([`Outline::apart`]) are skipped whole. A pair that `segments_meet`
+/// finds meeting (crossing, or touching within rounding) has overlapping
+/// extents, and so has every pair of runs holding it: nothing is missed.
+/// Each pair of sibling runs is visited depth first, the larger split,
+/// with a fixed stack.
 fn is_simple(vertices: &[Vec3], m: Vec3) -> bool {
     let outline = Outline::new(vertices, m);
     let n = vertices.len();
