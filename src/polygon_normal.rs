@@ -5,6 +5,7 @@
 use crate::error::Error;
 use crate::math::Libm;
 use crate::plane;
+use crate::scale::{exponent_of, mul_pow2, normal_pow2};
 use crate::vec3::Vec3;
 
 /// The unit normal of a polygon's front (its emitting side), after checking
@@ -56,9 +57,9 @@ use crate::vec3::Vec3;
 /// host).
 ///
 /// The form factors do not run this check on every call: with the
-/// validation it repeats it costs 1.00 of a
-/// [`point_to_polygon`](crate::point_to_polygon) call on a quad (1640
-/// x86-64 instructions) and 1.00 on the report's generic mix of 3–8
+/// validation it repeats it costs 1.22 of a
+/// [`point_to_polygon`](crate::point_to_polygon) call on a quad (2006
+/// x86-64 instructions) and 1.15 on the report's generic mix of 3–8
 /// vertices, as `examples/accuracy/scripts/bench.sh` measures. Validate a
 /// polygon once, where it is built.
 ///
@@ -187,11 +188,29 @@ impl Run {
     }
 }
 
-/// A polygon's vertices projected to the plane of two coordinates.
+/// A polygon's vertices projected to the plane of two coordinates, scaled
+/// exactly by a power of two where their magnitude calls for it, so that
+/// no product of two differences overflows or underflows at any scale of
+/// the input.
 struct Outline<'a> {
     vertices: &'a [Vec3],
     /// Which coordinate is dropped: 0 (x), 1 (y) or 2 (z).
     drop: u8,
+    scale: Scale,
+}
+
+/// How [`Outline::point`] scales the coordinates.
+#[derive(Clone, Copy)]
+enum Scale {
+    /// Not at all: the largest coordinate is within `2^±30`, where no
+    /// product of two differences that matters overflows or underflows
+    /// (so that scaling would round every operation the same way).
+    One,
+    /// By a normal power of two, bringing the largest coordinate into
+    /// `[1, 2)`.
+    Factor(f32),
+    /// By `2^k` in steps (subnormal coordinates).
+    Shift(i32),
 }
 
 /// The chords of two runs and their normals: the axes, besides `x` and
@@ -217,7 +236,20 @@ impl Outline<'_> {
         } else {
             1
         };
-        Outline { vertices, drop }
+        let mut outline = Outline {
+            vertices,
+            drop,
+            scale: Scale::One,
+        };
+        let big = (0..vertices.len()).fold(0.0_f32, |m, i| {
+            let (x, y) = outline.point(i);
+            m.max(x.abs()).max(y.abs())
+        });
+        let k = exponent_of(big).saturating_neg();
+        if !(-30..=30).contains(&k) {
+            outline.scale = normal_pow2(k).map_or(Scale::Shift(k), Scale::Factor);
+        }
+        outline
     }
 
     /// Vertex `i` (for `i < 2n`: `i − n` from `n` on), projected.
@@ -225,10 +257,15 @@ impl Outline<'_> {
         let n = self.vertices.len();
         let i = if i >= n { i - n } else { i };
         let v = self.vertices.get(i).copied().unwrap_or(Vec3::ZERO);
-        match self.drop {
+        let (x, y) = match self.drop {
             2 => (v.x, v.y),
             0 => (v.y, v.z),
             _ => (v.z, v.x),
+        };
+        match self.scale {
+            Scale::One => (x, y),
+            Scale::Factor(f) => (x * f, y * f),
+            Scale::Shift(k) => (mul_pow2(x, k), mul_pow2(y, k)),
         }
     }
 

@@ -334,3 +334,26 @@ fn the_decision_does_not_depend_on_where_the_vertex_list_starts() {
         "simple {simple}, refused {refused}"
     );
 }
+
+#[test]
+fn extreme_scales_are_decided_as_at_unit_scale() {
+    // A 40-gon star (several levels of runs) and the same with two
+    // vertices swapped (a crossing), at scales where chord differences
+    // and projections overflow or underflow.
+    let base = ngon(40, Some(0.5));
+    let mut crossed = base.clone();
+    crossed.swap(3, 25);
+    for scale in [1.0_f32, 1e-30, 1e30, 1.7e38, 3.0e38] {
+        let s = |p: &[Vec3]| -> Vec<Vec3> {
+            p.iter()
+                .map(|v| Vec3::new(v.x * scale, v.y * scale, 0.5))
+                .collect()
+        };
+        assert!(polygon_normal(&s(&base)).is_ok(), "scale {scale}");
+        assert_eq!(
+            polygon_normal(&s(&crossed)),
+            Err(Error::SelfIntersecting),
+            "scale {scale}"
+        );
+    }
+}
