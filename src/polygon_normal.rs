@@ -52,7 +52,7 @@ use crate::vec3::Vec3;
 /// vertices (`cargo test --release --test simplicity -- --nocapture`, a
 /// shared 2-core x86-64 host): a regular polygon, a 100-spike star with
 /// subdivided sides, a gear of 2000 teeth and a zigzag star of 50 000
-/// spikes each 0.04–0.05 s, a spiral strip of 20 turns 0.3 s (testing
+/// spikes each 0.04–0.07 s, a spiral strip of 20 turns 0.3–0.4 s (testing
 /// every pair took 34 s on the regular polygon, 139 s on the same loaded
 /// host).
 ///
