@@ -1,4 +1,4 @@
-//! The distance between a triangle and a polygon, for the surface
+//! The distance between a triangle and a polygon or its boundary, for the surface
 //! quadrature's check that a triangle is small against its distance to the
 //! source (where the point factor varies on a scale smaller than the
 //! triangle, a rule's nodes can miss the variation altogether).
@@ -124,4 +124,43 @@ pub(crate) fn triangle_polygon_squared(t: &[Vec3; 3], nt: Vec3, s: &[Vec3], ns: 
         }
     }
     best
+}
+
+/// The squared distances between the triangle `t` (unit normal `nt`) and
+/// the boundary of the polygon `s` (its closed chain of edges): to the
+/// nearest edge, and to the nearest edge farther than `touch` (infinite
+/// when there is none). An edge that crosses the triangle is at 0. The
+/// point factor of a polygon is analytic away from its boundary, so these
+/// distances are the scales on which it varies: the second is what a
+/// triangle touching the boundary (a shared edge or corner) has beyond the
+/// contact.
+pub(crate) fn triangle_boundary_squared(
+    t: &[Vec3; 3],
+    nt: Vec3,
+    s: &[Vec3],
+    touch: f32,
+) -> (f32, f32) {
+    let [t0, _, _] = *t;
+    let touch2 = touch * touch;
+    let (mut all, mut rest) = (f32::INFINITY, f32::INFINITY);
+    let sn = s.iter().skip(1).chain(s.iter().take(1));
+    for (&c, &d) in s.iter().zip(sn) {
+        let (hc, hd) = (nt.dot(c - t0), nt.dot(d - t0));
+        let crosses = ((hc > 0.0 && hd < 0.0) || (hc < 0.0 && hd > 0.0))
+            && inside(c + (d - c) * (hc / (hc - hd)), t, nt);
+        let mut e = if crosses {
+            0.0
+        } else {
+            point_polygon(c, t, nt, t0).min(point_polygon(d, t, nt, t0))
+        };
+        let tn = t.iter().skip(1).chain(t.iter().take(1));
+        for (&a, &b) in t.iter().zip(tn) {
+            e = e.min(segment_segment(a, b, c, d));
+        }
+        all = all.min(e);
+        if e > touch2 {
+            rest = rest.min(e);
+        }
+    }
+    (all, rest)
 }

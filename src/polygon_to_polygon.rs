@@ -28,7 +28,7 @@
 //! where only a sliver of one polygon is in front of the other.
 //!
 //! Memory: the leaves live in a fixed array on the stack
-//! ([`LEAF_CAPACITY`] of 48 bytes each; [`polygon_to_polygon_in`] takes
+//! ([`LEAF_CAPACITY`] of 52 bytes each; [`polygon_to_polygon_in`] takes
 //! another count). When it is full, the leaves with the smallest estimates
 //! are retired (their values and estimates summed, no longer refinable)
 //! to make room; what was retired stays counted in the returned estimate,
@@ -37,7 +37,7 @@
 
 use crate::clip::clip_polygon;
 use crate::cull::pair_is_culled;
-use crate::distance::triangle_polygon_squared;
+use crate::distance::{triangle_boundary_squared, triangle_polygon_squared};
 use crate::error::Error;
 use crate::math::Libm;
 use crate::plane::polygon_normal;
@@ -147,7 +147,7 @@ impl Estimate {
 }
 
 /// How many leaves [`polygon_to_polygon_with`] keeps on the stack (48
-/// bytes each, 2.25 KiB); beyond it the leaves with the smallest error
+/// bytes each, 2.4 KiB); beyond it the leaves with the smallest error
 /// estimates are retired.
 pub const LEAF_CAPACITY: usize = 48;
 
@@ -166,6 +166,15 @@ const LOCAL_MIN: f32 = 1.0 / 64.0;
 /// most this times its distance to the source (see
 /// [`Refinement::proximity`]).
 const RESOLVED_RATIO: f32 = 2.0;
+
+/// A triangle whose longest side exceeds this times its distance to the
+/// source's boundary is unresolved: its estimate is at least the bound of
+/// [`Refinement::unresolved`].
+const UNRESOLVED_RATIO: f32 = 16.0;
+
+/// `2⁻²¹`: a triangle nearer the source's boundary than this times its
+/// largest coordinate touches it (its corners are rounded by a few ulp).
+const TOUCHING: f32 = 1.0 / 2_097_152.0;
 
 /// The factor on the estimate of a root triangle, not yet checked by a
 /// split.
@@ -365,11 +374,11 @@ pub fn polygon_to_polygon_with(
     polygon_to_polygon_in::<LEAF_CAPACITY>(receiver, source, tolerance)
 }
 
-/// [`polygon_to_polygon_with`] with a leaf array of `N` leaves (48 bytes
+/// [`polygon_to_polygon_with`] with a leaf array of `N` leaves (52 bytes
 /// each) on the stack instead of [`LEAF_CAPACITY`].
 ///
 /// ```text
-/// stack ≈ 48 N bytes + 2.8 KiB on a Cortex-M4F (3.1 KiB on a Cortex-M0)
+/// stack ≈ 52 N bytes + 2.8 KiB on a Cortex-M4F (3.1 KiB on a Cortex-M0)
 /// ```
 ///
 /// Fewer leaves save stack (firmware); more let a pair whose integrand
@@ -424,8 +433,8 @@ pub fn polygon_to_polygon_in<const N: usize>(
     };
     // The leaves in a local array, borrowed: built in place, never moved.
     let mut leaves = [Leaf::EMPTY; N];
-    let rounding =
-        ROUNDING + CONDITIONING * conditioning(receiver, source, receiver_normal, source_normal);
+    let conditioning =
+        CONDITIONING * conditioning(receiver, source, receiver_normal, source_normal);
     let mut run = Refinement {
         fan,
         source,
@@ -436,7 +445,7 @@ pub fn polygon_to_polygon_in<const N: usize>(
         evaluations: 0,
         relative: tolerance.relative,
         budget: tolerance.max_evaluations,
-        rounding,
+        conditioning,
     };
     run.integrate(tolerance)
 }
@@ -601,10 +610,13 @@ struct Leaf {
     /// `|coarse − fine|`.
     raw: f32,
     /// The estimate: `raw` times the leaf's trust factor (see
-    /// [`Refinement::split`]) and its proximity factor.
+    /// [`Refinement::split`]) and its proximity factor, at least `bound`.
     error: f32,
     /// The proximity factor ([`Refinement::proximity`]), at least 1.
     near: f32,
+    /// The bound of an unresolved leaf ([`Refinement::unresolved`]), 0
+    /// for a resolved one.
+    bound: f32,
     children: [f32; 4],
 }
 
@@ -618,6 +630,7 @@ impl Leaf {
         raw: 0.0,
         error: 0.0,
         near: 1.0,
+        bound: 0.0,
         children: [0.0; 4],
     };
 }
@@ -666,9 +679,8 @@ struct Refinement<'a, const N: usize> {
     evaluations: u32,
     relative: f32,
     budget: u32,
-    /// The rounding allowance, relative to the value: [`ROUNDING`] plus
     /// [`CONDITIONING`] times the pair's [`conditioning`].
-    rounding: f32,
+    conditioning: f32,
 }
 
 impl<const N: usize> Refinement<'_, N> {
@@ -682,7 +694,7 @@ impl<const N: usize> Refinement<'_, N> {
         }
         loop {
             let (value, error) = self.totals();
-            if error - self.rounding * value.abs() <= tolerance.relative * value.abs() {
+            if error - self.rounding(value) <= tolerance.relative * value.abs() {
                 return Ok(self.estimate(value, error, true));
             }
             if self.evaluations.saturating_add(SPLIT_COST) > tolerance.max_evaluations
@@ -717,13 +729,24 @@ impl<const N: usize> Refinement<'_, N> {
             error += leaf.error;
         }
         let value = value.total();
-        (value, error + self.rounding * value.abs())
+        (value, error + self.rounding(value))
     }
 
+    /// The rounding allowance of a value `f`: `2⁻¹⁹ f + 16 κ min(f, 1 − f)`
+    /// (see [`Estimate::error`]).
+    fn rounding(&self, f: f32) -> f32 {
+        let f = f.abs();
+        ROUNDING * f + self.conditioning * f.min((1.0 - f).max(0.0))
+    }
+
+    /// The result: the value clamped to `[0, 1]`, the estimate to what that
+    /// range allows (`F ∈ [0, 1]`: the error is at most `max(F, 1 − F)`).
     fn estimate(&self, value: f32, error: f32, converged: bool) -> Estimate {
+        let value = value.clamp(0.0, 1.0);
+        let most = value.max(1.0 - value);
         Estimate {
-            value: value.clamp(0.0, 1.0),
-            error: if error.is_finite() { error } else { f32::MAX },
+            value,
+            error: if error < most { error } else { most },
             evaluations: self.evaluations,
             converged,
         }
@@ -759,6 +782,7 @@ impl<const N: usize> Refinement<'_, N> {
         let fine = (k0 + k1) + (k2 + k3);
         let raw = (coarse - fine).abs();
         let near = self.proximity(root, (u, v, s));
+        let bound = self.unresolved(root, (u, v, s), fine);
         Ok(Leaf {
             root: index,
             u,
@@ -766,8 +790,9 @@ impl<const N: usize> Refinement<'_, N> {
             s,
             fine,
             raw,
-            error: raw * UNVERIFIED * near,
+            error: (raw * UNVERIFIED * near).max(bound),
             near,
+            bound,
             children: kids,
         })
     }
@@ -799,11 +824,73 @@ impl<const N: usize> Refinement<'_, N> {
         if !h2.is_finite() || (low > 0.0 && h2 <= ratio2 * low * low) {
             return 1.0;
         }
-        let d2 = triangle_polygon_squared(&t, self.fan.normal, self.source, self.fan.plane_normal);
-        if h2 > ratio2 * d2 && d2 > h2 * (1.0 / 1_048_576.0) {
+        let mut d2 =
+            triangle_polygon_squared(&t, self.fan.normal, self.source, self.fan.plane_normal);
+        if d2 <= h2 * (1.0 / 1_048_576.0) {
+            // Touching (or nearly): what the rule must resolve is the
+            // boundary beyond the contact.
+            d2 = self.boundary_distance(&t);
+        }
+        if h2 > ratio2 * d2 {
             (h2 / (ratio2 * d2)).min(MAX_TRUST)
         } else {
             1.0
+        }
+    }
+
+    /// The squared distance from sub-triangle `t` to the source's boundary
+    /// that its rule has to resolve: to the nearest edge, or, where the
+    /// triangle touches the boundary (within [`TOUCHING`] of its largest
+    /// coordinate, its corners' rounding), to the nearest edge beyond the
+    /// contact (a shared edge or corner is self-similar about the contact,
+    /// which the four-children comparison follows; the other edges are
+    /// not).
+    fn boundary_distance(&self, t: &[Vec3; 3]) -> f32 {
+        let touch = t.iter().fold(0.0_f32, |m, p| m.max(p.max_abs())) * TOUCHING;
+        let (all, rest) = triangle_boundary_squared(t, self.fan.normal, self.source, touch);
+        if all > touch * touch { all } else { rest }
+    }
+
+    /// The bound on the rule's error of a sub-triangle too large for its
+    /// distance to the source's boundary, else 0.
+    ///
+    /// ```text
+    /// unresolved:  h > UNRESOLVED_RATIO · d   (d > 0)
+    /// bound     =  a · max(m, 1 − m),   m = fine / a
+    /// ```
+    ///
+    /// `h` is the triangle's longest side, `d` its distance to the source's
+    /// boundary (its edges: the point factor is analytic away from them, and
+    /// varies on the scale `d` near them), `a` its share of the receiver's
+    /// area and `m` its mean point factor by the children's rules. Where
+    /// `h > 16 d` the point factor can change by its whole
+    /// range between the nodes (a gap `g` far below the triangle puts a
+    /// step of width `g` under a source edge), which the four-children
+    /// comparison cannot see; since the point factor lies in `[0, 1]`, the
+    /// triangle's true share lies in `[0, a]` and the rule's error is at
+    /// most the bound. A triangle touching the boundary (`d ≤ 2⁻²¹` of its
+    /// largest coordinate, its corners' rounding: a shared edge or corner)
+    /// is exempt: the contact is on its boundary, the
+    /// integrand is self-similar about it, and the comparison follows it
+    /// as the triangles shrink.
+    fn unresolved(&self, root: &Root, (u, v, s): (f32, f32, f32), fine: f32) -> f32 {
+        let p0 = root.a + root.e1 * u + root.e2 * v;
+        let t = [p0, p0 + root.e1 * s, p0 + root.e2 * s];
+        let [a, b, c] = t;
+        let h2 = (b - a)
+            .length_squared()
+            .max((c - b).length_squared())
+            .max((a - c).length_squared());
+        let share = (root.weight * (s * s)).abs();
+        if !h2.is_finite() || share == 0.0 {
+            return 0.0;
+        }
+        let d2 = self.boundary_distance(&t);
+        if h2 > UNRESOLVED_RATIO * UNRESOLVED_RATIO * d2 {
+            let m = (fine.abs() / share).clamp(0.0, 1.0);
+            share * m.max(1.0 - m)
+        } else {
+            0.0
         }
     }
 
@@ -837,7 +924,7 @@ impl<const N: usize> Refinement<'_, N> {
             MAX_TRUST
         };
         for l in out.iter_mut() {
-            l.error = l.raw * trust * l.near;
+            l.error = (l.raw * trust * l.near).max(l.bound);
         }
         Ok(out)
     }
