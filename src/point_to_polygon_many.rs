@@ -107,13 +107,18 @@ use crate::vec3::Vec3;
 ///     Vec3::new(0.3, 0.3, 2.0),
 ///     Vec3::new(0.3, -0.3, 2.0),
 /// ];
-/// // A row of desk points sharing the desk's normal.
-/// let points: Vec<Vec3> = (0..20).map(|i| Vec3::new(0.1 * i as f32, 0.0, 0.0)).collect();
+/// // A 10 × 10 grid of desk points sharing the desk's normal.
+/// let points: Vec<Vec3> = (0..100)
+///     .map(|i| Vec3::new(0.1 * (i % 10) as f32, 0.1 * (i / 10) as f32, 0.0))
+///     .collect();
 /// let mut f = vec![0.0; points.len()];
 /// point_to_polygon_many(&points, &[Vec3::Z], &panel, &mut f)?;
+/// // Each result is within 64 (ulp + 2⁻²⁴) of the true factor (the
+/// // documented bound of both functions), so the two within twice that.
+/// let bound = |x: f32| 64.0 * (x * f32::EPSILON + 1.0 / 16_777_216.0);
 /// for (p, f) in points.iter().zip(&f) {
 ///     let one = point_to_polygon(*p, Vec3::Z, &panel)?;
-///     assert!((f - one).abs() <= 1e-6 * one);
+///     assert!((f - one).abs() <= 2.0 * bound(one));
 /// }
 /// # Ok::<(), formfactor::Error>(())
 /// ```

@@ -183,6 +183,10 @@ const UNVERIFIED: f32 = 4.0;
 /// The largest factor a split puts on its children's estimates.
 const MAX_TRUST: f32 = 1024.0;
 
+/// The evaluations of one root triangle: its rule and its four
+/// children's.
+const ROOT_COST: u32 = 5 * POINTS;
+
 /// The evaluations of one split: four children, each with its four
 /// children.
 const SPLIT_COST: u32 = 16 * POINTS;
@@ -687,6 +691,15 @@ impl<const N: usize> Refinement<'_, N> {
     fn integrate(&mut self, tolerance: &Tolerance) -> Result<Estimate, Error> {
         for index in 0..self.fan.roots() {
             if let Some(root) = self.fan.root(index) {
+                // The budget bounds the first pass too: a root beyond it
+                // counts half its share, ± half (the point factor lies in
+                // [0, 1]), not converged. The first root always runs.
+                if self.evaluations > 0 && self.evaluations.saturating_add(ROOT_COST) > self.budget
+                {
+                    self.retired.add(0.5 * root.weight);
+                    self.retired_error += 0.5 * root.weight.abs();
+                    continue;
+                }
                 let coarse = self.rule(&root, 0.0, 0.0, 1.0)?;
                 let leaf = self.leaf(index, &root, (0.0, 0.0, 1.0), coarse)?;
                 self.push(leaf)?;

@@ -113,8 +113,11 @@ pub fn view_factor_matrix<P: AsRef<[Vec3]>>(
 /// those of [`polygon_to_polygon`](crate::polygon_to_polygon) for the
 /// first invalid polygon (every polygon is checked, whatever the rows);
 /// [`Error::InvalidTolerance`]; [`Error::InvalidVisibility`] for a hook
-/// value outside `[0, 1]` or NaN. On an error the rows may be partly
-/// filled.
+/// value outside `[0, 1]` or NaN. On any error the entries this call
+/// would fill are set to `0.0` (every entry of `rows`; the whole `matrix`
+/// when its size or the row range is wrong), as
+/// [`point_to_polygon_many`](crate::point_to_polygon_many) does with its
+/// `out`: a failed call never leaves part of a result.
 ///
 /// # Accuracy
 ///
@@ -129,15 +132,41 @@ pub fn view_factor_rows<P: AsRef<[Vec3]>, V: FnMut(usize, usize) -> f32>(
     tolerance: &Tolerance,
     mut visibility: V,
 ) -> Result<MatrixSummary, Error> {
+    let result = fill_rows(polygons, &rows, matrix, tolerance, &mut visibility);
+    if result.is_err() {
+        clear(polygons.len(), &rows, matrix);
+    }
+    result
+}
+
+/// [`view_factor_rows`] but for the clearing on an error.
+fn fill_rows<P: AsRef<[Vec3]>>(
+    polygons: &[P],
+    rows: &Range<usize>,
+    matrix: &mut [f32],
+    tolerance: &Tolerance,
+    visibility: &mut impl FnMut(usize, usize) -> f32,
+) -> Result<MatrixSummary, Error> {
     let n = polygons.len();
-    check(polygons, &rows, matrix.len(), tolerance)?;
+    check(polygons, rows, matrix.len(), tolerance)?;
     let mut summary = MatrixSummary::default();
     for (i, row) in matrix.chunks_exact_mut(n.max(1)).enumerate() {
         if rows.contains(&i) {
-            summary = summary.merge(fill_row(polygons, i, row, tolerance, &mut visibility)?);
+            summary = summary.merge(fill_row(polygons, i, row, tolerance, visibility)?);
         }
     }
     Ok(summary)
+}
+
+/// Sets the entries of `rows` to 0, or the whole matrix where its size or
+/// the range is wrong (the rule of [`view_factor_rows`] on an error).
+fn clear(n: usize, rows: &Range<usize>, matrix: &mut [f32]) {
+    let valid = n.checked_mul(n) == Some(matrix.len()) && rows.start <= rows.end && rows.end <= n;
+    for (i, row) in matrix.chunks_mut(n.max(1)).enumerate() {
+        if !valid || rows.contains(&i) {
+            row.fill(0.0);
+        }
+    }
 }
 
 /// The checks of [`view_factor_rows`], in its order.
@@ -211,7 +240,8 @@ fn fill_row<P: AsRef<[Vec3]>>(
 ///
 /// # Errors
 ///
-/// Those of [`view_factor_rows`] (one of them, if several rows fail).
+/// Those of [`view_factor_rows`] (one of them, if several rows fail); on
+/// any error every entry of `matrix` is set to `0.0`.
 #[cfg(feature = "rayon")]
 pub fn view_factor_matrix_par<P, V>(
     polygons: &[P],
@@ -225,12 +255,17 @@ where
 {
     use rayon::prelude::*;
     let n = polygons.len();
-    check(polygons, &(0..n), matrix.len(), tolerance)?;
-    matrix
-        .par_chunks_mut(n.max(1))
-        .enumerate()
-        .map(|(i, row)| fill_row(polygons, i, row, tolerance, &mut |a, b| visibility(a, b)))
-        .try_reduce(MatrixSummary::default, |a, b| Ok(a.merge(b)))
+    let result = check(polygons, &(0..n), matrix.len(), tolerance).and_then(|()| {
+        matrix
+            .par_chunks_mut(n.max(1))
+            .enumerate()
+            .map(|(i, row)| fill_row(polygons, i, row, tolerance, &mut |a, b| visibility(a, b)))
+            .try_reduce(MatrixSummary::default, |a, b| Ok(a.merge(b)))
+    });
+    if result.is_err() {
+        clear(n, &(0..n), matrix);
+    }
+    result
 }
 
 /// How far a filled matrix is from the identities of an enclosure.
