@@ -1,16 +1,18 @@
 #!/usr/bin/env bash
 # Fuzz smoke run: builds every cargo-fuzz target in fuzz/ and runs each one
-# for FUZZ_SECONDS (default 35) from the committed seeds, one after another;
-# fails on the first crash (libFuzzer exits non-zero and leaves the input in
-# fuzz/artifacts/<target>/, which this script prints).
+# from the committed seeds, one after another (90 s for the two surface
+# targets, polygon_to_polygon and view_factor_matrix, 20 s for the others:
+# 6 minutes in all); fails on the first crash (libFuzzer exits non-zero and
+# leaves the input in fuzz/artifacts/<target>/, which this script prints).
 #
 # Runs on stable with `-s none` (no sanitizer: the crate forbids `unsafe`)
 # and `-a` (debug assertions, so integer overflow panics). The crate fuzzed
 # is the one in the checkout this script sits in: running a copy's
 # .ci/fuzz.sh fuzzes the copy.
 #
-# Environment: FUZZ_SECONDS (per target), FUZZ_SEED (libFuzzer's -seed,
-# fixed by default), FUZZ_TARGETS (space-separated
+# Environment: FUZZ_SECONDS (per target, every target), FUZZ_SEED
+# (libFuzzer's -seed; by default a new one per run, from the clock, printed
+# so that a failure replays with FUZZ_SEED=<it>), FUZZ_TARGETS (space-separated
 # subset), FUZZ_CORPUS (a corpus folder to keep; default a fresh temporary
 # one), FUZZ_STRICT=1 (known findings fail too, see fuzz/README.md).
 set -euo pipefail
@@ -32,15 +34,27 @@ if ! command -v c++ >/dev/null 2>&1; then
   fi
 fi
 
-secs="${FUZZ_SECONDS:-35}"
-# A fixed libFuzzer seed makes the smoke run explore the same inputs every
-# time (a prefix of them on a slower machine), so CI is not a lottery; long
-# campaigns (fuzz/long_run.sh) use random seeds. FUZZ_SEED overrides it.
-seed="${FUZZ_SEED:-20261214}"
+# A seed per run: a fixed one replayed the same mutations on every commit,
+# and the close-plate findings of issue 16 took seconds with any other
+# seed. The seed is printed; FUZZ_SEED=<seed> replays a run.
+seed="${FUZZ_SEED:-$(date +%s)}"
+# Seconds per target: FUZZ_SECONDS for all, else more for the surface
+# targets (their properties need an oracle per input: thousands of inputs
+# a second, against millions for the point targets).
+seconds_for() {
+  if [ -n "${FUZZ_SECONDS:-}" ]; then
+    echo "$FUZZ_SECONDS"
+  else
+    case "$1" in
+      polygon_to_polygon | view_factor_matrix) echo 90 ;;
+      *) echo 20 ;;
+    esac
+  fi
+}
 read -r -a targets <<< "${FUZZ_TARGETS:-$(cargo fuzz list | tr '\n' ' ')}"
 corpus="${FUZZ_CORPUS:-$(mktemp -d)}"
 
-echo "--- cargo fuzz $(cargo fuzz --version | awk '{print $2}'), crate at $root"
+echo "--- cargo fuzz $(cargo fuzz --version | awk '{print $2}'), crate at $root, seed $seed"
 echo "--- seed generator is in sync with the committed seeds"
 scratch="$(mktemp -d)"
 cp -r seeds "$scratch/seeds"
@@ -56,14 +70,15 @@ cargo fuzz build -s none -a
 start=$(date +%s)
 for t in "${targets[@]}"; do
   mkdir -p "$corpus/$t"
-  echo "--- $t, ${secs}s"
+  secs="$(seconds_for "$t")"
+  echo "--- $t, ${secs}s, seed $seed"
   if ! cargo fuzz run -s none -a "$t" "$corpus/$t" "seeds/$t" -- \
       -max_total_time="$secs" -seed="$seed" -print_final_stats=1 > "$corpus/$t.log" 2>&1; then
     tail -n 60 "$corpus/$t.log"
-    echo "fuzz.sh: $t failed; artifacts:" >&2
+    echo "fuzz.sh: $t failed with seed $seed (replay: FUZZ_SEED=$seed FUZZ_TARGETS=$t bash .ci/fuzz.sh); artifacts:" >&2
     ls -l "artifacts/$t" >&2 || true
     exit 1
   fi
   grep -E '^Done|^#[0-9]+.*cov: ' "$corpus/$t.log" | tail -n 2
 done
-echo "--- all ${#targets[@]} targets passed ($(( $(date +%s) - start ))s of fuzzing)"
+echo "--- all ${#targets[@]} targets passed ($(( $(date +%s) - start ))s of fuzzing, seed $seed)"

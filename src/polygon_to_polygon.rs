@@ -16,13 +16,26 @@
 //! shared with the source, where the integrand is singular; global
 //! refinement spends its evaluations there only as far as they pay.
 //!
-//! Two checks keep the estimate honest where the rule has not yet reached
-//! its asymptotic range: a split compares how far its children moved the
-//! value with what the parent's estimate predicted (and scales the
-//! children's estimates up where it moved further), and a triangle whose
+//! Three checks keep the estimate honest where the rule has not yet
+//! reached its asymptotic range: a split compares how far its children
+//! moved the value with what the parent's estimate predicted (and scales
+//! the children's estimates up where it moved further); a triangle whose
 //! longest side exceeds twice its distance to the source has its estimate
-//! scaled up by the square of the excess and is split first (the point
-//! factor varies there on a scale the nodes can miss). The estimate also
+//! scaled up by the square of the excess and is split first; and a
+//! triangle whose longest side exceeds 16 times its distance to the
+//! source's boundary is *unresolved*: its estimate is at least
+//! `a · max(m, 1 − m)` (its area share `a` times how far its mean point
+//! factor `m` can be off, the point factor lying in `[0, 1]`). The point
+//! factor is analytic away from the source's edges and varies on the scale
+//! of the distance to them: with plates a gap `g` apart a step of width `g`
+//! lies under every source edge, which the nodes of a triangle much larger
+//! than `g` miss altogether, so that a rule and its children agree to the
+//! last bit and their difference says nothing (issue 16: unit squares
+//! `1e-4` apart gave `0.9999985` against `0.9998001`, converged after 140
+//! evaluations). A triangle touching the boundary (a shared edge or corner,
+//! within the corners' rounding) is measured against the boundary beyond
+//! the contact: the integrand is self-similar about the contact, which the
+//! comparison follows, but not about the other edges. The estimate also
 //! counts what rounding the nodes and the heights to `f32` can do, in
 //! proportion to the pair's conditioning (see [`Estimate::error`]): large
 //! where only a sliver of one polygon is in front of the other.
@@ -50,26 +63,34 @@ use crate::vec3::Vec3;
 /// much it may spend.
 ///
 /// ```text
-/// stop when  Σ error estimates ≤ relative · F   (converged)
-///       or   the next split would pass max_evaluations   (not converged)
+/// stop when  Σ quadrature estimates ≤ relative · F            (converged)
+///       or   the next step would pass max_evaluations          (not converged)
+///       or   the leaves retired for want of room pass relative · F  (not converged)
+/// evaluations ≤ max(max_evaluations, 35)
 /// ```
 ///
 /// `relative` must be a positive finite number; below about `1e-7` (the
 /// `f32` resolution of `F`) it can only end by the budget.
 /// The rounding allowance in [`Estimate::error`] is left out of the
-/// test (no refinement reduces it), so a converged estimate can exceed
-/// `relative · F` by that allowance.
-/// `max_evaluations` counts [`point_to_polygon`] calls and must be
-/// positive. The first pass always runs in full: 35 evaluations per
-/// triangle of the receiver's fan (one or two per receiver edge), so a
-/// budget below that is exceeded once, by that pass.
+/// test (no refinement reduces it), so a converged estimate's true error
+/// is within `relative · F` plus that allowance (`2⁻¹⁹ F + 16 κ min(F,
+/// 1 − F)`, about `4e-6 F` in general position), and its `error` can
+/// exceed `relative · F` by it.
+/// `max_evaluations` counts [`point_to_polygon`] calls in all, the first
+/// pass included, and must be positive: the first pass spends 35 per
+/// triangle of the receiver's fan (one or two per receiver edge), and a
+/// triangle beyond the budget is not evaluated but counted as half its
+/// area share, ± half (the point factor lies in `[0, 1]`), not converged;
+/// the first triangle always runs, so at most `max(max_evaluations, 35)`
+/// evaluations are spent. Each costs `O(n_s)` for a source of `n_s`
+/// vertices.
 #[derive(Clone, Copy, Debug, PartialEq)]
 #[cfg_attr(feature = "defmt", derive(defmt::Format))]
 pub struct Tolerance {
     /// The relative error sought, as a fraction of `F`.
     pub relative: f32,
-    /// The most `point_to_polygon` evaluations to spend (beyond the
-    /// first pass).
+    /// The most `point_to_polygon` evaluations to spend, the first pass
+    /// included (at least 35 are spent).
     pub max_evaluations: u32,
 }
 
@@ -118,21 +139,41 @@ impl Default for Tolerance {
 pub struct Estimate {
     /// The form factor, in `[0, 1]`.
     pub value: f32,
-    /// The estimated absolute error of `value`: the sum over the leaves of
-    /// `|Q(T) − Σ Q(children)|` (scaled where a split or the distance to
-    /// the source calls for it) plus an allowance for `f32` rounding,
-    /// `(2⁻¹⁹ + 16 κ) · value`. `κ = 2⁻²⁴ (M / t_r + M / t_s)` is the
-    /// pair's conditioning: `M` the largest coordinate magnitude of either
-    /// polygon, `t_r` the greatest height of a receiver vertex in front of
-    /// the source's plane, `t_s` that of a source vertex in front of the
-    /// receiver's (about `1e-7` in general position; large for slivers,
-    /// where F is a small remainder). Finite and non-negative; 0 for an
-    /// exact 0.
+    /// The estimated absolute error of `value`, a bound on it on every
+    /// case of the tests:
+    ///
+    /// ```text
+    /// error = min(Σ_leaves e(T) + 2⁻¹⁹ F + 16 κ min(F, 1 − F),  max(F, 1 − F))
+    /// e(T)  = max(t · |Q(T) − Σ Q(children)|,  a · max(m, 1 − m) if T is unresolved)
+    /// ```
+    ///
+    /// `t` is the leaf's trust and proximity factor (at least 1, larger
+    /// where a split moved the value further than predicted or the triangle
+    /// is near the source); a leaf is unresolved when its longest side
+    /// exceeds 16 times its distance to the source's boundary (measured
+    /// beyond the contact for a triangle touching it), and then `a` is its
+    /// area share and `m` its mean point factor; triangles the budget left
+    /// unevaluated count `a / 2`. The rounding allowance counts what
+    /// rounding the nodes and the heights to `f32` can do: `κ = 2⁻²⁴ (M /
+    /// t_r + M / t_s)` is the pair's conditioning, `M` the largest
+    /// coordinate magnitude of either polygon, `t_r` the greatest height of
+    /// a receiver vertex in front of the source's plane, `t_s` that of a
+    /// source vertex in front of the receiver's (about `1e-7` in general
+    /// position; large for slivers, where F is a small remainder, and for
+    /// close plates, where `1 − F` is). `F ∈ [0, 1]` caps the whole at
+    /// `max(F, 1 − F)`. Finite and non-negative; 0 for an exact 0.
     pub error: f32,
-    /// The number of [`point_to_polygon`] evaluations spent.
+    /// The number of [`point_to_polygon`] evaluations spent, at most
+    /// `max(max_evaluations, 35)`.
     pub evaluations: u32,
-    /// Whether `error ≤ relative · value` was reached (`false` when the
-    /// budget ended the refinement first).
+    /// Whether the quadrature met the tolerance: `error` without its
+    /// rounding allowance is at most `relative · value`. Then the true
+    /// error is within `relative · value` plus the allowance (a few `1e-6`
+    /// of `value` in general position). `false` when the budget or the
+    /// leaf array ended the refinement first, or unresolved triangles
+    /// remained whose bound passes the tolerance (plates nearly touching:
+    /// see [`polygon_to_polygon_with`] for the capacity they need);
+    /// `error` still bounds the error then.
     pub converged: bool,
 }
 
@@ -146,7 +187,7 @@ impl Estimate {
     };
 }
 
-/// How many leaves [`polygon_to_polygon_with`] keeps on the stack (48
+/// How many leaves [`polygon_to_polygon_with`] keeps on the stack (52
 /// bytes each, 2.4 KiB); beyond it the leaves with the smallest error
 /// estimates are retired.
 pub const LEAF_CAPACITY: usize = 48;
@@ -285,7 +326,11 @@ fn conditioning(receiver: &[Vec3], source: &[Vec3], nr: Vec3, ns: Vec3) -> f32 {
 /// Cost, in [`point_to_polygon`] calls on a quad (`bash
 /// examples/surfaces_cost.sh`): about 660 for unit squares 1 apart, 4 770
 /// for perpendicular squares sharing an edge, 6 000 for squares 0.1
-/// apart.
+/// apart. In the vertex counts `n_r` and `n_s`: validating both polygons
+/// ([`polygon_normal`](crate::polygon_normal)), `O(n_r + n_s)` of set-up,
+/// and at most `max(max_evaluations, 35)` evaluations of `O(n_s)` each
+/// (200 000 at the default). Plates nearly touching do not converge at
+/// the default: see [`polygon_to_polygon_with`] for their capacity.
 ///
 /// # Example
 ///
@@ -321,10 +366,45 @@ pub fn polygon_to_polygon(receiver: &[Vec3], source: &[Vec3]) -> Result<f32, Err
 /// ```
 ///
 /// Conventions as for [`polygon_to_polygon`]. The refinement stops when
-/// the summed estimate is at most `tolerance.relative · F` (`converged`),
-/// or when the next split (112 evaluations) would pass
-/// `tolerance.max_evaluations`; the estimate is then what was reached,
-/// never a silent claim.
+/// the summed estimate (without its rounding allowance) is at most
+/// `tolerance.relative · F` (`converged`), when the next split (112
+/// evaluations) would pass `tolerance.max_evaluations`, or when the leaves
+/// retired for want of room alone pass the tolerance; the estimate is then
+/// what was reached, never a silent claim ([`Estimate`]).
+///
+/// # Cost
+///
+/// At most `max(tolerance.max_evaluations, 35)` [`point_to_polygon`]
+/// evaluations, each `O(n_s)` for a source of `n_s` vertices, plus the
+/// validation of both polygons and `O(n_r + n_s)` of set-up. The first
+/// pass spends 35 evaluations per triangle of the receiver's fan (`n_r` to
+/// `2 n_r` of them); a budget below that leaves triangles unevaluated and
+/// the result not converged (two 4 000-gons at `Tolerance::new(1e-2, 1)`:
+/// 35 evaluations, 16 ms, `cargo test --release --test honest_estimates
+/// max_evaluations -- --nocapture`).
+///
+/// # Close plates
+///
+/// Where the polygons nearly touch (parallel plates a gap `g` apart, an
+/// edge `g` above a face), the point factor changes by its whole range
+/// within `g` of each source edge, and every triangle longer than `16 g`
+/// there is unresolved: its bound is its area share. Converging needs the
+/// triangles along the source's edges split down to about `16 g`, about
+/// `P / (16 g)` leaves for a source perimeter `P`, more than the default
+/// 48 leaves and 200 000 evaluations hold below a gap of about `1e-2` of
+/// the size; the result then says `converged: false` with an `error`
+/// that bounds the true one. Measured on unit squares (`cargo test
+/// --release --test honest_estimates close_parallel -- --nocapture`):
+///
+/// | gap | tolerance | capacity | evaluations | converged |
+/// |---|---|---|---|---|
+/// | `1e-3` | `1e-2` | `polygon_to_polygon_in::<1024>`, 200 000 | 51 212 | yes |
+/// | `1e-3` | `1e-3` | `polygon_to_polygon_in::<1024>`, 200 000 | 89 628 | yes |
+/// | `1e-4` | `1e-2` | `polygon_to_polygon_in::<1024>`, 1 000 000 | 375 116 | yes |
+/// | `1e-4`..`1e-6` | default | default | 18 000–31 000 | no (`error` ≈ 0.25 ≥ the true `2e-4`..`2e-6`) |
+///
+/// 1024 leaves are 52 KiB of stack: on the host, run it on a thread with
+/// room (`std::thread::Builder::stack_size`).
 ///
 /// # Errors
 ///
@@ -391,7 +471,19 @@ pub fn polygon_to_polygon_with(
 /// leaves with the smallest estimates are retired (their value and
 /// estimate kept, no longer refinable), and the refinement stops, not
 /// converged, once the retired estimates alone pass the tolerance.
-/// `N` must be at least 1; below 8 every pair retires almost at once.
+/// Any `N` works, 0 included. A leaf is retired when it does not fit:
+/// first refined locally (depth first, at most 4 levels, within the
+/// budget) until each part's estimate is within half the tolerance of its
+/// own value, then frozen, its value and estimate kept. So a small `N`
+/// changes how far the refinement can go, never the honesty of the
+/// estimate: with `N` below the receiver's fan triangles (two per edge)
+/// every leaf is retired as it comes, and the pair converges only where
+/// that local refinement meets the tolerance. Measured (`cargo test
+/// --release --test honest_estimates small_leaf -- --nocapture`): unit
+/// squares 1 apart converge at `N = 0` and `N = 1` (588 evaluations, as
+/// at 48); 0.1 apart they do not (3 836 and 2 492 evaluations, `error`
+/// 9.2e-6 and 3.0e-2 against true errors 7.8e-8 and 4.9e-5), and do from
+/// `N = 8`.
 ///
 /// # Errors
 ///
