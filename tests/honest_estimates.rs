@@ -231,6 +231,27 @@ fn edge_almost_touching_a_face_is_honest() {
     }
 }
 
+/// Finding 1 through the matrix: the two squares `1e-4` apart were
+/// counted converged by `view_factor_rows`; now both entries are counted
+/// unconverged and the summary's largest estimate covers their error.
+#[test]
+fn matrix_counts_close_plates_unconverged() {
+    let g = 1e-4_f32;
+    let polys = [square(0.0, false), square(g, true)];
+    let mut m = [0.0_f32; 4];
+    let s = view_factor_rows(&polys, 0..2, &mut m, &Tolerance::DEFAULT, |_, _| 1.0).unwrap();
+    let want = c11(1.0, 1.0, f64::from(g));
+    println!("squares 1e-4 apart: {s:?} entries {} {}", m[1], m[2]);
+    assert_eq!(s.unconverged, 2, "{s:?}");
+    for f in [m[1], m[2]] {
+        let err = (f64::from(f) - want).abs();
+        assert!(
+            err <= f64::from(s.max_relative_error) * f64::from(f),
+            "{err:e} {s:?}"
+        );
+    }
+}
+
 /// The faces of an `a × b × c` box, inwards, each cut into 2 × 2 patches
 /// (as the `view_factor_matrix` fuzz target builds them).
 fn box_patches(a: f32, b: f32, c: f32) -> Vec<Vec<Vec3>> {
