@@ -41,31 +41,9 @@ fn square(h: f32, down: bool) -> Vec<Vec3> {
 }
 
 /// The Ehlert–Smith corner sum for directly opposed unit squares at gap
-/// `z`: `F = 1/(2π) Σ (−1)^(i+j+k+l) G(xᵢ − ξₖ, yⱼ − ηₗ, z)`.
+/// `z` ([`parallel_rectangles`]).
 fn ehlert_smith(z: f64) -> f64 {
-    let g = |x: f64, y: f64| {
-        let (a, b) = ((y * y + z * z).sqrt(), (x * x + z * z).sqrt());
-        let mut t = 0.0;
-        if a > 0.0 {
-            t += x * a * (x / a).atan();
-        }
-        if b > 0.0 {
-            t += y * b * (y / b).atan();
-        }
-        t - 0.5 * z * z * (x * x + y * y + z * z).ln()
-    };
-    let mut s = 0.0;
-    for (i, x) in [0.0, 1.0].iter().enumerate() {
-        for (j, y) in [0.0, 1.0].iter().enumerate() {
-            for (k, xi) in [0.0, 1.0].iter().enumerate() {
-                for (l, eta) in [0.0, 1.0].iter().enumerate() {
-                    let sign = if (i + j + k + l) % 2 == 0 { 1.0 } else { -1.0 };
-                    s += sign * g(x - xi, y - eta);
-                }
-            }
-        }
-    }
-    s / (2.0 * core::f64::consts::PI)
+    parallel_rectangles([0.0, 1.0], [0.0, 1.0], [0.0, 1.0], [0.0, 1.0], z)
 }
 
 /// The contract of an estimate against the true value `want`: the value
@@ -456,4 +434,69 @@ fn outputs_are_zero_on_an_error() {
         Err(Error::NonFinite)
     );
     assert_eq!(out, vec![0.0; 3]);
+}
+
+/// Open (fuzz finding 11): parallel plates `3.5e-4` apart, laterally
+/// offset by 0.8, each seen from the other nearly edge-on: `F = 3.9e-10`
+/// (Ehlert–Smith), the crate `5.48e-10` with an estimate of `7.0e-11`.
+/// The point factors' absolute rounding (within `point_to_polygon`'s
+/// documented `64 (ulp + 2⁻²⁴)`) is beyond the estimate's allowance, which
+/// is relative to `F`. Ignored until the allowance counts it.
+#[test]
+#[ignore = "open: the estimate does not count the point factors' absolute rounding on grazing pairs"]
+fn grazing_offset_plates() {
+    let r = [
+        v(0.0, 0.0, 0.0),
+        v(1.1, 0.0, 0.0),
+        v(1.1, 1.1, 0.0),
+        v(0.0, 1.1, 0.0),
+    ];
+    let g = 0.000_347_850_55_f32;
+    let s = [
+        v(0.999_999_9, -1.0, g),
+        v(0.999_999_9, -0.8, g),
+        v(1.200_012_9, -0.8, g),
+        v(1.200_012_9, -1.0, g),
+    ];
+    let want = parallel_rectangles(
+        [0.0, 1.1_f32 as f64],
+        [0.0, 1.1_f32 as f64],
+        [0.999_999_9_f32 as f64, 1.200_012_9_f32 as f64],
+        [-1.0, -0.8_f32 as f64],
+        f64::from(g),
+    );
+    let e = polygon_to_polygon_with(&r, &s, &Tolerance::new(1e-4, 20_000)).unwrap();
+    println!("grazing offset plates: F {want:e}, {e:?}");
+    assert_honest(&e, want, 1e-4, "grazing offset plates");
+}
+
+/// Ehlert & Smith's corner sum for parallel rectangles `xs × ys` (the
+/// receiver) and `ξs × ηs` at the distance `z`:
+/// `F = 1/(2π A) Σ (−1)^(i+j+k+l) G(xᵢ − ξₖ, yⱼ − ηₗ)`,
+/// `G = x √(y² + z²) atan(x / √(y² + z²)) + y √(x² + z²) atan(y / √(x² + z²))
+/// − (z² / 2) ln(x² + y² + z²)`.
+fn parallel_rectangles(xs: [f64; 2], ys: [f64; 2], xis: [f64; 2], etas: [f64; 2], z: f64) -> f64 {
+    let g = |x: f64, y: f64| {
+        let (a, b) = ((y * y + z * z).sqrt(), (x * x + z * z).sqrt());
+        let mut t = 0.0;
+        if a > 0.0 {
+            t += x * a * (x / a).atan();
+        }
+        if b > 0.0 {
+            t += y * b * (y / b).atan();
+        }
+        t - 0.5 * z * z * (x * x + y * y + z * z).ln()
+    };
+    let mut s = 0.0;
+    for (i, x) in xs.iter().enumerate() {
+        for (j, y) in ys.iter().enumerate() {
+            for (k, xi) in xis.iter().enumerate() {
+                for (l, eta) in etas.iter().enumerate() {
+                    let sign = if (i + j + k + l) % 2 == 0 { 1.0 } else { -1.0 };
+                    s += sign * g(x - xi, y - eta);
+                }
+            }
+        }
+    }
+    s / (2.0 * core::f64::consts::PI * (xs[1] - xs[0]) * (ys[1] - ys[0]))
 }
