@@ -105,7 +105,10 @@ polygon_to_polygon (on top of point_to_polygon)|point_to_polygon,polygon_to_poly
 # table), each the measurement + 2 %, rounded up; the point_to_polygon,
 # together and polygon_to_polygon M4F rows lowered at ef71a07 the same way;
 # every row lowered (polygon_to_polygon raised, point_to_disk_exact added)
-# to the figures after the lean, fields, diskexact and surfaces merges.
+# to the figures after the lean, fields, diskexact and surfaces merges;
+# polygon_to_polygon raised again for issue 16's unresolved-triangle bound
+# (the distance to the source's boundary): 13616 -> 14976 B M4F, 14720 ->
+# 16064 B M0 (probes FORMFACTOR_PROBE_ONLY=point_to_polygon[,polygon_to_polygon]).
 CEILINGS='
 point_to_point flash M4F=2289
 point_to_point flash M0=4766
@@ -130,8 +133,8 @@ point_to_polygon instructions clipped quad M4F=2776
 point_to_polygon instructions quad M0=54240
 kernel + disk + polygon + clip_polygon flash M4F=16451
 kernel + disk + polygon + clip_polygon flash M0=23159
-polygon_to_polygon (on top of point_to_polygon) flash M4F=13889
-polygon_to_polygon (on top of point_to_polygon) flash M0=15015
+polygon_to_polygon (on top of point_to_polygon) flash M4F=15276
+polygon_to_polygon (on top of point_to_polygon) flash M0=16386
 point_to_disk_exact flash M4F=14868
 point_to_disk_exact flash M0=16631
 '
