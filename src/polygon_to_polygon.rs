@@ -155,12 +155,14 @@ pub struct Estimate {
     /// area share and `m` its mean point factor; triangles the budget left
     /// unevaluated count `a / 2`. The rounding allowance counts what
     /// rounding the nodes and the heights to `f32` can do: `κ = 2⁻²⁴ (M /
-    /// t_r + M / t_s)` is the pair's conditioning, `M` the largest
-    /// coordinate magnitude of either polygon, `t_r` the greatest height of
-    /// a receiver vertex in front of the source's plane, `t_s` that of a
-    /// source vertex in front of the receiver's (about `1e-7` in general
-    /// position; large for slivers, where F is a small remainder, and for
-    /// close plates, where `1 − F` is). `F ∈ [0, 1]` caps the whole at
+    /// t_r + M / t_s + M² / (t_r t_s))` (at most 1) is the pair's
+    /// conditioning, `M` the largest coordinate magnitude of either
+    /// polygon, `t_r` the greatest height of a receiver vertex in front of
+    /// the source's plane, `t_s` that of a source vertex in front of the
+    /// receiver's (about `2e-7` in general position; large for slivers,
+    /// where F is a small remainder, for plates seen nearly edge-on from
+    /// each other, where the point factors are small remainders of their
+    /// contour sums, and for close plates, where `1 − F` is). `F ∈ [0, 1]` caps the whole at
     /// `max(F, 1 − F)`. Finite and non-negative; 0 for an exact 0.
     pub error: f32,
     /// The number of [`point_to_polygon`] evaluations spent, at most
@@ -249,7 +251,7 @@ const CONDITIONING: f32 = 16.0;
 /// into `F`, up to a factor of order 1:
 ///
 /// ```text
-/// κ = 2⁻²⁴ (M / t_r + M / t_s)   (at most 1)
+/// κ = 2⁻²⁴ (M / t_r + M / t_s + M² / (t_r t_s))   (at most 1)
 /// ```
 ///
 /// where `M` is the largest coordinate magnitude of either polygon, `t_r`
@@ -258,8 +260,13 @@ const CONDITIONING: f32 = 16.0;
 /// The quadrature nodes are rounded to `f32` (an absolute `2⁻²⁴ M`), and
 /// where only a sliver of one polygon is in front of the other (`t` small
 /// against its size) `F` varies with the heights in proportion to
-/// `1 / t`: the sliver's part is a small remainder. For pairs in general
-/// position `κ` is about `1e-7`.
+/// `1 / t`: the sliver's part is a small remainder. The product term is
+/// the point factors' own rounding where each polygon sees the other
+/// nearly edge-on: both cosines are about `t / M`, the point factor is
+/// then a remainder `(t_r t_s / M²)` of its contour terms, and each
+/// carries its `f32` rounding in that ratio (issue 16, fuzz: plates
+/// `3.5e-4` apart and 0.8 aside, `F = 3.9e-10`, off by 40 %). For pairs
+/// in general position `κ` is about `2e-7`.
 fn conditioning(receiver: &[Vec3], source: &[Vec3], nr: Vec3, ns: Vec3) -> f32 {
     let m = receiver
         .iter()
@@ -279,7 +286,8 @@ fn conditioning(receiver: &[Vec3], source: &[Vec3], nr: Vec3, ns: Vec3) -> f32 {
         .iter()
         .fold(0.0_f32, |t, &v| t.max(nr.dot(q(v) - r0)));
     let m = crate::scale::mul_pow2(m, k);
-    let kappa = (1.0 / 16_777_216.0) * (m / tr + m / ts);
+    let (a, b) = (m / tr, m / ts);
+    let kappa = (1.0 / 16_777_216.0) * (a + b + a * b);
     if kappa < 1.0 { kappa } else { 1.0 }
 }
 

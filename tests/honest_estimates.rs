@@ -436,14 +436,17 @@ fn outputs_are_zero_on_an_error() {
     assert_eq!(out, vec![0.0; 3]);
 }
 
-/// Open (fuzz finding 11): parallel plates `3.5e-4` apart, laterally
-/// offset by 0.8, each seen from the other nearly edge-on: `F = 3.9e-10`
-/// (Ehlert–Smith), the crate `5.48e-10` with an estimate of `7.0e-11`.
-/// The point factors' absolute rounding (within `point_to_polygon`'s
-/// documented `64 (ulp + 2⁻²⁴)`) is beyond the estimate's allowance, which
-/// is relative to `F`. Ignored until the allowance counts it.
+/// Fuzz finding 11 (`polygon_to_polygon` target, close-plates mode,
+/// seeds 1766541001, 1766541002 within 120 s): parallel plates `3.5e-4`
+/// apart, laterally offset by 0.8, each seen from the other nearly
+/// edge-on: `F = 3.9e-10` (Ehlert–Smith), the crate `5.48e-10` with an
+/// estimate of `7.0e-11`. The point factors are remainders `t_r t_s / M²`
+/// of their contour terms and carry their rounding in that ratio; the
+/// conditioning `κ` now has the term `M² / (t_r t_s)` (estimate 6.3e-9).
+/// With it, the pair seeds 1766541012/13 found, 0.2-wide squares 0.02
+/// above and 1 aside (`F = 1.3e-6`, error 2.8e-10 against an estimate of
+/// 2.6e-10, converged).
 #[test]
-#[ignore = "open: the estimate does not count the point factors' absolute rounding on grazing pairs"]
 fn grazing_offset_plates() {
     let r = [
         v(0.0, 0.0, 0.0),
@@ -467,7 +470,37 @@ fn grazing_offset_plates() {
     );
     let e = polygon_to_polygon_with(&r, &s, &Tolerance::new(1e-4, 20_000)).unwrap();
     println!("grazing offset plates: F {want:e}, {e:?}");
-    assert_honest(&e, want, 1e-4, "grazing offset plates");
+    let err = (f64::from(e.value) - want).abs();
+    assert!(err <= f64::from(e.error), "{err:e} {e:?}");
+    // 0.2-wide squares 0.02 above and 1 aside.
+    let r = [
+        v(0.0, 0.0, 0.0),
+        v(0.2, 0.0, 0.0),
+        v(0.2, 0.2, 0.0),
+        v(0.0, 0.2, 0.0),
+    ];
+    let (x0, x1, y0, y1, g) = (
+        -1.0_f32,
+        -0.8_f32,
+        -1.0_f32,
+        -0.799_972_53_f32,
+        0.019_992_976_f32,
+    );
+    let s = [v(x0, y0, g), v(x0, y1, g), v(x1, y1, g), v(x1, y0, g)];
+    let d = f64::from;
+    let want = parallel_rectangles(
+        [0.0, d(0.2)],
+        [0.0, d(0.2)],
+        [d(x0), d(x1)],
+        [d(y0), d(y1)],
+        d(g),
+    );
+    for rel in [1e-2_f32, 1e-4, 1e-6] {
+        let e = polygon_to_polygon_with(&r, &s, &Tolerance::new(rel, 20_000)).unwrap();
+        println!("grazing squares at {rel:e}: F {want:e}, {e:?}");
+        let err = (f64::from(e.value) - want).abs();
+        assert!(err <= f64::from(e.error), "{rel:e}: {err:e} {e:?}");
+    }
 }
 
 /// Ehlert & Smith's corner sum for parallel rectangles `xs × ys` (the

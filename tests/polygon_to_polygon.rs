@@ -753,8 +753,8 @@ fn sliver_estimates_cover_rounding() {
     }
 }
 
-/// `2⁻²⁴ (M / t_r + M / t_s)`, the pair's conditioning as the crate
-/// documents it (in `f64`, from the `f32` inputs).
+/// `2⁻²⁴ (M / t_r + M / t_s + M² / (t_r t_s))`, the pair's conditioning
+/// as the crate documents it (in `f64`, from the `f32` inputs).
 fn kappa(r: &[Vec3], s: &[Vec3]) -> f64 {
     let (r, s) = (poly64(r), poly64(s));
     let m = r
@@ -765,7 +765,7 @@ fn kappa(r: &[Vec3], s: &[Vec3]) -> f64 {
     let (nr, ns) = (area2(&r).unit(), area2(&s).unit());
     let tr = r.iter().map(|p| ns.dot(p.sub(s[0]))).fold(0.0, f64::max);
     let ts = s.iter().map(|p| nr.dot(p.sub(r[0]))).fold(0.0, f64::max);
-    2f64.powi(-24) * (m / tr + m / ts)
+    2f64.powi(-24) * (m / tr + m / ts + (m / tr) * (m / ts))
 }
 
 /// The estimate at every tolerance from 1e-2 to 1e-6 and two budgets, in

@@ -155,7 +155,7 @@ fn parallel_rectangles(xs: [f64; 2], ys: [f64; 2], xis: [f64; 2], etas: [f64; 2]
 }
 
 /// The pair's conditioning as `Estimate::error` documents it:
-/// `κ = 2⁻²⁴ (M / t_r + M / t_s)`, at most 1.
+/// `κ = 2⁻²⁴ (M / t_r + M / t_s + M² / (t_r t_s))`, at most 1.
 fn kappa(r: &[Vec3], s: &[Vec3]) -> f64 {
     let (r, s) = (to64(r), to64(s));
     let m = r
@@ -166,7 +166,7 @@ fn kappa(r: &[Vec3], s: &[Vec3]) -> f64 {
     let (nr, ns) = (oracle::area2(&r).unit(), oracle::area2(&s).unit());
     let tr = r.iter().map(|p| ns.dot(p.sub(s[0]))).fold(0.0, f64::max);
     let ts = s.iter().map(|p| nr.dot(p.sub(r[0]))).fold(0.0, f64::max);
-    (2f64.powi(-24) * (m / tr + m / ts)).min(1.0)
+    (2f64.powi(-24) * (m / tr + m / ts + (m / tr) * (m / ts))).min(1.0)
 }
 
 /// The estimate's claims against the truth `want` for the pair `(r, s)`:
@@ -177,9 +177,6 @@ fn kappa(r: &[Vec3], s: &[Vec3]) -> f64 {
 fn check_claims(e: &formfactor::Estimate, want: f64, rel: f32, r: &[Vec3], s: &[Vec3]) {
     let what = (r, s);
     let err = (f64::from(e.value) - want).abs();
-    if formfactor_fuzz::tolerate_known_findings() && formfactor_fuzz::grazing_finding(want) {
-        return;
-    }
     assert!(
         err <= f64::from(e.error) + 1e-7 * want + 1e-12,
         "estimate {:e} below the error {err:e} (F {want:e}): {e:?} {what:?}",

@@ -576,9 +576,8 @@ pub fn pow2_scale(v: Vec3, e: i32) -> Vec3 {
 /// the target it hit skips the one property it breaks, for the inputs it
 /// concerns only (a predicate next to this function), so a campaign keeps
 /// looking for others; `FUZZ_STRICT=1` makes them fail again, to confirm a
-/// fix. Open: 11 ([`grazing_finding`]). Findings 1, 2, 4–9 are fixed and
-/// their tolerances removed; findings 3 and 10 were fixed before they had
-/// one.
+/// fix. Open: none. Findings 1, 2, 4–9 and 11 are fixed and their
+/// tolerances removed; findings 3 and 10 were fixed before they had one.
 pub fn tolerate_known_findings() -> bool {
     static STRICT: std::sync::OnceLock<bool> = std::sync::OnceLock::new();
     !*STRICT.get_or_init(|| std::env::var_os("FUZZ_STRICT").is_some_and(|v| v == "1"))
@@ -877,14 +876,3 @@ pub const DISK_CASES: [DiskCase; 5] = [
     },
 ];
 
-/// Open finding 11 (`polygon_to_polygon` target, close parallel
-/// rectangles): plates a few `1e-4` apart and laterally offset, each seen
-/// from the other nearly edge-on, have `F` below `1e-9`, and the point
-/// factors' own absolute rounding (about `1e-10` there, within
-/// `point_to_polygon`'s documented `64 (ulp + 2⁻²⁴)`) exceeds the
-/// estimate, whose rounding allowance is relative to `F`
-/// (`tests/honest_estimates.rs`, `grazing_offset_plates`, ignored). The
-/// estimate's claims are skipped for `F < 1e-8`.
-pub fn grazing_finding(want: f64) -> bool {
-    want < 1e-8
-}
