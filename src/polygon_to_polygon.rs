@@ -74,7 +74,7 @@ use crate::vec3::Vec3;
 /// The rounding allowance in [`Estimate::error`] is left out of the
 /// test (no refinement reduces it), so a converged estimate's true error
 /// is within `relative · F` plus that allowance (`2⁻¹⁹ F + 16 κ min(F,
-/// 1 − F)`, about `4e-6 F` in general position), and its `error` can
+/// 1 − F)`, a few `1e-6` of `F` in general position), and its `error` can
 /// exceed `relative · F` by it.
 /// `max_evaluations` counts [`point_to_polygon`] calls in all, the first
 /// pass included, and must be positive: the first pass spends 35 per
@@ -490,7 +490,7 @@ pub fn polygon_to_polygon_with(
 /// --release --test honest_estimates small_leaf -- --nocapture`): unit
 /// squares 1 apart converge at `N = 0` and `N = 1` (588 evaluations, as
 /// at 48); 0.1 apart they do not (3 836 and 2 492 evaluations, `error`
-/// 9.2e-6 and 3.0e-2 against true errors 7.8e-8 and 4.9e-5), and do from
+/// 2.6e-5 and 3.0e-2 against true errors 7.8e-8 and 4.9e-5), and do from
 /// `N = 8`.
 ///
 /// # Errors
