@@ -431,10 +431,11 @@ pub fn polygon_to_polygon(receiver: &[Vec3], source: &[Vec3]) -> Result<f32, Err
 /// rounding allowance); and at every tolerance from `1e-2` to `1e-6` on
 /// seven families, slivers included, at least 2.2 times the error.
 ///
-/// Stack: [`LEAF_CAPACITY`] leaves of 48 bytes and the frames, 5.0 KiB on
-/// a Cortex-M4F and 5.3 KiB on a Cortex-M0 (painted under QEMU by
-/// `examples/cortex-m`'s `vectors`, with its `stack::WINDOW` raised to
-/// 16 KiB); [`polygon_to_polygon_in`] trades leaves for stack.
+/// Stack: [`LEAF_CAPACITY`] leaves of 52 bytes and the frames: 5.0 KiB on
+/// a Cortex-M4F and 5.3 KiB on a Cortex-M0 when the leaves were 48 bytes
+/// (painted under QEMU by `examples/cortex-m`'s `vectors`, with its
+/// `stack::WINDOW` raised to 16 KiB; the 4 bytes more per leaf add 192 B,
+/// not painted again); [`polygon_to_polygon_in`] trades leaves for stack.
 ///
 /// # Example
 ///
