@@ -427,9 +427,11 @@ pub fn polygon_to_polygon(receiver: &[Vec3], source: &[Vec3]) -> Result<f32, Err
 /// The tests measure it at [`Tolerance::DEFAULT`] on 360 seeded pairs in
 /// six families: errors median `7.3e-8`, at most `1.2e-6` relative
 /// (pairs of which one straddles the other's plane), the estimate from
-/// 12 to a few thousand times the error (median 74–166, most of it the
-/// rounding allowance); and at every tolerance from `1e-2` to `1e-6` on
-/// seven families, slivers included, at least 2.2 times the error.
+/// 16 to a few thousand times the error (median 93–227 per family, most
+/// of it the rounding allowance); and at every tolerance from `1e-2` to
+/// `1e-6` on seven families, slivers included, at least 2.7 times the
+/// error; the nearly touching pairs of `tests/honest_estimates.rs` (close
+/// plates, an edge near a face, plates at 11°, seen edge-on) too.
 ///
 /// Stack: [`LEAF_CAPACITY`] leaves of 52 bytes and the frames: 5.0 KiB on
 /// a Cortex-M4F and 5.3 KiB on a Cortex-M0 when the leaves were 48 bytes
