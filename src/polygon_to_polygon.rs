@@ -16,19 +16,32 @@
 //! shared with the source, where the integrand is singular; global
 //! refinement spends its evaluations there only as far as they pay.
 //!
-//! Two checks keep the estimate honest where the rule has not yet reached
-//! its asymptotic range: a split compares how far its children moved the
-//! value with what the parent's estimate predicted (and scales the
-//! children's estimates up where it moved further), and a triangle whose
+//! Three checks keep the estimate honest where the rule has not yet
+//! reached its asymptotic range: a split compares how far its children
+//! moved the value with what the parent's estimate predicted (and scales
+//! the children's estimates up where it moved further); a triangle whose
 //! longest side exceeds twice its distance to the source has its estimate
-//! scaled up by the square of the excess and is split first (the point
-//! factor varies there on a scale the nodes can miss). The estimate also
+//! scaled up by the square of the excess and is split first; and a
+//! triangle whose longest side exceeds 16 times its distance to the
+//! source's boundary is *unresolved*: its estimate is at least
+//! `a · max(m, 1 − m)` (its area share `a` times how far its mean point
+//! factor `m` can be off, the point factor lying in `[0, 1]`). The point
+//! factor is analytic away from the source's edges and varies on the scale
+//! of the distance to them: with plates a gap `g` apart a step of width `g`
+//! lies under every source edge, which the nodes of a triangle much larger
+//! than `g` miss altogether, so that a rule and its children agree to the
+//! last bit and their difference says nothing (issue 16: unit squares
+//! `1e-4` apart gave `0.9999985` against `0.9998001`, converged after 140
+//! evaluations). A triangle touching the boundary (a shared edge or corner,
+//! within the corners' rounding) is measured against the boundary beyond
+//! the contact: the integrand is self-similar about the contact, which the
+//! comparison follows, but not about the other edges. The estimate also
 //! counts what rounding the nodes and the heights to `f32` can do, in
 //! proportion to the pair's conditioning (see [`Estimate::error`]): large
 //! where only a sliver of one polygon is in front of the other.
 //!
 //! Memory: the leaves live in a fixed array on the stack
-//! ([`LEAF_CAPACITY`] of 48 bytes each; [`polygon_to_polygon_in`] takes
+//! ([`LEAF_CAPACITY`] of 52 bytes each; [`polygon_to_polygon_in`] takes
 //! another count). When it is full, the leaves with the smallest estimates
 //! are retired (their values and estimates summed, no longer refinable)
 //! to make room; what was retired stays counted in the returned estimate,
@@ -37,7 +50,7 @@
 
 use crate::clip::clip_polygon;
 use crate::cull::pair_is_culled;
-use crate::distance::triangle_polygon_squared;
+use crate::distance::{triangle_boundary_squared, triangle_polygon_squared};
 use crate::error::Error;
 use crate::math::Libm;
 use crate::plane::polygon_normal;
@@ -50,26 +63,34 @@ use crate::vec3::Vec3;
 /// much it may spend.
 ///
 /// ```text
-/// stop when  Σ error estimates ≤ relative · F   (converged)
-///       or   the next split would pass max_evaluations   (not converged)
+/// stop when  Σ quadrature estimates ≤ relative · F            (converged)
+///       or   the next step would pass max_evaluations          (not converged)
+///       or   the leaves retired for want of room pass relative · F  (not converged)
+/// evaluations ≤ max(max_evaluations, 35)
 /// ```
 ///
 /// `relative` must be a positive finite number; below about `1e-7` (the
 /// `f32` resolution of `F`) it can only end by the budget.
 /// The rounding allowance in [`Estimate::error`] is left out of the
-/// test (no refinement reduces it), so a converged estimate can exceed
-/// `relative · F` by that allowance.
-/// `max_evaluations` counts [`point_to_polygon`] calls and must be
-/// positive. The first pass always runs in full: 35 evaluations per
-/// triangle of the receiver's fan (one or two per receiver edge), so a
-/// budget below that is exceeded once, by that pass.
+/// test (no refinement reduces it), so a converged estimate's true error
+/// is within `relative · F` plus that allowance (`2⁻¹⁹ F + 16 κ min(F,
+/// 1 − F)`, a few `1e-6` of `F` in general position), and its `error` can
+/// exceed `relative · F` by it.
+/// `max_evaluations` counts [`point_to_polygon`] calls in all, the first
+/// pass included, and must be positive: the first pass spends 35 per
+/// triangle of the receiver's fan (one or two per receiver edge), and a
+/// triangle beyond the budget is not evaluated but counted as half its
+/// area share, ± half (the point factor lies in `[0, 1]`), not converged;
+/// the first triangle always runs, so at most `max(max_evaluations, 35)`
+/// evaluations are spent. Each costs `O(n_s)` for a source of `n_s`
+/// vertices.
 #[derive(Clone, Copy, Debug, PartialEq)]
 #[cfg_attr(feature = "defmt", derive(defmt::Format))]
 pub struct Tolerance {
     /// The relative error sought, as a fraction of `F`.
     pub relative: f32,
-    /// The most `point_to_polygon` evaluations to spend (beyond the
-    /// first pass).
+    /// The most `point_to_polygon` evaluations to spend, the first pass
+    /// included (at least 35 are spent).
     pub max_evaluations: u32,
 }
 
@@ -118,21 +139,43 @@ impl Default for Tolerance {
 pub struct Estimate {
     /// The form factor, in `[0, 1]`.
     pub value: f32,
-    /// The estimated absolute error of `value`: the sum over the leaves of
-    /// `|Q(T) − Σ Q(children)|` (scaled where a split or the distance to
-    /// the source calls for it) plus an allowance for `f32` rounding,
-    /// `(2⁻¹⁹ + 16 κ) · value`. `κ = 2⁻²⁴ (M / t_r + M / t_s)` is the
-    /// pair's conditioning: `M` the largest coordinate magnitude of either
+    /// The estimated absolute error of `value`, a bound on it on every
+    /// case of the tests:
+    ///
+    /// ```text
+    /// error = min(Σ_leaves e(T) + 2⁻¹⁹ F + 16 κ min(F, 1 − F),  max(F, 1 − F))
+    /// e(T)  = max(t · |Q(T) − Σ Q(children)|,  a · max(m, 1 − m) if T is unresolved)
+    /// ```
+    ///
+    /// `t` is the leaf's trust and proximity factor (at least 1, larger
+    /// where a split moved the value further than predicted or the triangle
+    /// is near the source); a leaf is unresolved when its longest side
+    /// exceeds 16 times its distance to the source's boundary (measured
+    /// beyond the contact for a triangle touching it), and then `a` is its
+    /// area share and `m` its mean point factor; triangles the budget left
+    /// unevaluated count `a / 2`. The rounding allowance counts what
+    /// rounding the nodes and the heights to `f32` can do: `κ = 2⁻²⁴ (M /
+    /// t_r + M / t_s + M² / (t_r t_s))` (at most 1) is the pair's
+    /// conditioning, `M` the largest coordinate magnitude of either
     /// polygon, `t_r` the greatest height of a receiver vertex in front of
     /// the source's plane, `t_s` that of a source vertex in front of the
-    /// receiver's (about `1e-7` in general position; large for slivers,
-    /// where F is a small remainder). Finite and non-negative; 0 for an
-    /// exact 0.
+    /// receiver's (about `2e-7` in general position; large for slivers,
+    /// where F is a small remainder, for plates seen nearly edge-on from
+    /// each other, where the point factors are small remainders of their
+    /// contour sums, and for close plates, where `1 − F` is). `F ∈ [0, 1]` caps the whole at
+    /// `max(F, 1 − F)`. Finite and non-negative; 0 for an exact 0.
     pub error: f32,
-    /// The number of [`point_to_polygon`] evaluations spent.
+    /// The number of [`point_to_polygon`] evaluations spent, at most
+    /// `max(max_evaluations, 35)`.
     pub evaluations: u32,
-    /// Whether `error ≤ relative · value` was reached (`false` when the
-    /// budget ended the refinement first).
+    /// Whether the quadrature met the tolerance: `error` without its
+    /// rounding allowance is at most `relative · value`. Then the true
+    /// error is within `relative · value` plus the allowance (a few `1e-6`
+    /// of `value` in general position). `false` when the budget or the
+    /// leaf array ended the refinement first, or unresolved triangles
+    /// remained whose bound passes the tolerance (plates nearly touching:
+    /// see [`polygon_to_polygon_with`] for the capacity they need);
+    /// `error` still bounds the error then.
     pub converged: bool,
 }
 
@@ -146,8 +189,8 @@ impl Estimate {
     };
 }
 
-/// How many leaves [`polygon_to_polygon_with`] keeps on the stack (48
-/// bytes each, 2.25 KiB); beyond it the leaves with the smallest error
+/// How many leaves [`polygon_to_polygon_with`] keeps on the stack (52
+/// bytes each, 2.4 KiB); beyond it the leaves with the smallest error
 /// estimates are retired.
 pub const LEAF_CAPACITY: usize = 48;
 
@@ -167,12 +210,25 @@ const LOCAL_MIN: f32 = 1.0 / 64.0;
 /// [`Refinement::proximity`]).
 const RESOLVED_RATIO: f32 = 2.0;
 
+/// A triangle whose longest side exceeds this times its distance to the
+/// source's boundary is unresolved: its estimate is at least the bound of
+/// [`Refinement::unresolved`].
+const UNRESOLVED_RATIO: f32 = 16.0;
+
+/// `2⁻²¹`: a triangle nearer the source's boundary than this times its
+/// largest coordinate touches it (its corners are rounded by a few ulp).
+const TOUCHING: f32 = 1.0 / 2_097_152.0;
+
 /// The factor on the estimate of a root triangle, not yet checked by a
 /// split.
 const UNVERIFIED: f32 = 4.0;
 
 /// The largest factor a split puts on its children's estimates.
 const MAX_TRUST: f32 = 1024.0;
+
+/// The evaluations of one root triangle: its rule and its four
+/// children's.
+const ROOT_COST: u32 = 5 * POINTS;
 
 /// The evaluations of one split: four children, each with its four
 /// children.
@@ -195,7 +251,7 @@ const CONDITIONING: f32 = 16.0;
 /// into `F`, up to a factor of order 1:
 ///
 /// ```text
-/// κ = 2⁻²⁴ (M / t_r + M / t_s)   (at most 1)
+/// κ = 2⁻²⁴ (M / t_r + M / t_s + M² / (t_r t_s))   (at most 1)
 /// ```
 ///
 /// where `M` is the largest coordinate magnitude of either polygon, `t_r`
@@ -204,8 +260,13 @@ const CONDITIONING: f32 = 16.0;
 /// The quadrature nodes are rounded to `f32` (an absolute `2⁻²⁴ M`), and
 /// where only a sliver of one polygon is in front of the other (`t` small
 /// against its size) `F` varies with the heights in proportion to
-/// `1 / t`: the sliver's part is a small remainder. For pairs in general
-/// position `κ` is about `1e-7`.
+/// `1 / t`: the sliver's part is a small remainder. The product term is
+/// the point factors' own rounding where each polygon sees the other
+/// nearly edge-on: both cosines are about `t / M`, the point factor is
+/// then a remainder `(t_r t_s / M²)` of its contour terms, and each
+/// carries its `f32` rounding in that ratio (issue 16, fuzz: plates
+/// `3.5e-4` apart and 0.8 aside, `F = 3.9e-10`, off by 40 %). For pairs
+/// in general position `κ` is about `2e-7`.
 fn conditioning(receiver: &[Vec3], source: &[Vec3], nr: Vec3, ns: Vec3) -> f32 {
     let m = receiver
         .iter()
@@ -225,7 +286,8 @@ fn conditioning(receiver: &[Vec3], source: &[Vec3], nr: Vec3, ns: Vec3) -> f32 {
         .iter()
         .fold(0.0_f32, |t, &v| t.max(nr.dot(q(v) - r0)));
     let m = crate::scale::mul_pow2(m, k);
-    let kappa = (1.0 / 16_777_216.0) * (m / tr + m / ts);
+    let (a, b) = (m / tr, m / ts);
+    let kappa = (1.0 / 16_777_216.0) * (a + b + a * b);
     if kappa < 1.0 { kappa } else { 1.0 }
 }
 
@@ -272,7 +334,11 @@ fn conditioning(receiver: &[Vec3], source: &[Vec3], nr: Vec3, ns: Vec3) -> f32 {
 /// Cost, in [`point_to_polygon`] calls on a quad (`bash
 /// examples/surfaces_cost.sh`): about 660 for unit squares 1 apart, 4 770
 /// for perpendicular squares sharing an edge, 6 000 for squares 0.1
-/// apart.
+/// apart. In the vertex counts `n_r` and `n_s`: validating both polygons
+/// ([`polygon_normal`](crate::polygon_normal)), `O(n_r + n_s)` of set-up,
+/// and at most `max(max_evaluations, 35)` evaluations of `O(n_s)` each
+/// (200 000 at the default). Plates nearly touching do not converge at
+/// the default: see [`polygon_to_polygon_with`] for their capacity.
 ///
 /// # Example
 ///
@@ -308,10 +374,45 @@ pub fn polygon_to_polygon(receiver: &[Vec3], source: &[Vec3]) -> Result<f32, Err
 /// ```
 ///
 /// Conventions as for [`polygon_to_polygon`]. The refinement stops when
-/// the summed estimate is at most `tolerance.relative · F` (`converged`),
-/// or when the next split (112 evaluations) would pass
-/// `tolerance.max_evaluations`; the estimate is then what was reached,
-/// never a silent claim.
+/// the summed estimate (without its rounding allowance) is at most
+/// `tolerance.relative · F` (`converged`), when the next split (112
+/// evaluations) would pass `tolerance.max_evaluations`, or when the leaves
+/// retired for want of room alone pass the tolerance; the estimate is then
+/// what was reached, never a silent claim ([`Estimate`]).
+///
+/// # Cost
+///
+/// At most `max(tolerance.max_evaluations, 35)` [`point_to_polygon`]
+/// evaluations, each `O(n_s)` for a source of `n_s` vertices, plus the
+/// validation of both polygons and `O(n_r + n_s)` of set-up. The first
+/// pass spends 35 evaluations per triangle of the receiver's fan (`n_r` to
+/// `2 n_r` of them); a budget below that leaves triangles unevaluated and
+/// the result not converged (two 4 000-gons at `Tolerance::new(1e-2, 1)`:
+/// 35 evaluations, 16 ms, `cargo test --release --test honest_estimates
+/// max_evaluations -- --nocapture`).
+///
+/// # Close plates
+///
+/// Where the polygons nearly touch (parallel plates a gap `g` apart, an
+/// edge `g` above a face), the point factor changes by its whole range
+/// within `g` of each source edge, and every triangle longer than `16 g`
+/// there is unresolved: its bound is its area share. Converging needs the
+/// triangles along the source's edges split down to about `16 g`, about
+/// `P / (16 g)` leaves for a source perimeter `P`, more than the default
+/// 48 leaves and 200 000 evaluations hold below a gap of about `1e-2` of
+/// the size; the result then says `converged: false` with an `error`
+/// that bounds the true one. Measured on unit squares (`cargo test
+/// --release --test honest_estimates close_parallel -- --nocapture`):
+///
+/// | gap | tolerance | capacity | evaluations | converged |
+/// |---|---|---|---|---|
+/// | `1e-3` | `1e-2` | `polygon_to_polygon_in::<1024>`, 200 000 | 51 212 | yes |
+/// | `1e-3` | `1e-3` | `polygon_to_polygon_in::<1024>`, 200 000 | 89 628 | yes |
+/// | `1e-4` | `1e-2` | `polygon_to_polygon_in::<1024>`, 1 000 000 | 375 116 | yes |
+/// | `1e-4`..`1e-6` | default | default | 18 000–31 000 | no (`error` ≈ 0.25 ≥ the true `2e-4`..`2e-6`) |
+///
+/// 1024 leaves are 52 KiB of stack: on the host, run it on a thread with
+/// room (`std::thread::Builder::stack_size`).
 ///
 /// # Errors
 ///
@@ -326,14 +427,17 @@ pub fn polygon_to_polygon(receiver: &[Vec3], source: &[Vec3]) -> Result<f32, Err
 /// The tests measure it at [`Tolerance::DEFAULT`] on 360 seeded pairs in
 /// six families: errors median `7.3e-8`, at most `1.2e-6` relative
 /// (pairs of which one straddles the other's plane), the estimate from
-/// 12 to a few thousand times the error (median 74–166, most of it the
-/// rounding allowance); and at every tolerance from `1e-2` to `1e-6` on
-/// seven families, slivers included, at least 2.2 times the error.
+/// 16 to a few thousand times the error (median 93–227 per family, most
+/// of it the rounding allowance); and at every tolerance from `1e-2` to
+/// `1e-6` on seven families, slivers included, at least 2.7 times the
+/// error; the nearly touching pairs of `tests/honest_estimates.rs` (close
+/// plates, an edge near a face, plates at 11°, seen edge-on) too.
 ///
-/// Stack: [`LEAF_CAPACITY`] leaves of 48 bytes and the frames, 5.0 KiB on
-/// a Cortex-M4F and 5.3 KiB on a Cortex-M0 (painted under QEMU by
-/// `examples/cortex-m`'s `vectors`, with its `stack::WINDOW` raised to
-/// 16 KiB); [`polygon_to_polygon_in`] trades leaves for stack.
+/// Stack: [`LEAF_CAPACITY`] leaves of 52 bytes and the frames: 5.0 KiB on
+/// a Cortex-M4F and 5.3 KiB on a Cortex-M0 when the leaves were 48 bytes
+/// (painted under QEMU by `examples/cortex-m`'s `vectors`, with its
+/// `stack::WINDOW` raised to 16 KiB; the 4 bytes more per leaf add 192 B,
+/// not painted again); [`polygon_to_polygon_in`] trades leaves for stack.
 ///
 /// # Example
 ///
@@ -365,11 +469,11 @@ pub fn polygon_to_polygon_with(
     polygon_to_polygon_in::<LEAF_CAPACITY>(receiver, source, tolerance)
 }
 
-/// [`polygon_to_polygon_with`] with a leaf array of `N` leaves (48 bytes
+/// [`polygon_to_polygon_with`] with a leaf array of `N` leaves (52 bytes
 /// each) on the stack instead of [`LEAF_CAPACITY`].
 ///
 /// ```text
-/// stack ≈ 48 N bytes + 2.8 KiB on a Cortex-M4F (3.1 KiB on a Cortex-M0)
+/// stack ≈ 52 N bytes + 2.8 KiB on a Cortex-M4F (3.1 KiB on a Cortex-M0)
 /// ```
 ///
 /// Fewer leaves save stack (firmware); more let a pair whose integrand
@@ -378,7 +482,19 @@ pub fn polygon_to_polygon_with(
 /// leaves with the smallest estimates are retired (their value and
 /// estimate kept, no longer refinable), and the refinement stops, not
 /// converged, once the retired estimates alone pass the tolerance.
-/// `N` must be at least 1; below 8 every pair retires almost at once.
+/// Any `N` works, 0 included. A leaf is retired when it does not fit:
+/// first refined locally (depth first, at most 4 levels, within the
+/// budget) until each part's estimate is within half the tolerance of its
+/// own value, then frozen, its value and estimate kept. So a small `N`
+/// changes how far the refinement can go, never the honesty of the
+/// estimate: with `N` below the receiver's fan triangles (two per edge)
+/// every leaf is retired as it comes, and the pair converges only where
+/// that local refinement meets the tolerance. Measured (`cargo test
+/// --release --test honest_estimates small_leaf -- --nocapture`): unit
+/// squares 1 apart converge at `N = 0` and `N = 1` (588 evaluations, as
+/// at 48); 0.1 apart they do not (3 836 and 2 492 evaluations, `error`
+/// 2.6e-5 and 3.0e-2 against true errors 7.8e-8 and 4.9e-5), and do from
+/// `N = 8`.
 ///
 /// # Errors
 ///
@@ -424,8 +540,8 @@ pub fn polygon_to_polygon_in<const N: usize>(
     };
     // The leaves in a local array, borrowed: built in place, never moved.
     let mut leaves = [Leaf::EMPTY; N];
-    let rounding =
-        ROUNDING + CONDITIONING * conditioning(receiver, source, receiver_normal, source_normal);
+    let conditioning =
+        CONDITIONING * conditioning(receiver, source, receiver_normal, source_normal);
     let mut run = Refinement {
         fan,
         source,
@@ -436,7 +552,7 @@ pub fn polygon_to_polygon_in<const N: usize>(
         evaluations: 0,
         relative: tolerance.relative,
         budget: tolerance.max_evaluations,
-        rounding,
+        conditioning,
     };
     run.integrate(tolerance)
 }
@@ -601,10 +717,13 @@ struct Leaf {
     /// `|coarse − fine|`.
     raw: f32,
     /// The estimate: `raw` times the leaf's trust factor (see
-    /// [`Refinement::split`]) and its proximity factor.
+    /// [`Refinement::split`]) and its proximity factor, at least `bound`.
     error: f32,
     /// The proximity factor ([`Refinement::proximity`]), at least 1.
     near: f32,
+    /// The bound of an unresolved leaf ([`Refinement::unresolved`]), 0
+    /// for a resolved one.
+    bound: f32,
     children: [f32; 4],
 }
 
@@ -618,6 +737,7 @@ impl Leaf {
         raw: 0.0,
         error: 0.0,
         near: 1.0,
+        bound: 0.0,
         children: [0.0; 4],
     };
 }
@@ -666,15 +786,23 @@ struct Refinement<'a, const N: usize> {
     evaluations: u32,
     relative: f32,
     budget: u32,
-    /// The rounding allowance, relative to the value: [`ROUNDING`] plus
     /// [`CONDITIONING`] times the pair's [`conditioning`].
-    rounding: f32,
+    conditioning: f32,
 }
 
 impl<const N: usize> Refinement<'_, N> {
     fn integrate(&mut self, tolerance: &Tolerance) -> Result<Estimate, Error> {
         for index in 0..self.fan.roots() {
             if let Some(root) = self.fan.root(index) {
+                // The budget bounds the first pass too: a root beyond it
+                // counts half its share, ± half (the point factor lies in
+                // [0, 1]), not converged. The first root always runs.
+                if self.evaluations > 0 && self.evaluations.saturating_add(ROOT_COST) > self.budget
+                {
+                    self.retired.add(0.5 * root.weight);
+                    self.retired_error += 0.5 * root.weight.abs();
+                    continue;
+                }
                 let coarse = self.rule(&root, 0.0, 0.0, 1.0)?;
                 let leaf = self.leaf(index, &root, (0.0, 0.0, 1.0), coarse)?;
                 self.push(leaf)?;
@@ -682,7 +810,7 @@ impl<const N: usize> Refinement<'_, N> {
         }
         loop {
             let (value, error) = self.totals();
-            if error - self.rounding * value.abs() <= tolerance.relative * value.abs() {
+            if error - self.rounding(value) <= tolerance.relative * value.abs() {
                 return Ok(self.estimate(value, error, true));
             }
             if self.evaluations.saturating_add(SPLIT_COST) > tolerance.max_evaluations
@@ -717,13 +845,24 @@ impl<const N: usize> Refinement<'_, N> {
             error += leaf.error;
         }
         let value = value.total();
-        (value, error + self.rounding * value.abs())
+        (value, error + self.rounding(value))
     }
 
+    /// The rounding allowance of a value `f`: `2⁻¹⁹ f + 16 κ min(f, 1 − f)`
+    /// (see [`Estimate::error`]).
+    fn rounding(&self, f: f32) -> f32 {
+        let f = f.abs();
+        ROUNDING * f + self.conditioning * f.min((1.0 - f).max(0.0))
+    }
+
+    /// The result: the value clamped to `[0, 1]`, the estimate to what that
+    /// range allows (`F ∈ [0, 1]`: the error is at most `max(F, 1 − F)`).
     fn estimate(&self, value: f32, error: f32, converged: bool) -> Estimate {
+        let value = value.clamp(0.0, 1.0);
+        let most = value.max(1.0 - value);
         Estimate {
-            value: value.clamp(0.0, 1.0),
-            error: if error.is_finite() { error } else { f32::MAX },
+            value,
+            error: if error < most { error } else { most },
             evaluations: self.evaluations,
             converged,
         }
@@ -759,6 +898,7 @@ impl<const N: usize> Refinement<'_, N> {
         let fine = (k0 + k1) + (k2 + k3);
         let raw = (coarse - fine).abs();
         let near = self.proximity(root, (u, v, s));
+        let bound = self.unresolved(root, (u, v, s), fine);
         Ok(Leaf {
             root: index,
             u,
@@ -766,8 +906,9 @@ impl<const N: usize> Refinement<'_, N> {
             s,
             fine,
             raw,
-            error: raw * UNVERIFIED * near,
+            error: (raw * UNVERIFIED * near).max(bound),
             near,
+            bound,
             children: kids,
         })
     }
@@ -799,11 +940,73 @@ impl<const N: usize> Refinement<'_, N> {
         if !h2.is_finite() || (low > 0.0 && h2 <= ratio2 * low * low) {
             return 1.0;
         }
-        let d2 = triangle_polygon_squared(&t, self.fan.normal, self.source, self.fan.plane_normal);
-        if h2 > ratio2 * d2 && d2 > h2 * (1.0 / 1_048_576.0) {
+        let mut d2 =
+            triangle_polygon_squared(&t, self.fan.normal, self.source, self.fan.plane_normal);
+        if d2 <= h2 * (1.0 / 1_048_576.0) {
+            // Touching (or nearly): what the rule must resolve is the
+            // boundary beyond the contact.
+            d2 = self.boundary_distance(&t);
+        }
+        if h2 > ratio2 * d2 {
             (h2 / (ratio2 * d2)).min(MAX_TRUST)
         } else {
             1.0
+        }
+    }
+
+    /// The squared distance from sub-triangle `t` to the source's boundary
+    /// that its rule has to resolve: to the nearest edge, or, where the
+    /// triangle touches the boundary (within [`TOUCHING`] of its largest
+    /// coordinate, its corners' rounding), to the nearest edge beyond the
+    /// contact (a shared edge or corner is self-similar about the contact,
+    /// which the four-children comparison follows; the other edges are
+    /// not).
+    fn boundary_distance(&self, t: &[Vec3; 3]) -> f32 {
+        let touch = t.iter().fold(0.0_f32, |m, p| m.max(p.max_abs())) * TOUCHING;
+        let (all, rest) = triangle_boundary_squared(t, self.fan.normal, self.source, touch);
+        if all > touch * touch { all } else { rest }
+    }
+
+    /// The bound on the rule's error of a sub-triangle too large for its
+    /// distance to the source's boundary, else 0.
+    ///
+    /// ```text
+    /// unresolved:  h > UNRESOLVED_RATIO · d   (d > 0)
+    /// bound     =  a · max(m, 1 − m),   m = fine / a
+    /// ```
+    ///
+    /// `h` is the triangle's longest side, `d` its distance to the source's
+    /// boundary (its edges: the point factor is analytic away from them, and
+    /// varies on the scale `d` near them), `a` its share of the receiver's
+    /// area and `m` its mean point factor by the children's rules. Where
+    /// `h > 16 d` the point factor can change by its whole
+    /// range between the nodes (a gap `g` far below the triangle puts a
+    /// step of width `g` under a source edge), which the four-children
+    /// comparison cannot see; since the point factor lies in `[0, 1]`, the
+    /// triangle's true share lies in `[0, a]` and the rule's error is at
+    /// most the bound. A triangle touching the boundary (`d ≤ 2⁻²¹` of its
+    /// largest coordinate, its corners' rounding: a shared edge or corner)
+    /// is exempt: the contact is on its boundary, the
+    /// integrand is self-similar about it, and the comparison follows it
+    /// as the triangles shrink.
+    fn unresolved(&self, root: &Root, (u, v, s): (f32, f32, f32), fine: f32) -> f32 {
+        let p0 = root.a + root.e1 * u + root.e2 * v;
+        let t = [p0, p0 + root.e1 * s, p0 + root.e2 * s];
+        let [a, b, c] = t;
+        let h2 = (b - a)
+            .length_squared()
+            .max((c - b).length_squared())
+            .max((a - c).length_squared());
+        let share = (root.weight * (s * s)).abs();
+        if !h2.is_finite() || share == 0.0 {
+            return 0.0;
+        }
+        let d2 = self.boundary_distance(&t);
+        if h2 > UNRESOLVED_RATIO * UNRESOLVED_RATIO * d2 {
+            let m = (fine.abs() / share).clamp(0.0, 1.0);
+            share * m.max(1.0 - m)
+        } else {
+            0.0
         }
     }
 
@@ -837,7 +1040,7 @@ impl<const N: usize> Refinement<'_, N> {
             MAX_TRUST
         };
         for l in out.iter_mut() {
-            l.error = l.raw * trust * l.near;
+            l.error = (l.raw * trust * l.near).max(l.bound);
         }
         Ok(out)
     }

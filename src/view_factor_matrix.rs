@@ -161,7 +161,11 @@ pub fn view_factor_matrix<P: AsRef<[Vec3]>>(
 /// the index of the row `i` (the pair `(i, j)` of the first such value
 /// in that row); any other error met while filling row `i` (none is
 /// known after the checks above) in [`Argument::Polygons`] with index
-/// `i`. On an error the rows may be partly filled.
+/// `i`. On any error the entries this call would fill are set to `0.0`
+/// (every entry of `rows`; the whole `matrix` when its size or the row
+/// range is wrong), as
+/// [`point_to_polygon_many`](crate::point_to_polygon_many) does with its
+/// `out`: a failed call never leaves part of a result.
 ///
 /// # Accuracy
 ///
@@ -201,7 +205,22 @@ pub fn view_factor_rows<P: AsRef<[Vec3]>, V: FnMut(usize, usize) -> f32>(
     tolerance: &Tolerance,
     mut visibility: V,
 ) -> Result<MatrixSummary, LocatedError> {
-    check(polygons, &rows, matrix.len(), tolerance)?;
+    let result = fill_rows(polygons, &rows, matrix, tolerance, &mut visibility);
+    if result.is_err() {
+        clear(polygons.len(), &rows, matrix);
+    }
+    result
+}
+
+/// [`view_factor_rows`] but for the clearing on an error.
+fn fill_rows<P: AsRef<[Vec3]>>(
+    polygons: &[P],
+    rows: &Range<usize>,
+    matrix: &mut [f32],
+    tolerance: &Tolerance,
+    visibility: &mut impl FnMut(usize, usize) -> f32,
+) -> Result<MatrixSummary, LocatedError> {
+    check(polygons, rows, matrix.len(), tolerance)?;
     let n = polygons.len();
     let mut summary = MatrixSummary::default();
     let mut put = |i: usize, j: usize, f: f32| {
@@ -213,10 +232,21 @@ pub fn view_factor_rows<P: AsRef<[Vec3]>, V: FnMut(usize, usize) -> f32>(
     while start < rows.end {
         let tile = start..start.saturating_add(TILE).min(rows.end);
         start = tile.end;
-        let s = fill_tile(polygons, tile, &rows, tolerance, &mut visibility, &mut put)?;
+        let s = fill_tile(polygons, tile, rows, tolerance, visibility, &mut put)?;
         summary = summary.merge(s);
     }
     Ok(summary)
+}
+
+/// Sets the entries of `rows` to 0, or the whole matrix where its size or
+/// the range is wrong (the rule of [`view_factor_rows`] on an error).
+fn clear(n: usize, rows: &Range<usize>, matrix: &mut [f32]) {
+    let valid = n.checked_mul(n) == Some(matrix.len()) && rows.start <= rows.end && rows.end <= n;
+    for (i, row) in matrix.chunks_mut(n.max(1)).enumerate() {
+        if !valid || rows.contains(&i) {
+            row.fill(0.0);
+        }
+    }
 }
 
 /// The checks of [`view_factor_rows`], in its order, each error with its
@@ -515,13 +545,34 @@ fn record(
 ///
 /// # Errors
 ///
-/// Those of [`view_factor_rows`] (one of them, if several rows fail).
+/// Those of [`view_factor_rows`] (one of them, if several rows fail); on
+/// any error every entry of `matrix` is set to `0.0`.
 #[cfg(feature = "rayon")]
 pub fn view_factor_matrix_par<P, V>(
     polygons: &[P],
     matrix: &mut [f32],
     tolerance: &Tolerance,
     visibility: V,
+) -> Result<MatrixSummary, LocatedError>
+where
+    P: AsRef<[Vec3]> + Sync,
+    V: Fn(usize, usize) -> f32 + Sync,
+{
+    let n = polygons.len();
+    let result = matrix_par(polygons, matrix, tolerance, &visibility);
+    if result.is_err() {
+        clear(n, &(0..n), matrix);
+    }
+    result
+}
+
+/// [`view_factor_matrix_par`] but for the clearing on an error.
+#[cfg(feature = "rayon")]
+fn matrix_par<P, V>(
+    polygons: &[P],
+    matrix: &mut [f32],
+    tolerance: &Tolerance,
+    visibility: &V,
 ) -> Result<MatrixSummary, LocatedError>
 where
     P: AsRef<[Vec3]> + Sync,

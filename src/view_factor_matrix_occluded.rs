@@ -80,9 +80,24 @@ pub fn view_factor_matrix_occluded<P: AsRef<[Vec3]>>(
 /// invalid polygon; [`Error::InvalidTolerance`]; then those of the pairs'
 /// quadratures (an occluder's own error, such as
 /// [`Error::ShadowCapacity`], located at the row). Every error is a
-/// [`LocatedError`] naming the polygon; on an error the matrix may be
-/// partly filled.
+/// [`LocatedError`] naming the polygon. On any error every entry of
+/// `matrix` is set to `0.0`, as [`view_factor_rows`](crate::view_factor_rows)
+/// does: a failed call never leaves part of a result.
 pub fn view_factor_matrix_occluded_with<P: AsRef<[Vec3]>, Q: AsRef<[Vec3]>>(
+    polygons: &[P],
+    extra: &[Q],
+    matrix: &mut [f32],
+    tolerance: &Tolerance,
+) -> Result<MatrixSummary, LocatedError> {
+    let result = fill(polygons, extra, matrix, tolerance);
+    if result.is_err() {
+        matrix.fill(0.0);
+    }
+    result
+}
+
+/// [`view_factor_matrix_occluded_with`] but for the clearing on an error.
+fn fill<P: AsRef<[Vec3]>, Q: AsRef<[Vec3]>>(
     polygons: &[P],
     extra: &[Q],
     matrix: &mut [f32],
