@@ -6,11 +6,13 @@ use crate::cull::pair_is_culled;
 use crate::error::{Argument, Error, LocatedError};
 use crate::math::Libm;
 use crate::occluded::Occluders;
+use crate::patch::area;
 use crate::plane::polygon_normal;
 use crate::polygon_to_polygon::{Estimate, Tolerance, polygon_to_polygon_with};
 use crate::polygon_to_polygon_occluded::polygon_to_polygon_occluded_with;
+use crate::scale::mul_pow2;
 use crate::vec3::Vec3;
-use crate::view_factor_matrix::MatrixSummary;
+use crate::view_factor_matrix::{MatrixSummary, view_factor_rows};
 
 /// The most occluders kept for one pair after the shaft test; a pair with
 /// more candidates is integrated against all of them.
@@ -63,15 +65,18 @@ pub fn view_factor_matrix_occluded<P: AsRef<[Vec3]>>(
 /// ```
 ///
 /// Per pair, the occluders are first tested against the pair's shaft
-/// (the convex hull of the two polygons): one that a plane through an
-/// edge of one polygon and a vertex of the other (or either polygon's own
-/// plane) separates from both polygons cannot block, and is left out.
-/// A pair with no occluder left is integrated by
-/// [`polygon_to_polygon_with`] (exactly as in
-/// [`view_factor_matrix`](crate::view_factor_matrix)); the others by
-/// [`polygon_to_polygon_occluded_with`] over the ones left. Both
-/// directions of a pair are computed (reciprocity is a check, not an
-/// assumption).
+/// (the convex hull of the two polygons): one that its own plane, either
+/// polygon's plane, or a plane through an edge of one polygon and a vertex
+/// of the other separates from both polygons cannot block, and is left
+/// out. The pairs with no occluder left are computed by
+/// [`view_factor_rows`](crate::view_factor_rows) exactly as in
+/// [`view_factor_matrix`](crate::view_factor_matrix) (its pair rules,
+/// each unordered pair once); the others by
+/// [`polygon_to_polygon_occluded_with`] over the ones left, from the lower
+/// index to the higher, the other direction by reciprocity
+/// `F(j → i) = F(i → j) A_i / A_j` (exact for the occluded factor: the
+/// same double integral), so reciprocity holds to rounding by
+/// construction and the rows are the check.
 ///
 /// # Errors
 ///
@@ -104,28 +109,43 @@ pub fn view_factor_matrix_occluded_with<P: AsRef<[Vec3]>, Q: AsRef<[Vec3]>>(
             Argument::Tolerance,
         ));
     }
-    let mut summary = MatrixSummary::default();
-    for (i, row) in matrix.chunks_exact_mut(n.max(1)).enumerate() {
-        let Some(receiver) = polygons.get(i) else {
-            break;
-        };
-        let receiver = receiver.as_ref();
-        for (j, (entry, source)) in row.iter_mut().zip(polygons).enumerate() {
-            let source = source.as_ref();
-            *entry = 0.0;
-            if i == j
-                || pair_is_culled(receiver, source)
-                    .map_err(|e| LocatedError::at(e, Argument::Polygons, j))?
+    // Every pair without an occluder in its shaft exactly as in
+    // `view_factor_matrix` (its fast pair rules, each unordered pair once);
+    // the others set to 0 there and computed below.
+    let mut summary = view_factor_rows(polygons, 0..n, matrix, tolerance, |i, j| {
+        if has_occluder(polygons, extra, i, j) {
+            0.0
+        } else {
+            1.0
+        }
+    })?;
+    for i in 0..n {
+        for j in i + 1..n {
+            let (Some(receiver), Some(source)) = (polygons.get(i), polygons.get(j)) else {
+                continue;
+            };
+            let (receiver, source) = (receiver.as_ref(), source.as_ref());
+            if pair_is_culled(receiver, source)
+                .map_err(|e| LocatedError::at(e, Argument::Polygons, j))?
+                || !has_occluder(polygons, extra, i, j)
             {
-                summary.culled = summary.culled.saturating_add(1);
                 continue;
             }
             let e = pair(polygons, extra, i, j, receiver, source, tolerance)
                 .map_err(|e| LocatedError::at(e, Argument::Polygons, i))?;
-            *entry = e.value;
+            // F(j → i) = F(i → j) A_i / A_j (exact for the occluded
+            // factor too: the same double integral).
+            let ((ma, ea), (mb, eb)) = (area(receiver), area(source));
+            let ratio = mul_pow2(ma / mb, ea.saturating_sub(eb));
+            if let Some(x) = matrix.get_mut(i * n + j) {
+                *x = e.value;
+            }
+            if let Some(x) = matrix.get_mut(j * n + i) {
+                *x = (e.value * ratio).clamp(0.0, 1.0);
+            }
             summary.evaluations = summary.evaluations.saturating_add(u64::from(e.evaluations));
             if !e.converged {
-                summary.unconverged = summary.unconverged.saturating_add(1);
+                summary.unconverged = summary.unconverged.saturating_add(2);
             }
             if e.value > 0.0 {
                 summary.max_relative_error = summary.max_relative_error.max(e.error / e.value);
@@ -133,6 +153,26 @@ pub fn view_factor_matrix_occluded_with<P: AsRef<[Vec3]>, Q: AsRef<[Vec3]>>(
         }
     }
     Ok(summary)
+}
+
+/// Whether any occluder (a polygon other than `i` and `j`, or an extra
+/// one) may reach into the shaft of the pair `(i, j)`.
+fn has_occluder<P: AsRef<[Vec3]>, Q: AsRef<[Vec3]>>(
+    polygons: &[P],
+    extra: &[Q],
+    i: usize,
+    j: usize,
+) -> bool {
+    let (Some(r), Some(s)) = (polygons.get(i), polygons.get(j)) else {
+        return false;
+    };
+    let (r, s) = (r.as_ref(), s.as_ref());
+    polygons
+        .iter()
+        .map(AsRef::as_ref)
+        .chain(extra.iter().map(AsRef::as_ref))
+        .enumerate()
+        .any(|(k, o)| k != i && k != j && in_shaft(r, s, o))
 }
 
 /// One entry: the occluders in the pair's shaft, then the quadrature.
@@ -255,6 +295,13 @@ fn in_shaft(r: &[Vec3], s: &[Vec3], o: &[Vec3]) -> bool {
         }
         (lo >= -t && ohi <= t) || (hi <= t && olo >= -t)
     };
+    // The occluder's own plane (the one that decides for the walls of a
+    // convex room: every other patch is in front of it).
+    if let (Some(&a), Ok(m)) = (o.first(), polygon_normal::<Libm>(o))
+        && separates(a, m)
+    {
+        return false;
+    }
     for (p, q) in [(r, s), (s, r)] {
         // The polygon's own plane.
         if let (Some(&a), Ok(m)) = (p.first(), polygon_normal::<Libm>(p))

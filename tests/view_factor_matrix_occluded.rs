@@ -171,3 +171,59 @@ fn a_plate_between_floor_and_ceiling_is_reciprocal() {
     assert_eq!(m[2 * 3 + 1], 0.0);
     assert!(m[2 * 3] > 0.0);
 }
+
+/// The View3D comparison case (`examples/occluded_cube.rs`): a unit cube,
+/// 4 × 4 patches a face, with a floating 0.5 × 0.5 plate at mid height
+/// (its top and its bottom, 98 patches). Every row closes within 1e-5.
+#[test]
+#[cfg_attr(debug_assertions, ignore = "heavy: run in release")]
+fn a_subdivided_cube_with_a_plate_conserves() {
+    let n = 4;
+    let faces = [
+        (v(0.0, 0.0, 0.0), v(1.0, 0.0, 0.0), v(0.0, 1.0, 0.0)),
+        (v(0.0, 0.0, 1.0), v(0.0, 1.0, 0.0), v(1.0, 0.0, 0.0)),
+        (v(0.0, 0.0, 0.0), v(0.0, 1.0, 0.0), v(0.0, 0.0, 1.0)),
+        (v(1.0, 0.0, 0.0), v(0.0, 0.0, 1.0), v(0.0, 1.0, 0.0)),
+        (v(0.0, 0.0, 0.0), v(0.0, 0.0, 1.0), v(1.0, 0.0, 0.0)),
+        (v(0.0, 1.0, 0.0), v(1.0, 0.0, 0.0), v(0.0, 0.0, 1.0)),
+    ];
+    let h = 1.0 / n as f32;
+    let mut set: Vec<Vec<Vec3>> = Vec::new();
+    for (o, u, w) in faces {
+        for i in 0..n {
+            for j in 0..n {
+                let a = o + u * (i as f32 * h) + w * (j as f32 * h);
+                set.push(vec![a, a + u * h, a + u * h + w * h, a + w * h]);
+            }
+        }
+    }
+    let top = vec![
+        v(0.25, 0.25, 0.5),
+        v(0.75, 0.25, 0.5),
+        v(0.75, 0.75, 0.5),
+        v(0.25, 0.75, 0.5),
+    ];
+    let mut bottom = top.clone();
+    bottom.reverse();
+    set.push(top);
+    set.push(bottom);
+    let count = set.len();
+    let mut m = vec![0.0_f32; count * count];
+    let start = std::time::Instant::now();
+    let summary = view_factor_matrix_occluded(&set, &mut m).expect("valid scene");
+    println!(
+        "cube + plate: {:.2} s, {summary:?}",
+        start.elapsed().as_secs_f64()
+    );
+    let (rows, reciprocity) = rows_and_reciprocity("cube + plate", &set, &m);
+    assert!(rows < 1e-5, "rows {rows:e}");
+    assert!(reciprocity < 1e-5, "reciprocity {reciprocity:e}");
+    // The plate hides part of the ceiling from each floor patch: the
+    // floor's row to the ceiling is below the unobstructed C-11 value.
+    let floor_to_ceiling: f64 = (0..16)
+        .flat_map(|a| (16..32).map(move |b| (a, b)))
+        .map(|(a, b)| f64::from(m[a * count + b]))
+        .sum::<f64>()
+        / 16.0;
+    assert!(floor_to_ceiling < 0.199_824_9 - 0.05, "{floor_to_ceiling}");
+}
