@@ -8,7 +8,10 @@
 
 use std::time::Instant;
 
-use formfactor::{Vec3, matrix_report, view_factor_matrix_occluded};
+use formfactor::{
+    Tolerance, Vec3, matrix_report, view_factor_matrix, view_factor_matrix_occluded,
+    view_factor_matrix_occluded_with,
+};
 
 fn main() {
     let v = Vec3::new;
@@ -58,8 +61,36 @@ fn main() {
         worst_row = worst_row.max((s - 1.0).abs());
     }
     println!("{count} patches: {t:.2} s, {summary:?}");
+    let mut u = vec![0.0_f32; count * count];
+    let start = Instant::now();
+    view_factor_matrix(&set, &mut u).expect("valid scene");
+    println!(
+        "the same without obstruction (view_factor_matrix): {:.2} s",
+        start.elapsed().as_secs_f64()
+    );
     println!(
         "worst |row sum - 1| {worst_row:.2e}, worst reciprocity {:.2e}",
         report.max_reciprocity_error
     );
+    // Looser tolerances: what the rows keep, and the time.
+    for relative in [1e-5_f32, 1e-4] {
+        let tolerance = Tolerance::new(relative, 200_000);
+        let start = Instant::now();
+        let summary =
+            view_factor_matrix_occluded_with::<_, Vec<Vec3>>(&set, &[], &mut m, &tolerance)
+                .expect("valid scene");
+        let t = start.elapsed().as_secs_f64();
+        let mut worst_row = 0.0_f64;
+        for i in 0..count {
+            let s: f64 = m[i * count..(i + 1) * count]
+                .iter()
+                .map(|&x| f64::from(x))
+                .sum();
+            worst_row = worst_row.max((s - 1.0).abs());
+        }
+        println!(
+            "relative {relative:e}: {t:.3} s, {} evaluations, worst |row sum - 1| {worst_row:.2e}",
+            summary.evaluations
+        );
+    }
 }

@@ -187,12 +187,25 @@ fn pair<P: AsRef<[Vec3]>, Q: AsRef<[Vec3]>>(
 ) -> Result<Estimate, Error> {
     let mut kept: heapless::Vec<u32, CANDIDATES> = heapless::Vec::new();
     let mut overflow = false;
+    let n = polygons.len();
     let all = polygons
         .iter()
         .map(AsRef::as_ref)
         .chain(extra.iter().map(AsRef::as_ref));
     for (k, o) in all.enumerate() {
         if k == i || k == j || !in_shaft(receiver, source, o) {
+            continue;
+        }
+        // The other side of a two-sided plate (the same vertices, in any
+        // order) casts the same shadow: kept once.
+        let twin = kept.iter().any(|&c| {
+            let c = polygons
+                .get(c as usize)
+                .map(AsRef::as_ref)
+                .or_else(|| extra.get((c as usize).wrapping_sub(n)).map(AsRef::as_ref));
+            c.is_some_and(|c| c.len() == o.len() && o.iter().all(|v| c.contains(v)))
+        });
+        if twin {
             continue;
         }
         if kept.push(k as u32).is_err() {
