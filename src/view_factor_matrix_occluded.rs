@@ -310,15 +310,15 @@ fn in_shaft(r: &[Vec3], s: &[Vec3], o: &[Vec3]) -> bool {
     };
     // The occluder's own plane (the one that decides for the walls of a
     // convex room: every other patch is in front of it).
-    if let (Some(&a), Ok(m)) = (o.first(), polygon_normal::<Libm>(o))
-        && separates(a, m)
+    if let Some(&a) = o.first()
+        && separates(a, area_vector(o))
     {
         return false;
     }
     for (p, q) in [(r, s), (s, r)] {
         // The polygon's own plane.
-        if let (Some(&a), Ok(m)) = (p.first(), polygon_normal::<Libm>(p))
-            && separates(a, m)
+        if let Some(&a) = p.first()
+            && separates(a, area_vector(p))
         {
             return false;
         }
@@ -332,4 +332,16 @@ fn in_shaft(r: &[Vec3], s: &[Vec3], o: &[Vec3]) -> bool {
         }
     }
     true
+}
+
+/// Twice the vector area of a polygon, `Σ (v_k − v₀) × (v_{k+1} − v₀)`:
+/// its plane's normal, not normalised (the separation test scales by its
+/// largest component).
+fn area_vector(p: &[Vec3]) -> Vec3 {
+    let Some(&first) = p.first() else {
+        return Vec3::ZERO;
+    };
+    p.iter()
+        .zip(p.iter().skip(1))
+        .fold(Vec3::ZERO, |s, (&a, &b)| s + (a - first).cross(b - first))
 }
