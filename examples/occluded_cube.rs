@@ -65,7 +65,7 @@ fn main() {
     let start = Instant::now();
     view_factor_matrix(&set, &mut u).expect("valid scene");
     println!(
-        "the same without obstruction (view_factor_matrix): {:.2} s",
+        "the same without obstruction (view_factor_matrix): {:.4} s",
         start.elapsed().as_secs_f64()
     );
     println!(
