@@ -76,7 +76,9 @@ pub fn view_factor_matrix_occluded<P: AsRef<[Vec3]>>(
 /// index to the higher, the other direction by reciprocity
 /// `F(j → i) = F(i → j) A_i / A_j` (exact for the occluded factor: the
 /// same double integral), so reciprocity holds to rounding by
-/// construction and the rows are the check.
+/// construction and the rows are the check. In the summary, `occluded`
+/// counts the ordered pairs integrated with occluders, `evaluations`
+/// their point evaluations.
 ///
 /// # Errors
 ///
