@@ -6,11 +6,13 @@ use crate::cull::pair_is_culled;
 use crate::error::{Argument, Error, LocatedError};
 use crate::math::Libm;
 use crate::occluded::Occluders;
+use crate::patch::area;
 use crate::plane::polygon_normal;
 use crate::polygon_to_polygon::{Estimate, Tolerance, polygon_to_polygon_with};
 use crate::polygon_to_polygon_occluded::polygon_to_polygon_occluded_with;
+use crate::scale::mul_pow2;
 use crate::vec3::Vec3;
-use crate::view_factor_matrix::MatrixSummary;
+use crate::view_factor_matrix::{MatrixSummary, view_factor_rows};
 
 /// The most occluders kept for one pair after the shaft test; a pair with
 /// more candidates is integrated against all of them.
@@ -63,15 +65,20 @@ pub fn view_factor_matrix_occluded<P: AsRef<[Vec3]>>(
 /// ```
 ///
 /// Per pair, the occluders are first tested against the pair's shaft
-/// (the convex hull of the two polygons): one that a plane through an
-/// edge of one polygon and a vertex of the other (or either polygon's own
-/// plane) separates from both polygons cannot block, and is left out.
-/// A pair with no occluder left is integrated by
-/// [`polygon_to_polygon_with`] (exactly as in
-/// [`view_factor_matrix`](crate::view_factor_matrix)); the others by
-/// [`polygon_to_polygon_occluded_with`] over the ones left. Both
-/// directions of a pair are computed (reciprocity is a check, not an
-/// assumption).
+/// (the convex hull of the two polygons): one that its own plane, either
+/// polygon's plane, or a plane through an edge of one polygon and a vertex
+/// of the other separates from both polygons cannot block, and is left
+/// out. The pairs with no occluder left are computed by
+/// [`view_factor_rows`](crate::view_factor_rows) exactly as in
+/// [`view_factor_matrix`](crate::view_factor_matrix) (its pair rules,
+/// each unordered pair once); the others by
+/// [`polygon_to_polygon_occluded_with`] over the ones left, from the lower
+/// index to the higher, the other direction by reciprocity
+/// `F(j → i) = F(i → j) A_i / A_j` (exact for the occluded factor: the
+/// same double integral), so reciprocity holds to rounding by
+/// construction and the rows are the check. In the summary, `occluded`
+/// counts the ordered pairs integrated with occluders, `evaluations`
+/// their point evaluations.
 ///
 /// # Errors
 ///
@@ -119,28 +126,43 @@ fn fill<P: AsRef<[Vec3]>, Q: AsRef<[Vec3]>>(
             Argument::Tolerance,
         ));
     }
-    let mut summary = MatrixSummary::default();
-    for (i, row) in matrix.chunks_exact_mut(n.max(1)).enumerate() {
-        let Some(receiver) = polygons.get(i) else {
-            break;
-        };
-        let receiver = receiver.as_ref();
-        for (j, (entry, source)) in row.iter_mut().zip(polygons).enumerate() {
-            let source = source.as_ref();
-            *entry = 0.0;
-            if i == j
-                || pair_is_culled(receiver, source)
-                    .map_err(|e| LocatedError::at(e, Argument::Polygons, j))?
+    // Every pair without an occluder in its shaft exactly as in
+    // `view_factor_matrix` (its fast pair rules, each unordered pair once);
+    // the others set to 0 there and computed below.
+    let mut summary = view_factor_rows(polygons, 0..n, matrix, tolerance, |i, j| {
+        if has_occluder(polygons, extra, i, j) {
+            0.0
+        } else {
+            1.0
+        }
+    })?;
+    for i in 0..n {
+        for j in i + 1..n {
+            let (Some(receiver), Some(source)) = (polygons.get(i), polygons.get(j)) else {
+                continue;
+            };
+            let (receiver, source) = (receiver.as_ref(), source.as_ref());
+            if pair_is_culled(receiver, source)
+                .map_err(|e| LocatedError::at(e, Argument::Polygons, j))?
+                || !has_occluder(polygons, extra, i, j)
             {
-                summary.culled = summary.culled.saturating_add(1);
                 continue;
             }
             let e = pair(polygons, extra, i, j, receiver, source, tolerance)
                 .map_err(|e| LocatedError::at(e, Argument::Polygons, i))?;
-            *entry = e.value;
+            // F(j → i) = F(i → j) A_i / A_j (exact for the occluded
+            // factor too: the same double integral).
+            let ((ma, ea), (mb, eb)) = (area(receiver), area(source));
+            let ratio = mul_pow2(ma / mb, ea.saturating_sub(eb));
+            if let Some(x) = matrix.get_mut(i * n + j) {
+                *x = e.value;
+            }
+            if let Some(x) = matrix.get_mut(j * n + i) {
+                *x = (e.value * ratio).clamp(0.0, 1.0);
+            }
             summary.evaluations = summary.evaluations.saturating_add(u64::from(e.evaluations));
             if !e.converged {
-                summary.unconverged = summary.unconverged.saturating_add(1);
+                summary.unconverged = summary.unconverged.saturating_add(2);
             }
             if e.value > 0.0 {
                 summary.max_relative_error = summary.max_relative_error.max(e.error / e.value);
@@ -148,6 +170,26 @@ fn fill<P: AsRef<[Vec3]>, Q: AsRef<[Vec3]>>(
         }
     }
     Ok(summary)
+}
+
+/// Whether any occluder (a polygon other than `i` and `j`, or an extra
+/// one) may reach into the shaft of the pair `(i, j)`.
+fn has_occluder<P: AsRef<[Vec3]>, Q: AsRef<[Vec3]>>(
+    polygons: &[P],
+    extra: &[Q],
+    i: usize,
+    j: usize,
+) -> bool {
+    let (Some(r), Some(s)) = (polygons.get(i), polygons.get(j)) else {
+        return false;
+    };
+    let (r, s) = (r.as_ref(), s.as_ref());
+    polygons
+        .iter()
+        .map(AsRef::as_ref)
+        .chain(extra.iter().map(AsRef::as_ref))
+        .enumerate()
+        .any(|(k, o)| k != i && k != j && in_shaft(r, s, o))
 }
 
 /// One entry: the occluders in the pair's shaft, then the quadrature.
@@ -162,12 +204,25 @@ fn pair<P: AsRef<[Vec3]>, Q: AsRef<[Vec3]>>(
 ) -> Result<Estimate, Error> {
     let mut kept: heapless::Vec<u32, CANDIDATES> = heapless::Vec::new();
     let mut overflow = false;
+    let n = polygons.len();
     let all = polygons
         .iter()
         .map(AsRef::as_ref)
         .chain(extra.iter().map(AsRef::as_ref));
     for (k, o) in all.enumerate() {
         if k == i || k == j || !in_shaft(receiver, source, o) {
+            continue;
+        }
+        // The other side of a two-sided plate (the same vertices, in any
+        // order) casts the same shadow: kept once.
+        let twin = kept.iter().any(|&c| {
+            let c = polygons
+                .get(c as usize)
+                .map(AsRef::as_ref)
+                .or_else(|| extra.get((c as usize).wrapping_sub(n)).map(AsRef::as_ref));
+            c.is_some_and(|c| c.len() == o.len() && o.iter().all(|v| c.contains(v)))
+        });
+        if twin {
             continue;
         }
         if kept.push(k as u32).is_err() {
@@ -270,10 +325,17 @@ fn in_shaft(r: &[Vec3], s: &[Vec3], o: &[Vec3]) -> bool {
         }
         (lo >= -t && ohi <= t) || (hi <= t && olo >= -t)
     };
+    // The occluder's own plane (the one that decides for the walls of a
+    // convex room: every other patch is in front of it).
+    if let Some(&a) = o.first()
+        && separates(a, area_vector(o))
+    {
+        return false;
+    }
     for (p, q) in [(r, s), (s, r)] {
         // The polygon's own plane.
-        if let (Some(&a), Ok(m)) = (p.first(), polygon_normal::<Libm>(p))
-            && separates(a, m)
+        if let Some(&a) = p.first()
+            && separates(a, area_vector(p))
         {
             return false;
         }
@@ -287,4 +349,16 @@ fn in_shaft(r: &[Vec3], s: &[Vec3], o: &[Vec3]) -> bool {
         }
     }
     true
+}
+
+/// Twice the vector area of a polygon, `Σ (v_k − v₀) × (v_{k+1} − v₀)`:
+/// its plane's normal, not normalised (the separation test scales by its
+/// largest component).
+fn area_vector(p: &[Vec3]) -> Vec3 {
+    let Some(&first) = p.first() else {
+        return Vec3::ZERO;
+    };
+    p.iter()
+        .zip(p.iter().skip(1))
+        .fold(Vec3::ZERO, |s, (&a, &b)| s + (a - first).cross(b - first))
 }
