@@ -1,23 +1,36 @@
 //! Error-free transformations in `f32` (Dekker's product, Knuth's sum),
 //! for dot products that stay accurate when their terms cancel, as the
-//! cosine of a grazing angle does. Only plain `f32` operations: no FMA, so
-//! the same results on every target.
+//! cosine of a grazing angle does, and the double-`f32` numbers ([`F2`],
+//! about 44 significant bits) built on them, for the exact disk's hard
+//! cases on cores without double precision.
 //!
-//! Source: T. J. Dekker, "A floating-point technique for extending the
+//! The error-free product takes the core's fused multiply-add where it has
+//! one (`vfma` on hard-float ARM, `vfmadd` on x86 built with the `fma`
+//! target feature) and Dekker's splitting elsewhere: both are exact, so
+//! the results are bit-identical on every target.
+//!
+//! Sources: T. J. Dekker, "A floating-point technique for extending the
 //! available precision", Numer. Math. 18, 1971; T. Ogita, S. M. Rump and
-//! S. Oishi, "Accurate sum and dot product", SIAM J. Sci. Comput. 26, 2005.
+//! S. Oishi, "Accurate sum and dot product", SIAM J. Sci. Comput. 26, 2005;
+//! M. Joldes, J.-M. Muller and V. Popescu, "Tight and rigorous error bounds
+//! for basic building blocks of double-word arithmetic", ACM TOMS 44, 2017
+//! (the double-word sum, product, quotient and square root).
 
 use crate::vec3::Vec3;
 
 /// `a + b = s + e` exactly (Knuth's two-sum).
 #[inline]
-fn two_sum(a: f32, b: f32) -> (f32, f32) {
+pub(crate) fn two_sum(a: f32, b: f32) -> (f32, f32) {
     let s = a + b;
     let bb = s - a;
     (s, (a - (s - bb)) + (b - bb))
 }
 
 /// Splits `a` into two halves of 12 significant bits, `a = hi + lo`.
+#[cfg(not(any(
+    all(target_arch = "arm", target_abi = "eabihf"),
+    all(target_arch = "x86_64", target_feature = "fma")
+)))]
 #[inline]
 fn split(a: f32) -> (f32, f32) {
     let c = 4097.0 * a;
@@ -25,13 +38,44 @@ fn split(a: f32) -> (f32, f32) {
     (hi, a - hi)
 }
 
-/// `a · b = p + e` exactly (Dekker's two-product), for `|a|, |b|` well
-/// inside the range (the callers pass scaled vectors, components below 4).
+/// `a · b = p + e` exactly (the error-free product), for `|a|, |b|` well
+/// inside the range (the callers pass scaled values, below 2⁶⁰ and with
+/// products above 2⁻¹⁰⁰): the fused multiply-add's `e = a·b − p` where the
+/// core has one ([`fma_error`](crate::math::fma_error)), Dekker's
+/// splitting otherwise. Both give the exact error, so the same bits.
 #[inline]
-fn two_product(a: f32, b: f32) -> (f32, f32) {
+pub(crate) fn two_product(a: f32, b: f32) -> (f32, f32) {
     let p = a * b;
-    let (ah, al) = split(a);
-    let (bh, bl) = split(b);
+    #[cfg(any(
+        all(target_arch = "arm", target_abi = "eabihf"),
+        all(target_arch = "x86_64", target_feature = "fma")
+    ))]
+    {
+        (p, crate::math::fma_error(a, b, p))
+    }
+    #[cfg(not(any(
+        all(target_arch = "arm", target_abi = "eabihf"),
+        all(target_arch = "x86_64", target_feature = "fma")
+    )))]
+    {
+        let (ah, al) = split(a);
+        let (bh, bl) = split(b);
+        (p, ((ah * bh - p) + ah * bl + al * bh) + al * bl)
+    }
+}
+
+/// Dekker's product alone, for the test that the hardware one gives the
+/// same bits.
+#[cfg(test)]
+fn dekker(a: f32, b: f32) -> (f32, f32) {
+    let sp = |a: f32| {
+        let c = 4097.0 * a;
+        let hi = c - (c - a);
+        (hi, a - hi)
+    };
+    let p = a * b;
+    let (ah, al) = sp(a);
+    let (bh, bl) = sp(b);
     (p, ((ah * bh - p) + ah * bl + al * bh) + al * bl)
 }
 
@@ -123,4 +167,229 @@ pub(crate) fn cross_split(ah: Vec3, al: Vec3, bh: Vec3, bl: Vec3) -> Vec3 {
     let (x, y, z) = ((ah.x, al.x), (ah.y, al.y), (ah.z, al.z));
     let (bx, by, bz) = ((bh.x, bl.x), (bh.y, bl.y), (bh.z, bl.z));
     Vec3::new(comp(y, bz, z, by), comp(z, bx, x, bz), comp(x, by, y, bx))
+}
+
+/// `a + b = s + e` exactly for `|a| ≥ |b|` (or `a` zero), in three
+/// operations (Dekker's fast two-sum).
+#[inline]
+fn fast_two_sum(a: f32, b: f32) -> (f32, f32) {
+    let s = a + b;
+    (s, b - (s - a))
+}
+
+/// A double-`f32` number, the unevaluated sum `hi + lo` with
+/// `|lo| ≤ ulp(hi) / 2`: about 44 significant bits with `f32` operations
+/// alone. The sum, product and quotient are within a few `2⁻⁴⁴` of the
+/// exact result of their operands, relative, as long as nothing under- or
+/// overflows (the callers scale their inputs to about 1 first).
+#[derive(Clone, Copy, Debug, PartialEq)]
+#[repr(C)]
+pub(crate) struct F2 {
+    pub(crate) hi: f32,
+    pub(crate) lo: f32,
+}
+
+impl F2 {
+    /// `x` exactly.
+    #[inline]
+    pub(crate) const fn of(x: f32) -> F2 {
+        F2 { hi: x, lo: 0.0 }
+    }
+
+    /// `a · b` exactly.
+    #[inline]
+    pub(crate) fn product(a: f32, b: f32) -> F2 {
+        let (hi, lo) = two_product(a, b);
+        F2 { hi, lo }
+    }
+
+    /// The nearest `f32`.
+    #[inline]
+    pub(crate) fn f32(self) -> f32 {
+        self.hi + self.lo
+    }
+
+    /// `self · 2^k` for a power of two `k` (exact).
+    #[inline]
+    pub(crate) fn scale(self, k: f32) -> F2 {
+        F2 {
+            hi: self.hi * k,
+            lo: self.lo * k,
+        }
+    }
+
+    /// `|self|`.
+    #[inline]
+    pub(crate) fn abs(self) -> F2 {
+        if self.hi < 0.0 { -self } else { self }
+    }
+
+    hf_abi! {
+        /// `self + o`, within `3 · 2⁻⁴⁸` of the exact sum, relative, whatever
+        /// the signs (the accurate double-word sum).
+        #[cfg_attr(target_arch = "arm", inline(never))]
+        #[cfg_attr(not(target_arch = "arm"), inline)]
+        fn sum(self, o: F2) -> F2 {
+            let (sh, sl) = two_sum(self.hi, o.hi);
+            let (th, tl) = two_sum(self.lo, o.lo);
+            let (vh, vl) = fast_two_sum(sh, sl + th);
+            let (hi, lo) = fast_two_sum(vh, tl + vl);
+            F2 { hi, lo }
+        }
+    }
+
+    hf_abi! {
+        /// `self · o`, within `5 · 2⁻⁴⁸` of the exact product, relative.
+        #[cfg_attr(target_arch = "arm", inline(never))]
+        #[cfg_attr(not(target_arch = "arm"), inline)]
+        fn prod(self, o: F2) -> F2 {
+            let (ch, cl) = two_product(self.hi, o.hi);
+            let tl = self.hi * o.lo + self.lo * o.hi;
+            let (hi, lo) = fast_two_sum(ch, cl + tl);
+            F2 { hi, lo }
+        }
+    }
+
+    hf_abi! {
+        /// `self / o`, within `10 · 2⁻⁴⁸` of the exact quotient, relative.
+        #[cfg_attr(target_arch = "arm", inline(never))]
+        #[cfg_attr(not(target_arch = "arm"), inline)]
+        fn quot(self, o: F2) -> F2 {
+            let th = self.hi / o.hi;
+            let r = self - o * F2::of(th);
+            let (hi, lo) = fast_two_sum(th, r.hi / o.hi);
+            F2 { hi, lo }
+        }
+    }
+
+    hf_abi! {
+        /// `√self` for `self ≥ 0` (zero for zero): one Newton step from the
+        /// `f32` root, within a few `2⁻⁴⁸` relative.
+        #[cfg_attr(target_arch = "arm", inline(never))]
+        #[cfg_attr(not(target_arch = "arm"), inline)]
+        pub(crate) fn sqrt(self) -> F2 {
+            let s = <crate::math::Libm as crate::math::Backend>::sqrt(self.hi);
+            if !(s > 0.0) {
+                return F2::of(0.0);
+            }
+            let r = self - F2::product(s, s);
+            let (hi, lo) = fast_two_sum(s, r.hi / (2.0 * s));
+            F2 { hi, lo }
+        }
+    }
+}
+
+impl core::ops::Neg for F2 {
+    type Output = F2;
+    #[inline]
+    fn neg(self) -> F2 {
+        F2 {
+            hi: -self.hi,
+            lo: -self.lo,
+        }
+    }
+}
+
+impl core::ops::Add for F2 {
+    type Output = F2;
+    #[inline]
+    fn add(self, o: F2) -> F2 {
+        self.sum(o)
+    }
+}
+
+impl core::ops::Sub for F2 {
+    type Output = F2;
+    #[inline]
+    fn sub(self, o: F2) -> F2 {
+        self.sum(-o)
+    }
+}
+
+impl core::ops::Mul for F2 {
+    type Output = F2;
+    #[inline]
+    fn mul(self, o: F2) -> F2 {
+        self.prod(o)
+    }
+}
+
+impl core::ops::Div for F2 {
+    type Output = F2;
+    #[inline]
+    fn div(self, o: F2) -> F2 {
+        self.quot(o)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The error-free product of this build (hardware FMA where the
+    /// target has it) gives the same bits as Dekker's, and both are exact
+    /// (checked in `f64`, where a product of two `f32` is exact).
+    #[test]
+    fn two_product_is_exact_and_backend_independent() {
+        let mut x: u64 = 0x9e37_79b9_7f4a_7c15;
+        for _ in 0..100_000 {
+            x ^= x << 13;
+            x ^= x >> 7;
+            x ^= x << 17;
+            let a =
+                f32::from_bits(((x as u32) & 0x807f_ffff) | (((x >> 32) as u32 % 60 + 97) << 23));
+            let b = f32::from_bits(
+                ((x >> 20) as u32 & 0x807f_ffff) | (((x >> 40) as u32 % 60 + 97) << 23),
+            );
+            let (p, e) = two_product(a, b);
+            assert_eq!((p.to_bits(), e.to_bits()), {
+                let (q, f) = dekker(a, b);
+                (q.to_bits(), f.to_bits())
+            });
+            assert_eq!(f64::from(p) + f64::from(e), f64::from(a) * f64::from(b));
+        }
+    }
+
+    /// The double-`f32` operations against `f64` on random operands.
+    #[test]
+    fn f2_operations_against_f64() {
+        let mut x: u64 = 12345;
+        let mut next = || {
+            x ^= x << 13;
+            x ^= x >> 7;
+            x ^= x << 17;
+            (x >> 11) as f64 / (1u64 << 53) as f64
+        };
+        let of = |v: f64| {
+            let hi = v as f32;
+            F2 {
+                hi,
+                lo: (v - f64::from(hi)) as f32,
+            }
+        };
+        let back = |v: F2| f64::from(v.hi) + f64::from(v.lo);
+        for _ in 0..20_000 {
+            let a = (next() - 0.5) * 8.0;
+            let b = (next() - 0.5) * 8.0;
+            let (fa, fb) = (of(a), of(b));
+            let (a, b) = (back(fa), back(fb));
+            let tol = |w: f64, k: f64| k * 2f64.powi(-48) * w.abs();
+            let s = a + b;
+            assert!(
+                (back(fa + fb) - s).abs() <= tol(s, 3.0) + 1e-300,
+                "{a} + {b}"
+            );
+            let d = a - b;
+            assert!(
+                (back(fa - fb) - d).abs() <= tol(d, 3.0) + 1e-300,
+                "{a} - {b}"
+            );
+            let p = a * b;
+            assert!((back(fa * fb) - p).abs() <= tol(p, 5.0), "{a} * {b}");
+            let q = a / b;
+            assert!((back(fa / fb) - q).abs() <= tol(q, 10.0), "{a} / {b}");
+            let r = a.abs().sqrt();
+            assert!((back(fa.abs().sqrt()) - r).abs() <= tol(r, 4.0), "sqrt {a}");
+        }
+    }
 }

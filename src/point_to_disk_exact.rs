@@ -5,9 +5,11 @@
 //! integral of Lambert's contour around the whole rim), written here
 //! without its cancelling difference; in the common case (ordinary scales,
 //! well-conditioned heights, the disk clearly clear of the tangent plane)
-//! it is evaluated in `f32`. Every other case goes to one `f64` path: the
-//! whole disk's closed form again, or for a disk straddling the plane the
-//! visible circular segment, one of two ways:
+//! it is evaluated in `f32`. Every other case goes to one careful path in
+//! double-`f32` (pairs of `f32`, about 44 bits, from error-free sums and
+//! products; no `f64` anywhere, so a core without double precision runs it
+//! on its `f32` unit): the whole disk's closed form again, or for a disk
+//! straddling the plane the visible circular segment, one of two ways:
 //!
 //! - for a disk that is not small against its distance, Lambert's contour
 //!   integral over the visible arc in closed form (its three terms — the
@@ -16,25 +18,28 @@
 //!   that nothing divides by a vanishing quantity) plus the chord, which
 //!   lies in the tangent plane and contributes exactly the angle it
 //!   subtends. Its arc and chord terms cancel by up to a factor of about
-//!   `|c| / R` (and more in the near field): `f64` keeps that far below
-//!   the `f32` result's rounding;
-//! - for a small disk (radius at most 1/16 of the distance), the area
+//!   `|c| / R` (and more in the near field): double-`f32` keeps that
+//!   below the `f32` result's rounding;
+//! - for a small disk (radius at most 1/16 of the distance), or a thin
+//!   segment (half-chord at most 1/16 of its distance) of a disk at least
+//!   four radii away, the area
 //!   integral of the kernel over the smaller of the two segments, whose
 //!   integrand has one sign, by a fixed 6 × 4-point Gauss rule after a
 //!   substitution that removes the rim's square-root singularity; when the
 //!   visible segment is the larger one, the whole disk's closed form plus
-//!   the hidden segment's magnitude. Nothing cancels there.
+//!   the hidden segment's magnitude. Nothing cancels there, and the rule
+//!   runs in `f32` from the double-`f32` geometry.
 //!
 //! Sources: Lambert's contour integral (J. H. Lambert, *Photometria*,
 //! 1760), e.g. in M. F. Modest, *Radiative Heat Transfer*, ch. 4; the
 //! element-to-disk closed forms in J. R. Howell's catalogue of
 //! configuration factors (element to parallel coaxial and offset disks).
 
-use core::f64::consts::PI;
-
+use crate::compensated::{F2, difference};
 use crate::error::Error;
-use crate::math::{Backend, Libm};
+use crate::math::{Backend, Libm, atan2_f2, log1p_f2};
 use crate::point_to_polygon::unit_interval;
+use crate::scale::{exponent_of, mul_pow2};
 use crate::vec3::Vec3;
 
 /// The exact form factor from a differential receiver to a one-sided disk,
@@ -102,22 +107,26 @@ use crate::vec3::Vec3;
 /// median 0.45 ulp, at most 8.5 ulp (5000 cases; the full report's
 /// 50 000: median 0.44, at most 15.4 ulp, every case within a twentieth of
 /// `8 floor + 64 (ulp + 2⁻²⁴)`); straddling disks
-/// near, far and tiny (radius down to 1e-6 of the distance), median 0.25
-/// ulp, at most 0.5 ulp (2000 cases each; the `f64` path, correctly
-/// rounded to `f32`; 20 000 each in the full report: at most 5.3 ulp);
+/// near, far and tiny (radius down to 1e-6 of the distance), medians
+/// 0.26, 0.30 and 0.36 ulp, 99 % within 3.0, 2.2 and 2.1 ulp (2000 cases
+/// each, the double-`f32` path; the largest errors, 153 and 28 ulp, are on
+/// the thinnest visible segments, where F is tiny and their absolute error
+/// 3e-8 and 1.5e-8, below a thousandth of the allowance);
 /// receivers grazing the disk's plane or disks grazing the tangent plane
-/// (1e-6…1e-2), at most 6.2 ulp: the plain path hands grazing poses to the
-/// `f64` one, so the `ε / cos` growth of an `f32` formulation does not
+/// (1e-6…1e-2), median 0.26, at most 6.2 ulp: the plain path hands grazing
+/// poses to the double-`f32` one, so the `ε / cos` growth of an `f32`
+/// formulation does not
 /// appear. Dark poses give exactly 0. Checked against an `f64` area
 /// quadrature of the clipped disk (itself checked against Howell's coaxial
 /// and offset closed forms) by `tests/point_to_disk_exact.rs`.
 ///
 /// # Cost on cores without double precision
 ///
-/// The `f64` path (straddling disks, grazing or extreme poses) runs on
-/// software floating point on cores without a double-precision FPU
-/// (Cortex-M0, M4F): correct there, but many times slower than the `f32`
-/// path that disks clearly in front take.
+/// No `f64` anywhere: the careful path (straddling disks, grazing or
+/// extreme poses) is double-`f32` arithmetic on the `f32` unit, with the
+/// fused multiply-add for its error-free products where the core has one.
+/// `bash .ci/cortex-m.sh` measures its flash and instructions per call on
+/// a Cortex-M4F and M0 (`docs/firmware.md`, "Budgets (issue 17)").
 #[inline]
 pub fn point_to_disk_exact(
     receiver: Vec3,
@@ -237,96 +246,138 @@ fn whole32(rho: f32, d: f32, zc: f32, mu: f32, r: f32, c2: f32) -> f32 {
 }
 
 /// Every case the plain path leaves (straddling disks, grazing receivers,
-/// extreme scales, ill-conditioned heights), in `f64`: the separation of
-/// two `f32` points is exact there (or within `2⁻⁵³` of the larger), no
-/// square of an `f32` over- or underflows, and the straddling closed form
-/// keeps about 16 digits less the cancellation between its arc and chord
-/// terms (a factor of about `d / R`), far below `f32` rounding.
+/// extreme scales, ill-conditioned heights), in double-`f32` ([`F2`],
+/// about 44 bits) where the terms cancel and in `f32` where they do not:
+/// the positions and the radius scaled by powers of two to about 1 (so no
+/// square over- or underflows), the separation exact
+/// ([`difference`]), the unit normals, heights and lengths in `F2`; the
+/// straddling closed form keeps about 44 bits less the cancellation
+/// between its arc and chord terms (a factor of about `|c| / R`), far
+/// below `f32` rounding; the small disk's Gauss rule, whose integrand has
+/// one sign, in `f32` from `F2` inputs.
 #[cold]
 #[inline(never)]
 fn careful(receiver: Vec3, nv: Vec3, center: Vec3, mv: Vec3, radius: f32) -> f32 {
-    let c = D3::of(center).sub(D3::of(receiver));
-    let n = D3::of(nv);
-    let n = n.scale(1.0 / libm::sqrt(n.dot(n)));
-    let m = D3::of(mv);
-    let m = m.scale(1.0 / libm::sqrt(m.dot(m)));
+    let big = max3(center.max_abs(), receiver.max_abs(), radius);
+    let e = exponent_of(big);
+    let (ch, cl) = difference(center.scaled_by_pow2(-e), receiver.scaled_by_pow2(-e));
+    let radius = mul_pow2(radius, -e);
+    let e = exponent_of(max3(ch.max_abs(), radius, 0.0));
+    let (ch, cl, radius) = (
+        ch.scaled_by_pow2(-e),
+        cl.scaled_by_pow2(-e),
+        mul_pow2(radius, -e),
+    );
+    if !(radius > 0.0) {
+        return 0.0;
+    }
+    let c = W3::split(ch, cl);
+    let n = W3::unit(nv);
+    let m = W3::unit(mv);
     let delta = -c.dot(m);
-    let r = f64::from(radius);
-    if !(delta > 0.0) {
+    let r = F2::of(radius);
+    if !(delta.hi > 0.0) {
         return 0.0;
     }
     let zc = c.dot(n);
     let q = n.cross(m);
-    let s = libm::sqrt(q.dot(q));
+    let s = q.dot(q).sqrt();
     let rs = r * s;
     let disk = Disk::new(c, n, m, delta, zc, r);
-    let f = if zc >= rs {
+    let f = if (zc - rs).hi >= 0.0 {
         disk.whole()
-    } else if zc <= -rs {
-        0.0
+    } else if (zc + rs).hi <= 0.0 {
+        F2::of(0.0)
     } else {
         // Straddling (so s > 0): b along the chord, a the steepest ascent
         // of height in the disk's plane (n·a = s).
-        let b = q.scale(1.0 / s);
+        let b = q.scale(F2::of(1.0) / s);
         let a = m.cross(b);
         let xi0 = -zc / rs;
-        if r * 16.0 <= libm::sqrt(disk.c2) {
+        // The Gauss rule where the smaller segment is small against its
+        // distance: a small disk (R ≤ |c| / 16), or a thin segment of a
+        // disk at least 4 R away, its half-chord w = R √(1 − ξ₀²) at most
+        // 1/16 of the distance of its midpoint c + ξ₀ R a (where the arc
+        // and chord terms cancel by far more than |c| / R).
+        let (x, c2, r2) = (xi0.hi, disk.c2.hi, radius * radius);
+        let w2 = r2 * (1.0 - x) * (1.0 + x);
+        let mid2 = c2 + 2.0 * radius * x * c.dot(a).hi + r2 * x * x;
+        if r2 * 256.0 <= c2 || (r2 * 16.0 <= c2 && w2 * 256.0 <= mid2) {
             disk.small_segment(a, b, s, xi0)
         } else {
             disk.arc_and_chord(a, b, xi0)
         }
     };
-    unit_interval(f as f32)
+    unit_interval(f.f32())
 }
 
-/// A vector in `f64`, for [`careful`].
+/// The largest of three non-negative numbers (NaN-free here).
+#[inline]
+fn max3(a: f32, b: f32, c: f32) -> f32 {
+    let m = if a > b { a } else { b };
+    if c > m { c } else { m }
+}
+
+/// A vector of double-`f32` numbers, for [`careful`].
 #[derive(Clone, Copy)]
-struct D3 {
-    x: f64,
-    y: f64,
-    z: f64,
+#[repr(C)]
+struct W3 {
+    x: F2,
+    y: F2,
+    z: F2,
 }
 
-impl D3 {
+impl W3 {
+    /// `hi + lo`, componentwise.
     #[inline]
-    fn of(v: Vec3) -> D3 {
-        D3 {
-            x: f64::from(v.x),
-            y: f64::from(v.y),
-            z: f64::from(v.z),
+    fn split(hi: Vec3, lo: Vec3) -> W3 {
+        let (a, b) = (fast(hi.x, lo.x), fast(hi.y, lo.y));
+        W3 {
+            x: a,
+            y: b,
+            z: fast(hi.z, lo.z),
         }
     }
+    /// `v / |v|` for a finite non-zero `v` (scaled by a power of two
+    /// first, so its square neither over- nor underflows).
     #[inline]
-    fn add(self, o: D3) -> D3 {
-        D3 {
+    fn unit(v: Vec3) -> W3 {
+        let v = v.scaled_by_pow2(-exponent_of(v.max_abs()));
+        let l2 = F2::product(v.x, v.x) + F2::product(v.y, v.y) + F2::product(v.z, v.z);
+        let inv = F2::of(1.0) / l2.sqrt();
+        W3 {
+            x: F2::of(v.x) * inv,
+            y: F2::of(v.y) * inv,
+            z: F2::of(v.z) * inv,
+        }
+    }
+    #[cfg_attr(target_arch = "arm", inline(never))]
+    #[cfg_attr(not(target_arch = "arm"), inline)]
+    fn add(self, o: W3) -> W3 {
+        W3 {
             x: self.x + o.x,
             y: self.y + o.y,
             z: self.z + o.z,
         }
     }
-    #[inline]
-    fn sub(self, o: D3) -> D3 {
-        D3 {
-            x: self.x - o.x,
-            y: self.y - o.y,
-            z: self.z - o.z,
-        }
-    }
-    #[inline]
-    fn scale(self, k: f64) -> D3 {
-        D3 {
+    #[cfg_attr(target_arch = "arm", inline(never))]
+    #[cfg_attr(not(target_arch = "arm"), inline)]
+    fn scale(self, k: F2) -> W3 {
+        W3 {
             x: self.x * k,
             y: self.y * k,
             z: self.z * k,
         }
     }
-    #[inline]
-    fn dot(self, o: D3) -> f64 {
+    #[cfg_attr(target_arch = "arm", inline(never))]
+    #[cfg_attr(not(target_arch = "arm"), inline)]
+    fn dot(self, o: W3) -> F2 {
         self.x * o.x + self.y * o.y + self.z * o.z
     }
-    #[inline]
-    fn cross(self, o: D3) -> D3 {
-        D3 {
+    #[cfg_attr(target_arch = "arm", inline(never))]
+    #[cfg_attr(not(target_arch = "arm"), inline)]
+    fn cross(self, o: W3) -> W3 {
+        W3 {
             x: self.y * o.z - self.z * o.y,
             y: self.z * o.x - self.x * o.z,
             z: self.x * o.y - self.y * o.x,
@@ -334,28 +385,35 @@ impl D3 {
     }
 }
 
-/// A disk seen from the receiver at the origin, in `f64`.
+/// `hi + lo` as a double-`f32` (`|lo|` below half an ulp of `hi`, as
+/// [`difference`] returns it).
+#[inline]
+fn fast(hi: f32, lo: f32) -> F2 {
+    F2 { hi, lo }
+}
+
+/// A disk seen from the receiver at the origin, in double-`f32`.
 struct Disk {
     /// Centre, and its squared distance.
-    c: D3,
-    c2: f64,
+    c: W3,
+    c2: F2,
     /// Unit normals of the receiver and the disk.
-    n: D3,
-    m: D3,
+    n: W3,
+    m: W3,
     /// `δ`, `z_c`, `R`, `μ = −n·m`.
-    delta: f64,
-    zc: f64,
-    r: f64,
-    mu: f64,
+    delta: F2,
+    zc: F2,
+    r: F2,
+    mu: F2,
     /// `c + δ m`, the foot-to-centre vector in the disk's plane, and its
     /// length `ρ`.
-    cp: D3,
-    rho: f64,
+    cp: W3,
+    rho: F2,
 }
 
 impl Disk {
     #[inline]
-    fn new(c: D3, n: D3, m: D3, delta: f64, zc: f64, r: f64) -> Disk {
+    fn new(c: W3, n: W3, m: W3, delta: F2, zc: F2, r: F2) -> Disk {
         let cm = c.cross(m);
         Disk {
             c,
@@ -367,103 +425,111 @@ impl Disk {
             r,
             mu: -n.dot(m),
             cp: c.add(m.scale(delta)),
-            rho: libm::sqrt(cm.dot(cm)),
+            rho: cm.dot(cm).sqrt(),
         }
     }
 
     /// `(L₋, L₊, S, A)`.
     #[inline]
-    fn lengths(&self) -> (f64, f64, f64, f64) {
+    fn lengths(&self) -> (F2, F2, F2, F2) {
         let (rho, r, d) = (self.rho, self.r, self.delta);
-        let lm = libm::sqrt((rho - r) * (rho - r) + d * d);
-        let lp = libm::sqrt((rho + r) * (rho + r) + d * d);
+        let lm = ((rho - r) * (rho - r) + d * d).sqrt();
+        let lp = ((rho + r) * (rho + r) + d * d).sqrt();
         (lm, lp, lm * lp, self.c2 + r * r)
     }
 
     /// The whole disk's signed form factor (its closed form).
-    #[inline]
-    fn whole(&self) -> f64 {
+    #[inline(never)]
+    fn whole(&self) -> F2 {
         let (_, _, s, a) = self.lengths();
         let (r, d, rho) = (self.r, self.delta, self.rho);
         let x = (r - rho) * (r + rho) - d * d;
-        let y = if x >= 0.0 {
+        let y = if x.hi >= 0.0 {
             x + s
         } else {
-            4.0 * r * r * d * d / (s - x)
+            (r * d).scale(2.0) * (r * d).scale(2.0) / (s - x)
         };
-        r * r * (self.mu * y + 2.0 * d * self.zc) / (s * (a + s))
+        r * r * (self.mu * y + (d * self.zc).scale(2.0)) / (s * (a + s))
     }
 
     /// A straddling disk by Lambert's contour over the visible arc and
     /// the chord.
-    fn arc_and_chord(&self, a: D3, b: D3, xi0: f64) -> f64 {
+    fn arc_and_chord(&self, a: W3, b: W3, xi0: F2) -> F2 {
         let (r, d) = (self.r, self.delta);
+        let one = F2::of(1.0);
         let (lm, lp, s, big_a) = self.lengths();
         // Rim parameter t from e1, the rim point nearest the receiver's
         // foot: |x(t)|² = A − B cos t.
-        let e1 = if self.rho > 0.0 {
-            self.cp.scale(-1.0 / self.rho)
+        let e1 = if self.rho.hi > 0.0 {
+            self.cp.scale(-one / self.rho)
         } else {
             a
         };
         let e2 = self.m.cross(e1);
         let (ct, st) = (a.dot(e1), a.dot(e2));
-        let sp = libm::sqrt((1.0 - xi0) * (1.0 + xi0));
-        let bb = 2.0 * r * self.rho;
+        let sp = ((one - xi0) * (one + xi0)).sqrt();
+        let bb = (r * self.rho).scale(2.0);
         // The visible arc is t_n ± ψ₀ with cos t_n = ct, cos ψ₀ = ξ₀.
         // J0 = ∫ dt / (A − B cos t) = Δθ / S (Kepler's anomaly map).
-        let dtheta = 2.0 * libm::atan2(s * sp, big_a * xi0 - bb * ct);
+        let dtheta = atan2_f2(s * sp, big_a * xi0 - bb * ct).scale(2.0);
         let j0 = dtheta / s;
         // J1 = ∫ cos t / (A − B cos t) = (Δθ − Δt) / B + B Δθ / (S (A + S)),
         // with (Δθ − Δt) / 2 = atan2(Im, Re) and Im ∝ B.
-        let dl = 2.0 * bb / (lp + lm);
-        let ss = 0.5 * (xi0 - ct);
-        let im_b = sp * (lm * ct - dl * ss) * (2.0 / (lp + lm));
+        let lsum = lp + lm;
+        let dl = bb.scale(2.0) / lsum;
+        let ss = (xi0 - ct).scale(0.5);
+        let im_b = (sp * (lm * ct - dl * ss)).scale(2.0) / lsum;
         let im = im_b * bb;
-        let re = lm * lm + lm * dl * (1.0 - ct * xi0) + dl * dl * ss * xi0;
-        let ratio = if im == 0.0 {
-            1.0 / re
+        let re = lm * lm + lm * dl * (one - ct * xi0) + dl * dl * ss * xi0;
+        let ratio = if im.hi == 0.0 {
+            one / re
         } else {
-            libm::atan2(im, re) / im
+            atan2_f2(im, re) / im
         };
-        let j1 = 2.0 * im_b * ratio + bb * dtheta / (s * (big_a + s));
+        let j1 = im_b.scale(2.0) * ratio + bb * dtheta / (s * (big_a + s));
         // J2 = ∫ sin t / (A − B cos t) = ln(|x₂|² / |x₁|²) / B.
         let x1 = big_a - bb * (ct * xi0 + st * sp);
-        let g = 2.0 * st * sp / x1;
+        let g = (st * sp).scale(2.0) / x1;
         let bg = bb * g;
-        let j2 = g * if bg == 0.0 { 1.0 } else { libm::log1p(bg) / bg };
+        let j2 = g * if bg.hi == 0.0 { one } else { log1p_f2(bg) / bg };
         let (a1, a2) = (self.n.dot(e1), self.n.dot(e2));
         let arc = r * r * self.mu * j0 - r * (self.rho * self.mu + d * a1) * j1 - r * d * a2 * j2;
         // The chord, from x(t_n + ψ₀) back to x(t_n − ψ₀), in the tangent
         // plane: the signed angle it subtends.
         let mid = self.c.add(a.scale(r * xi0));
         let w = r * sp;
-        let chord = libm::atan2(2.0 * w * self.n.dot(b.cross(mid)), mid.dot(mid) - w * w);
-        (arc + chord) * (0.5 / PI)
+        let chord = atan2_f2(
+            (w * self.n.dot(b.cross(mid))).scale(2.0),
+            mid.dot(mid) - w * w,
+        );
+        (arc + chord) * INV_TAU
     }
 
     /// A small straddling disk by a Gauss rule on the smaller segment's
-    /// area, whose integrand has one sign: the arc and chord terms would
-    /// each be about `|c| / R` times larger than the result.
-    fn small_segment(&self, a: D3, b: D3, s: f64, xi0: f64) -> f64 {
+    /// area, whose integrand has one sign (the arc and chord terms would
+    /// each be about `|c| / R` times larger than the result): in `f32`,
+    /// from the double-`f32` geometry.
+    fn small_segment(&self, a: W3, b: W3, s: F2, xi0: F2) -> F2 {
         // Segment {ξ ≥ ξ₁} along a' (the visible one for ξ₀ ≥ 0, else the
         // hidden one, mirrored).
-        let (ap, xi1) = if xi0 >= 0.0 {
+        let visible = xi0.hi >= 0.0;
+        let (ap, xi1) = if visible {
             (a, xi0)
         } else {
-            (a.scale(-1.0), -xi0)
+            (a.scale(-F2::of(1.0)), -xi0)
         };
-        let h = 1.0 - xi1;
-        let (r, c2) = (self.r, self.c2);
-        let alpha = 2.0 * r * self.c.dot(ap) / c2;
-        let beta = 2.0 * r * self.c.dot(b) / c2;
+        let hh = F2::of(1.0) - xi1;
+        let h = hh.f32();
+        let (r, c2) = (self.r.hi, self.c2.f32());
+        let alpha = 2.0 * r * self.c.dot(ap).f32() / c2;
+        let beta = 2.0 * r * self.c.dot(b).f32() / c2;
         let u00 = r * r / c2;
-        let sh = libm::sqrt(h);
+        let sh = Libm::sqrt(h);
         // ξ = 1 − h w², η = w √h √(2 − h w²) v; the integrand is even in w.
         let mut sum = 0.0;
         for (&wi, &wwi) in W_NODES.iter().zip(W_WEIGHTS.iter()) {
             let hw2 = h * wi * wi;
-            let root = libm::sqrt(2.0 - hw2);
+            let root = Libm::sqrt(2.0 - hw2);
             let eta = wi * sh * root;
             // |x|² / |c|² = 1 + α ξ + β η + (R / |c|)² (ξ² + η²).
             let xi = 1.0 - hw2;
@@ -479,29 +545,41 @@ impl Disk {
             }
             sum += wwi * wi * wi * (1.0 - wi * wi) * root * k;
         }
-        let seg = sum * (2.0 / PI) * s * self.delta * (r / c2) * (r / c2) * r * h * h * sh;
-        if xi0 >= 0.0 { seg } else { self.whole() + seg }
+        // The prefactor in double-`f32`: a dozen factors, whose `f32`
+        // roundings would add up to several ulp.
+        let rc = self.r / self.c2;
+        let seg = F2::product(sum, 2.0 / core::f32::consts::PI)
+            * (s * self.delta)
+            * (rc * rc * self.r)
+            * (hh * hh * hh.sqrt());
+        if visible { seg } else { self.whole() + seg }
     }
 }
 
+/// `1 / (2π)` as a double-`f32`.
+const INV_TAU: F2 = F2 {
+    hi: 0.159_154_94,
+    lo: 6.420_638_2e-9,
+};
+
 /// Positive nodes and weights of the 12-point Gauss–Legendre rule on
 /// `[−1, 1]` (for an even integrand on `[0, 1]`).
-const W_NODES: [f64; 6] = [
-    0.981_560_634_246_719,
-    0.904_117_256_370_475,
-    0.769_902_674_194_305,
-    0.587_317_954_286_617,
-    0.367_831_498_998_180,
-    0.125_233_408_511_469,
+const W_NODES: [f32; 6] = [
+    0.981_560_6,
+    0.904_117_3,
+    0.769_902_7,
+    0.587_317_97,
+    0.367_831_5,
+    0.125_233_41,
 ];
-const W_WEIGHTS: [f64; 6] = [
-    0.047_175_336_386_512,
-    0.106_939_325_995_318,
-    0.160_078_328_543_346,
-    0.203_167_426_723_066,
-    0.233_492_536_538_355,
-    0.249_147_045_813_403,
+const W_WEIGHTS: [f32; 6] = [
+    0.047_175_336,
+    0.106_939_33,
+    0.160_078_33,
+    0.203_167_43,
+    0.233_492_54,
+    0.249_147_05,
 ];
 /// Positive nodes and weights of the 4-point Gauss–Legendre rule.
-const V_NODES: [f64; 2] = [0.861_136_311_594_053, 0.339_981_043_584_856];
-const V_WEIGHTS: [f64; 2] = [0.347_854_845_137_454, 0.652_145_154_862_546];
+const V_NODES: [f32; 2] = [0.861_136_3, 0.339_981_04];
+const V_WEIGHTS: [f32; 2] = [0.347_854_84, 0.652_145_17];

@@ -13,7 +13,8 @@ use core::hint::black_box;
 use cortex_m_rt::entry;
 use cortex_m_semihosting::{debug, hprintln};
 use formfactor::{
-    Unoccluded, Vec3, point_to_disk, point_to_point, point_to_polygon, point_to_polygon_disks,
+    Unoccluded, Vec3, point_to_disk, point_to_disk_exact, point_to_point, point_to_polygon,
+    point_to_polygon_disks,
 };
 use formfactor_cortex_m::volatile::input;
 use formfactor_cortex_m::{icount_start, icount_stop};
@@ -23,6 +24,19 @@ static Z: Vec3 = Vec3::Z;
 static ABOVE: Vec3 = Vec3::new(0.0, 0.0, 1.0);
 static DOWN: Vec3 = Vec3::new(0.0, 0.0, -1.0);
 static DISK_AREA: f32 = core::f32::consts::PI;
+/// A tilted disk wholly in front of the receiver (the exact disk's plain
+/// path): centre, normal, radius.
+static FRONT: (Vec3, Vec3, f32) = (
+    Vec3::new(0.3, 0.2, 1.0),
+    Vec3::new(-0.2, 0.1, -1.0),
+    0.5,
+);
+/// A disk straddling the tangent plane, half visible, its radius half the
+/// distance (Lambert's contour over arc and chord).
+static STRADDLING: (Vec3, Vec3, f32) = (Vec3::new(0.0, 1.0, 0.0), Vec3::new(0.0, -1.0, 0.3), 0.5);
+/// The same, its radius a twentieth of the distance (the Gauss rule on the
+/// smaller segment).
+static STRADDLING_SMALL: (Vec3, Vec3, f32) = (Vec3::new(0.0, 1.0, 0.0), Vec3::new(0.0, -1.0, 0.3), 0.05);
 /// The published centred unit square at height 1 (F = 0.2394564705).
 static QUAD: [Vec3; 4] = [
     Vec3::new(-0.5, -0.5, 1.0),
@@ -54,6 +68,7 @@ fn main() -> ! {
     let (o, z, above, down) = (input(&O), input(&Z), input(&ABOVE), input(&DOWN));
     let area = input(&DISK_AREA);
     let (quad, clipped) = (input(&QUAD), input(&CLIPPED));
+    let (front, straddling, small) = (input(&FRONT), input(&STRADDLING), input(&STRADDLING_SMALL));
 
     measure("calibration", (o, z, above, down), |_| 0.0_f32);
     measure("kernel", (o, z, above, down), |(o, z, a, d)| {
@@ -71,6 +86,15 @@ fn main() -> ! {
         (o, z, quad),
         |(o, z, q)| point_to_polygon_disks(o, z, &q, 2, &mut Unoccluded),
     );
+    for (name, (c, m, r)) in [
+        ("exact front", front),
+        ("exact straddling", straddling),
+        ("exact straddling small", small),
+    ] {
+        measure(name, (o, z, c, m, r), |(o, z, c, m, r)| {
+            point_to_disk_exact(o, z, c, m, r)
+        });
+    }
     #[cfg(feature = "fast")]
     {
         use formfactor::fast;
