@@ -83,6 +83,9 @@ flash() { "$SIZE" -A "$1" | awk '$1==".vector_table"||$1==".text"||$1==".rodata"
 # measures A on top of B) | flash M4F | flash M0 | stack M4F | stack M0
 # (painted and static bound, bytes) | instructions M4F | instructions M0
 # (evaluations of the icount binary, "name=limit;..."). "-" is no budget.
+# The stack columns are read for the last function of the probe list (a
+# row "A,B - A" is B's stack). Every probe must also link no f64 helper
+# (F64_SYMBOLS below): software double precision or an f64 libm function.
 # A row whose functions the probe does not know (src/probe.rs, FUNCTIONS)
 # is skipped, so rows for functions still to come can stand here.
 BUDGETS='
@@ -90,8 +93,8 @@ point_to_point|point_to_point|1536|2560|128|192|kernel=300|kernel=6000
 point_to_disk|point_to_disk|2048|3072|160|256|disk=400|disk=8000
 point_to_polygon|point_to_polygon|6144|9216|512|768|quad=1200;clipped quad=1800|quad=35000
 kernel + disk + polygon + clip_polygon|point_to_point,point_to_disk,point_to_polygon,clip_polygon|10240|14336|-|-|-|-
-point_to_disk_exact|point_to_disk_exact|3072|5120|-|-|-|-
-polygon_to_polygon (on top of point_to_polygon)|point_to_polygon,polygon_to_polygon - point_to_polygon|4096|6144|-|-|-|-
+point_to_disk_exact|point_to_disk_exact|4096|6144|512|768|exact front=600;exact straddling=2500;exact straddling small=2500|exact front=12000
+polygon_to_polygon (on top of point_to_polygon)|point_to_polygon,polygon_to_polygon - point_to_polygon|4096|6144|2048|2048|-|-
 '
 # Recorded ceilings (a ratchet): for a figure still over its budget, the
 # most it may measure until it is brought within the budget. One line per
@@ -106,17 +109,23 @@ polygon_to_polygon (on top of point_to_polygon)|point_to_polygon,polygon_to_poly
 # together and polygon_to_polygon M4F rows lowered at ef71a07 the same way;
 # every row lowered (polygon_to_polygon raised, point_to_disk_exact added)
 # to the figures after the lean, fields, diskexact and surfaces merges.
+# Issue 17 (branch diskf32): the exact disk's flash lowered to its
+# double-f32 figures + 2 %, its stack, instruction and polygon_to_polygon
+# stack ceilings added at their first measurement + 2 %; the M4F stack of
+# point_to_point and point_to_disk raised by 32-40 B: the fused
+# multiply-add's inline assembly (values through core registers) enlarges
+# dot_split's frame (docs/firmware.md, "Budgets (issue 17)").
 CEILINGS='
 point_to_point flash M4F=2289
 point_to_point flash M0=4766
-point_to_point stack painted M4F=437
-point_to_point stack bound M4F=445
+point_to_point stack painted M4F=478
+point_to_point stack bound M4F=474
 point_to_point stack painted M0=690
 point_to_point stack bound M0=674
 point_to_disk flash M4F=2591
 point_to_disk flash M0=4950
-point_to_disk stack painted M4F=453
-point_to_disk stack bound M4F=462
+point_to_disk stack painted M4F=494
+point_to_disk stack bound M4F=490
 point_to_disk stack painted M0=698
 point_to_disk stack bound M0=682
 point_to_polygon flash M4F=11812
@@ -132,8 +141,19 @@ kernel + disk + polygon + clip_polygon flash M4F=16451
 kernel + disk + polygon + clip_polygon flash M0=23159
 polygon_to_polygon (on top of point_to_polygon) flash M4F=13889
 polygon_to_polygon (on top of point_to_polygon) flash M0=15015
-point_to_disk_exact flash M4F=14868
-point_to_disk_exact flash M0=16631
+point_to_disk_exact flash M4F=9136
+point_to_disk_exact flash M0=12053
+point_to_disk_exact stack painted M4F=967
+point_to_disk_exact stack bound M4F=955
+point_to_disk_exact stack painted M0=1237
+point_to_disk_exact stack bound M0=1237
+point_to_disk_exact instructions exact straddling M4F=9958
+point_to_disk_exact instructions exact straddling small M4F=5007
+point_to_disk_exact instructions exact front M0=15059
+polygon_to_polygon (on top of point_to_polygon) stack painted M4F=4178
+polygon_to_polygon (on top of point_to_polygon) stack bound M4F=6577
+polygon_to_polygon (on top of point_to_polygon) stack painted M0=4178
+polygon_to_polygon (on top of point_to_polygon) stack bound M0=6892
 '
 # A row stands here before its function does: the flash loop below skips a
 # row whose probe functions are not in src/probe.rs (FUNCTIONS) yet, and the
@@ -144,6 +164,15 @@ point_to_disk_exact flash M0=16631
 known() { # every name of a comma-separated list is in the probe's FUNCTIONS
   local n
   for n in ${1//,/ }; do grep -q "^ *\"$n\",\$" src/probe.rs || return 1; done
+}
+# Software double precision (compiler-builtins' helpers, under their AEABI
+# and libgcc names) and the f64 functions of libm: none may be linked into
+# any probe (an f32 crate on an f32 core).
+F64_SYMBOLS='^(__aeabi_(d[a-z0-9]+|f2d|u?i2d|u?l2d)|__[a-z]*df[a-z0-9]*|libm::math::(acos|asin|atan|atan2|cbrt|ceil|cos|cosh|exp|exp2|expm1|floor|fma|fmod|hypot|log|log10|log1p|log2|pow|round|sin|sinh|sqrt|tan|tanh|trunc)::.*)$'
+no_f64() { # elf, label
+  local found
+  found=$("$NM" -C "$1" | awk '{print $NF}' | grep -E "$F64_SYMBOLS" | sed 's/::h[0-9a-f]\{16\}$//' | sort -u | tr '\n' ' ' || true)
+  [ -z "$found" ] || fail "$2 links f64 code: $found"
 }
 MEASURE=$OUT/measurements.txt
 : >"$MEASURE"
@@ -160,6 +189,7 @@ probe_bytes() { # target, features, FORMFACTOR_PROBE_ONLY (empty: all); sets B
     else
       env -u FORMFACTOR_PROBE_ONLY cargo build -q --release --target "$t" ${feat:+--features "$feat"} --bin probe
     fi || fail "$t: probe of ${only:-everything}${feat:+ ($feat)} does not link (a panic path?)"
+    no_f64 "target/$t/release/probe" "$t: probe of ${only:-everything}${feat:+ ($feat)}"
     BYTES[$key]=$(( $(flash "target/$t/release/probe") - empty ))
   fi
   B=${BYTES[$key]}
@@ -191,6 +221,7 @@ for t in "$M4" "$M0"; do
     echo "FLASH|$t|$name|$b" >>"$MEASURE"
   done <<<"$BUDGETS"
   echo "no panic path: every probe links; the self-test probe does not"
+  echo "no f64: no probe links software double precision or an f64 libm function"
 
   step "$t: with the defmt feature"
   env -u FORMFACTOR_PROBE_ONLY cargo build -q --release --target "$t" --features defmt --bin probe --bin empty || fail "$t: defmt build"
@@ -302,7 +333,8 @@ printf '%-30s %9s %9s\n' "all, with fast::*" "${BYTES[$M4,fast,]}" "${BYTES[$M0,
 printf '\nInstructions per evaluation (calibration subtracted; the M4F takes its square roots from vsqrt.f32):\n'
 printf '%-44s %10s %10s %10s %10s\n' "evaluation" "M4F" "M4F fast" "M0" "M0 fast"
 num() { sed -n "s/^ICOUNT $2 \{1,\}\([0-9]\{1,\}\) .*/\1/p" "$OUT/icount-$1.txt" | head -1; }
-for e in "kernel" "disk" "quad" "clipped quad" "quad as disks, 2 subdivisions (8 disks)"; do
+for e in "kernel" "disk" "quad" "clipped quad" "quad as disks, 2 subdivisions (8 disks)" \
+  "exact front" "exact straddling" "exact straddling small"; do
   printf '%-44s %10s %10s %10s %10s\n' "$e" "$(num m4 "$e")" "$(num m4-fast "fast $e")" "$(num m0 "$e")" "$(num m0-fast "fast $e")"
 done
 printf '\nAccuracy on the vectors (max relative error where F > 1e-3, max absolute error):\n'
@@ -372,10 +404,12 @@ for name, only, f4, f0, s4, s0, i4, i0 in budgets:
     for k, (lim, core) in enumerate(((s4, "M4F"), (s0, "M0"))):
         if lim == "-":
             continue
-        p = painted[k].get(name)
+        # The stack of the row's last function (B of "A,B - A").
+        key = only.split(" - ")[0].split(",")[-1]
+        p = painted[k].get(key)
         st.append("%s painted %s" % (core, cell(p, lim, "%s stack painted %s" % (name, core))))
         if static_ok == "1":
-            st.append("%s bound %s" % (core, cell(bound[k].get(name), lim, "%s stack bound %s" % (name, core))))
+            st.append("%s bound %s" % (core, cell(bound[k].get(key), lim, "%s stack bound %s" % (name, core))))
     cells.append(" · ".join(st) or "")
     ins = []
     for k, (lims, core) in enumerate(((i4, "M4F"), (i0, "M0"))):

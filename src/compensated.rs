@@ -41,7 +41,7 @@ fn split(a: f32) -> (f32, f32) {
 /// `a · b = p + e` exactly (the error-free product), for `|a|, |b|` well
 /// inside the range (the callers pass scaled values, below 2⁶⁰ and with
 /// products above 2⁻¹⁰⁰): the fused multiply-add's `e = a·b − p` where the
-/// core has one ([`fma_error`](crate::math::fma_error)), Dekker's
+/// core has one (`math::fma_error`), Dekker's
 /// splitting otherwise. Both give the exact error, so the same bits.
 #[inline]
 pub(crate) fn two_product(a: f32, b: f32) -> (f32, f32) {
@@ -171,6 +171,7 @@ pub(crate) fn cross_split(ah: Vec3, al: Vec3, bh: Vec3, bl: Vec3) -> Vec3 {
 
 /// `a + b = s + e` exactly for `|a| ≥ |b|` (or `a` zero), in three
 /// operations (Dekker's fast two-sum).
+#[cfg_attr(any(target_arch = "x86_64", target_arch = "aarch64"), allow(dead_code))]
 #[inline]
 fn fast_two_sum(a: f32, b: f32) -> (f32, f32) {
     let s = a + b;
@@ -182,6 +183,7 @@ fn fast_two_sum(a: f32, b: f32) -> (f32, f32) {
 /// alone. The sum, product and quotient are within a few `2⁻⁴⁴` of the
 /// exact result of their operands, relative, as long as nothing under- or
 /// overflows (the callers scale their inputs to about 1 first).
+#[cfg_attr(any(target_arch = "x86_64", target_arch = "aarch64"), allow(dead_code))]
 #[derive(Clone, Copy, Debug, PartialEq)]
 #[repr(C)]
 pub(crate) struct F2 {
@@ -189,6 +191,7 @@ pub(crate) struct F2 {
     pub(crate) lo: f32,
 }
 
+#[cfg_attr(any(target_arch = "x86_64", target_arch = "aarch64"), allow(dead_code))]
 impl F2 {
     /// `x` exactly.
     #[inline]
@@ -225,15 +228,15 @@ impl F2 {
     }
 
     hf_abi! {
-        /// `self + o`, within `3 · 2⁻⁴⁸` of the exact sum, relative, whatever
-        /// the signs (the accurate double-word sum).
+        /// `self + o`, within `2⁻⁴⁷ (|self| + |o|)` of the exact sum (the
+        /// plain double-word sum: relative to the result when the signs
+        /// agree; under cancellation no worse than the operands' own
+        /// rounding).
         #[cfg_attr(target_arch = "arm", inline(never))]
         #[cfg_attr(not(target_arch = "arm"), inline)]
         fn sum(self, o: F2) -> F2 {
             let (sh, sl) = two_sum(self.hi, o.hi);
-            let (th, tl) = two_sum(self.lo, o.lo);
-            let (vh, vl) = fast_two_sum(sh, sl + th);
-            let (hi, lo) = fast_two_sum(vh, tl + vl);
+            let (hi, lo) = fast_two_sum(sh, sl + (self.lo + o.lo));
             F2 { hi, lo }
         }
     }
@@ -276,6 +279,124 @@ impl F2 {
             let (hi, lo) = fast_two_sum(s, r.hi / (2.0 * s));
             F2 { hi, lo }
         }
+    }
+}
+
+/// The arithmetic of the exact disk's careful path: `f64`, or [`F2`]
+/// where the core has no double precision. Comparisons go through
+/// [`lead`](Wide::lead), an `f32` with the value's sign.
+pub(crate) trait Wide:
+    Copy
+    + core::ops::Add<Output = Self>
+    + core::ops::Sub<Output = Self>
+    + core::ops::Mul<Output = Self>
+    + core::ops::Div<Output = Self>
+    + core::ops::Neg<Output = Self>
+{
+    /// `1 / (2π)`.
+    const INV_TAU: Self;
+    /// `x` exactly.
+    fn of(x: f32) -> Self;
+    /// `a · b` exactly.
+    fn product(a: f32, b: f32) -> Self;
+    /// `hi + lo` for `|lo|` at most half an ulp of `hi` (as [`difference`]
+    /// returns them), exactly.
+    fn split(hi: f32, lo: f32) -> Self;
+    /// The value to `f32` precision, its sign exact (a value below the
+    /// `f32` range may read as zero).
+    fn lead(self) -> f32;
+    /// The nearest `f32` (or within an ulp of it).
+    fn to_f32(self) -> f32;
+    /// `self · k` for a power of two `k`, exactly.
+    fn scale(self, k: f32) -> Self;
+    /// `√self` for `self ≥ 0`.
+    fn sqrt(self) -> Self;
+    /// The four-quadrant arctangent of `self / x`.
+    fn atan2(self, x: Self) -> Self;
+    /// `ln(1 + self)` for `self > −1`.
+    fn log1p(self) -> Self;
+}
+
+impl Wide for F2 {
+    const INV_TAU: F2 = F2 {
+        hi: 0.159_154_94,
+        lo: 6.420_638_2e-9,
+    };
+    #[inline]
+    fn of(x: f32) -> F2 {
+        F2::of(x)
+    }
+    #[inline]
+    fn product(a: f32, b: f32) -> F2 {
+        F2::product(a, b)
+    }
+    #[inline]
+    fn split(hi: f32, lo: f32) -> F2 {
+        F2 { hi, lo }
+    }
+    #[inline]
+    fn lead(self) -> f32 {
+        self.hi
+    }
+    #[inline]
+    fn to_f32(self) -> f32 {
+        self.f32()
+    }
+    #[inline]
+    fn scale(self, k: f32) -> F2 {
+        F2::scale(self, k)
+    }
+    #[inline]
+    fn sqrt(self) -> F2 {
+        F2::sqrt(self)
+    }
+    #[inline]
+    fn atan2(self, x: F2) -> F2 {
+        crate::math::atan2_f2(self, x)
+    }
+    #[inline]
+    fn log1p(self) -> F2 {
+        crate::math::log1p_f2(self)
+    }
+}
+
+impl Wide for f64 {
+    const INV_TAU: f64 = 0.5 / core::f64::consts::PI;
+    #[inline]
+    fn of(x: f32) -> f64 {
+        f64::from(x)
+    }
+    #[inline]
+    fn product(a: f32, b: f32) -> f64 {
+        f64::from(a) * f64::from(b)
+    }
+    #[inline]
+    fn split(hi: f32, lo: f32) -> f64 {
+        f64::from(hi) + f64::from(lo)
+    }
+    #[inline]
+    fn lead(self) -> f32 {
+        self as f32
+    }
+    #[inline]
+    fn to_f32(self) -> f32 {
+        self as f32
+    }
+    #[inline]
+    fn scale(self, k: f32) -> f64 {
+        self * f64::from(k)
+    }
+    #[inline]
+    fn sqrt(self) -> f64 {
+        libm::sqrt(self)
+    }
+    #[inline]
+    fn atan2(self, x: f64) -> f64 {
+        libm::atan2(self, x)
+    }
+    #[inline]
+    fn log1p(self) -> f64 {
+        libm::log1p(self)
     }
 }
 
@@ -374,16 +495,9 @@ mod tests {
             let (fa, fb) = (of(a), of(b));
             let (a, b) = (back(fa), back(fb));
             let tol = |w: f64, k: f64| k * 2f64.powi(-48) * w.abs();
-            let s = a + b;
-            assert!(
-                (back(fa + fb) - s).abs() <= tol(s, 3.0) + 1e-300,
-                "{a} + {b}"
-            );
-            let d = a - b;
-            assert!(
-                (back(fa - fb) - d).abs() <= tol(d, 3.0) + 1e-300,
-                "{a} - {b}"
-            );
+            let (s, d, m) = (a + b, a - b, a.abs() + b.abs());
+            assert!((back(fa + fb) - s).abs() <= tol(m, 2.0), "{a} + {b}");
+            assert!((back(fa - fb) - d).abs() <= tol(m, 2.0), "{a} - {b}");
             let p = a * b;
             assert!((back(fa * fb) - p).abs() <= tol(p, 5.0), "{a} * {b}");
             let q = a / b;

@@ -2,8 +2,9 @@
 //! and radiative heat transfer, built to run inside firmware.
 //!
 //! `#![no_std]`, no allocation, no panics (and no `unsafe` but the
-//! hardware square root: one `vsqrt` instruction on hard-float ARM, one
-//! `sqrtss` intrinsic on x86-64): every function
+//! hardware square root and fused multiply-add: `vsqrt` and `vfnms`
+//! instructions on hard-float ARM, the `sqrtss` intrinsic on x86-64 and
+//! `vfmsub` where the `fma` target feature is on): every function
 //! returns a finite value or an [`Error`].
 //!
 //! | function | computes |
@@ -121,10 +122,12 @@
 
 #![no_std]
 #![cfg_attr(docsrs, feature(doc_cfg))]
-// Two `unsafe` blocks in the whole crate, both in `math`: the FPU square
+// Four `unsafe` blocks in the whole crate, all in `math`: the FPU square
 // root on hard-float ARM (`math::hardware_sqrt`), measured to save 10–21 %
-// per evaluation on a Cortex-M4F, and the SSE square root of the batch
-// lanes on x86-64 (`math::sse_sqrt`), which LLVM widens to `sqrtps`.
+// per evaluation on a Cortex-M4F, the SSE square root of the batch
+// lanes on x86-64 (`math::sse_sqrt`), which LLVM widens to `sqrtps`, and
+// the fused multiply-add of the error-free product (`math::fma_error`) on
+// hard-float ARM and on x86-64 with the `fma` target feature.
 // Everything else is checked safe by this lint.
 #![deny(unsafe_code)]
 #![deny(missing_docs)]

@@ -4,6 +4,11 @@
 //! and within a few ulp for `atan2f`) backs every public function. With the
 //! `micromath` feature, [`Micromath`] backs the functions of the `fast`
 //! module only; it is never chosen behind a user's back.
+//!
+//! Also here: the fused multiply-add of the error-free product where the
+//! core has one (`fma_error`), and the arctangent and `ln(1 + z)` in
+//! double-`f32` ([`atan2_f2`], [`log1p_f2`]) for the exact disk's
+//! straddling case.
 
 use crate::compensated::F2;
 
@@ -54,8 +59,9 @@ impl Backend for Libm {
 /// about eleven square roots. `vsqrt.f32` is correctly rounded, like
 /// `sqrtf`, so results are bit-identical; `examples/cortex-m` measures
 /// 10–21 % fewer instructions per evaluation with it. Stable `core` has no
-/// `f32::sqrt`, so this is one of the crate's two `unsafe` blocks (the
-/// other is [`sse_sqrt`], below; both are in this module).
+/// `f32::sqrt`, so this is one of the crate's four `unsafe` blocks (the
+/// others are [`sse_sqrt`] and the two `fma_error`s, below; all are in
+/// this module).
 #[cfg(all(target_arch = "arm", target_abi = "eabihf"))]
 #[allow(unsafe_code)]
 #[inline]
@@ -106,14 +112,19 @@ pub(crate) fn sse_sqrt(x: f32) -> f32 {
 }
 
 /// `a · b − p` with one rounding (a fused multiply-add), for the
-/// error-free product of [`two_product`](crate::compensated::two_product):
-/// for `p = fl(a · b)` the error is exact, so this gives the same bits as
-/// Dekker's splitting in two instructions instead of seventeen.
+/// error-free product of `two_product` (in `compensated`): for
+/// `p = fl(a · b)` the error is exact, so this gives the same bits as
+/// Dekker's splitting in one instruction instead of seventeen.
 ///
 /// On hard-float ARM it is `vfnms.f32` (`d = −d + n·m`; the FPv4-SP unit
 /// of a Cortex-M4F has it, and so has every later single-precision FPU);
 /// the crate's third `unsafe` block. The values travel in core registers,
-/// as in [`hardware_sqrt`].
+/// as in [`hardware_sqrt`] (stable Rust cannot name the FPU registers in
+/// inline assembly on these targets), which costs moves and, in
+/// `dot_split`'s loop, a larger frame (`examples/cortex-m`: the
+/// `point_to_point` stack bound 436 → 464 B); a naked function with the
+/// values in `s0`–`s2` was tried and made that frame larger still (the
+/// caller then keeps its values in callee-saved FPU registers).
 #[cfg(all(target_arch = "arm", target_abi = "eabihf"))]
 #[allow(unsafe_code)]
 #[inline]
@@ -160,33 +171,57 @@ pub(crate) fn fma_error(a: f32, b: f32, p: f32) -> f32 {
 }
 
 /// `π` as a double-`f32`.
+#[cfg_attr(any(target_arch = "x86_64", target_arch = "aarch64"), allow(dead_code))]
 const PI2: F2 = F2 {
     hi: core::f32::consts::PI,
     lo: -8.742_278e-8,
 };
 
 /// `1/3` as a double-`f32`.
+#[cfg_attr(any(target_arch = "x86_64", target_arch = "aarch64"), allow(dead_code))]
 const THIRD: F2 = F2 {
     hi: 0.333_333_34,
     lo: -9.934_108e-9,
 };
 
 /// `ln 2` as a double-`f32`.
+#[cfg_attr(any(target_arch = "x86_64", target_arch = "aarch64"), allow(dead_code))]
 const LN2: F2 = F2 {
     hi: core::f32::consts::LN_2,
     lo: -1.904_654_2e-9,
 };
 
+/// The odd series `x + x q/3 + x q²/5 + x q³/7 + …` for `|q| ≤ 2⁻⁸`
+/// (`q = −x²`: `atan x`; `q = x²`: `atanh x`), its first two terms in
+/// double-`f32` and the rest (below `q²/5 ≈ 3·10⁻⁶` of the sum) in `f32`,
+/// to the term `q⁵/11` (the next below `2⁻⁴⁸`): about `2⁻⁴⁴` relative.
+#[cfg_attr(any(target_arch = "x86_64", target_arch = "aarch64"), allow(dead_code))]
+#[cfg_attr(target_arch = "arm", inline(never))]
+#[cfg_attr(not(target_arch = "arm"), inline)]
+fn odd_series(x: F2, sign: f32) -> F2 {
+    let q = (x * x).scale(sign);
+    let v = q.hi;
+    let tail = 0.2 + v * (1.0 / 7.0 + v * (1.0 / 9.0 + v * (1.0 / 11.0)));
+    x + x * q * THIRD + F2::of(x.hi * v * v * tail)
+}
+
+/// The nearest eighth `k/8` of `t ∈ [0, 1]` (or `[0, 2)`), as `k`.
+#[cfg_attr(any(target_arch = "x86_64", target_arch = "aarch64"), allow(dead_code))]
+#[inline]
+fn eighth(t: f32) -> usize {
+    // t ≥ 0 and finite at the call sites; the cast saturates otherwise.
+    (t * 8.0 + 0.5) as usize
+}
+
 /// The four-quadrant arctangent of `y / x` in double-`f32` (`[−π, π]`;
-/// zero for `x = y = 0`), within about `2⁻⁴²` of the angle, relative, for
+/// zero for `x = y = 0`), within about `2⁻⁴³` of the angle, relative, for
 /// the exact disk's straddling case, whose terms cancel.
 ///
-/// The octant reduction `t = min / max ∈ [0, 1]`, four halvings
-/// `t ← t / (1 + √(1 + t²))` (`atan t` halves each time) down to
-/// `t ≤ tan(π/64) ≈ 0.049`, then `atan t = t + t u p(u)` with `u = t²`
-/// and `p(u) = −1/3 + u/5 − u²/7 + u³/9` in `f32` (the correction is below
-/// `u/3 ≈ 8·10⁻⁴` of `t`, so its `f32` rounding is about `2⁻³⁴` of the
-/// result; the series' next term `2⁻⁴⁷`).
+/// The octant reduction `t = min / max ∈ [0, 1]`, then `atan t = atan(k/8)
+/// + atan r` with `k/8` the nearest eighth and `r = (t − k/8) / (1 + t k/8)`
+/// (`|r| ≤ 1/16`), `atan(k/8)` from a table and `atan r` by
+/// [`odd_series`].
+#[cfg_attr(any(target_arch = "x86_64", target_arch = "aarch64"), allow(dead_code))]
 #[cfg_attr(target_arch = "arm", inline(never))]
 #[cfg_attr(not(target_arch = "arm"), inline)]
 pub(crate) fn atan2_f2(y: F2, x: F2) -> F2 {
@@ -196,14 +231,12 @@ pub(crate) fn atan2_f2(y: F2, x: F2) -> F2 {
     if !(den.hi > 0.0) {
         return F2::of(0.0);
     }
-    let mut t = num / den;
-    let one = F2::of(1.0);
-    for _ in 0..4 {
-        t = t / (one + (one + t * t).sqrt());
-    }
-    let u = t.hi * t.hi;
-    let p = -1.0 / 3.0 + u * (0.2 + u * (-1.0 / 7.0 + u * (1.0 / 9.0)));
-    let mut a = (t + F2::of(t.hi * u * p)).scale(16.0);
+    let t = num / den;
+    let k = eighth(t.hi);
+    let c = F2::of(k as f32 * 0.125);
+    let r = (t - c) / (F2::of(1.0) + t * c);
+    let base = ATAN_EIGHTHS.get(k).copied().unwrap_or(F2::of(0.0));
+    let mut a = base + odd_series(r, -1.0);
     if swap {
         a = PI2.scale(0.5) - a;
     }
@@ -213,35 +246,105 @@ pub(crate) fn atan2_f2(y: F2, x: F2) -> F2 {
     if y.hi < 0.0 { -a } else { a }
 }
 
-/// `ln(1 + z)` in double-`f32` for `z > −1`, within about `2⁻⁴²` of the
-/// result, relative: `ln(1 + z) = k ln 2 + 2 atanh(v)` with
-/// `1 + z = 2^k w`, `w ∈ [√½, √2)`, `v = (w − 1) / (w + 1)` (for `k = 0`,
-/// `v = z / (2 + z)`, relative-accurate however small `z` is), `|v| ≤
-/// 0.172`; `2 atanh v = 2v + 2v³/3 + 2v⁵ q(v²)` with the first two terms in
-/// double-`f32` and `q` in `f32` (below `v⁴/5 ≈ 2⁻¹²·⁵` of the result).
+/// `ln(1 + z)` in double-`f32` for `z > −1`, within about `2⁻⁴³` of the
+/// result, relative: `1 + z = 2^k w` with `w ∈ [1, 2)`, `c = 1 + j/8` the
+/// nearest eighth, `ln(1 + z) = k ln 2 + ln c + 2 atanh v` with
+/// `v = (w − c) / (w + c)` (`|v| ≤ 1/32`; for `k = j = 0`, `v = z / (2 +
+/// z)`, relative-accurate however small `z` is), `ln c` from a table and
+/// `atanh v` by [`odd_series`].
+#[cfg_attr(any(target_arch = "x86_64", target_arch = "aarch64"), allow(dead_code))]
 #[cfg_attr(target_arch = "arm", inline(never))]
 #[cfg_attr(not(target_arch = "arm"), inline)]
 pub(crate) fn log1p_f2(z: F2) -> F2 {
     let one = F2::of(1.0);
     let w = one + z;
-    let e = crate::scale::exponent_of(w.hi * core::f32::consts::FRAC_1_SQRT_2);
-    // The exponent k with 2^-k (1 + z) ∈ [√½, √2): w·2^-k, exactly.
-    let k = e.saturating_add(1);
-    let v = if k == 0 {
-        z / (F2::of(2.0) + z)
+    let k = crate::scale::exponent_of(w.hi);
+    let w = w.scale(crate::scale::mul_pow2(1.0, k.saturating_neg()));
+    let j = eighth(w.hi - 1.0);
+    let (num, den) = if k == 0 && j == 0 {
+        (z, F2::of(2.0) + z)
     } else {
-        let m = w.scale(crate::scale::mul_pow2(1.0, -k));
-        (m - one) / (m + one)
+        let c = F2::of(1.0 + j as f32 * 0.125);
+        (w - c, w + c)
     };
-    let v2 = v * v;
-    let q = v2.hi;
-    let tail = 0.2
-        + q * (1.0 / 7.0
-            + q * (1.0 / 9.0
-                + q * (1.0 / 11.0 + q * (1.0 / 13.0 + q * (1.0 / 15.0 + q * (1.0 / 17.0))))));
-    let series = (v + v * v2 * THIRD + F2::of(v.hi * q * q * tail)).scale(2.0);
-    LN2 * F2::of(k as f32) + series
+    let base = LN_EIGHTHS.get(j).copied().unwrap_or(F2::of(0.0));
+    LN2 * F2::of(k as f32) + base + odd_series(num / den, 1.0).scale(2.0)
 }
+
+/// `atan(k/8)`, `k = 0..=8`, as double-`f32`.
+#[cfg_attr(any(target_arch = "x86_64", target_arch = "aarch64"), allow(dead_code))]
+const ATAN_EIGHTHS: [F2; 9] = [
+    F2 { hi: 0.0, lo: 0.0 },
+    F2 {
+        hi: 0.124354996,
+        lo: -1.2403822e-9,
+    },
+    F2 {
+        hi: 0.24497867,
+        lo: -3.1786778e-9,
+    },
+    F2 {
+        hi: 0.35877067,
+        lo: 1.7639499e-9,
+    },
+    F2 {
+        hi: 0.4636476,
+        lo: 5.0121587e-9,
+    },
+    F2 {
+        hi: 0.5585993,
+        lo: 2.2111598e-8,
+    },
+    F2 {
+        hi: 0.6435011,
+        lo: 5.8689373e-9,
+    },
+    F2 {
+        hi: 0.71883,
+        lo: 1.01883355e-8,
+    },
+    F2 {
+        hi: core::f32::consts::FRAC_PI_4,
+        lo: -2.1855694e-8,
+    },
+];
+/// `ln(1 + j/8)`, `j = 0..=8`, as double-`f32`.
+#[cfg_attr(any(target_arch = "x86_64", target_arch = "aarch64"), allow(dead_code))]
+const LN_EIGHTHS: [F2; 9] = [
+    F2 { hi: 0.0, lo: 0.0 },
+    F2 {
+        hi: 0.11778303,
+        lo: 3.2986907e-9,
+    },
+    F2 {
+        hi: 0.22314355,
+        lo: 3.5408485e-9,
+    },
+    F2 {
+        hi: 0.31845373,
+        lo: 1.965855e-9,
+    },
+    F2 {
+        hi: 0.4054651,
+        lo: 1.1872889e-8,
+    },
+    F2 {
+        hi: 0.48550782,
+        lo: -2.9457792e-10,
+    },
+    F2 {
+        hi: 0.5596158,
+        lo: -2.908541e-9,
+    },
+    F2 {
+        hi: 0.62860864,
+        lo: 1.5413738e-8,
+    },
+    F2 {
+        hi: core::f32::consts::LN_2,
+        lo: -1.9046542e-9,
+    },
+];
 
 /// The approximate backend, `micromath` (about 2.8e-3 rad error in atan2;
 /// its sqrt, up to several percent off, refined by one Newton step; the

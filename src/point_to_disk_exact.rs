@@ -35,9 +35,11 @@
 //! element-to-disk closed forms in J. R. Howell's catalogue of
 //! configuration factors (element to parallel coaxial and offset disks).
 
-use crate::compensated::{F2, difference};
+#[cfg(not(any(target_arch = "x86_64", target_arch = "aarch64")))]
+use crate::compensated::F2;
+use crate::compensated::{Wide, difference};
 use crate::error::Error;
-use crate::math::{Backend, Libm, atan2_f2, log1p_f2};
+use crate::math::{Backend, Libm};
 use crate::point_to_polygon::unit_interval;
 use crate::scale::{exponent_of, mul_pow2};
 use crate::vec3::Vec3;
@@ -221,28 +223,35 @@ fn plain(receiver: Vec3, nv: Vec3, center: Vec3, mv: Vec3, r: f32) -> Option<f32
     if dm2 * 1_048_576.0 < c2 * m2 {
         return None;
     }
-    let inv_m = 1.0 / Libm::sqrt(m2);
-    let inv_n = 1.0 / Libm::sqrt(n2);
-    let d = -dm * inv_m;
-    let zc = dn * inv_n;
-    let mu = -nv.dot(mv) * (inv_n * inv_m);
-    let rho = Libm::sqrt(c.cross(mv).length_squared()) * inv_m;
-    Some(unit_interval(whole32(rho, d, zc, mu, r, c2)))
+    // Three square roots: δ² = dm² / |m|², ρ = |c × m| / |m|,
+    // δ z_c = −dm dn / (|n| |m|), μ = −n·m / (|n| |m|).
+    let im2 = 1.0 / m2;
+    let k = 1.0 / Libm::sqrt(n2 * m2);
+    let rho = Libm::sqrt(c.cross(mv).length_squared() * im2);
+    let mu = -nv.dot(mv) * k;
+    Some(unit_interval(whole32(
+        rho,
+        dm2 * im2,
+        -dm * dn * k,
+        mu,
+        r,
+        c2,
+    )))
 }
 
-/// The whole disk's closed form in `f32` (see [`point_to_disk_exact`]).
+/// The whole disk's closed form in `f32` (see [`point_to_disk_exact`]),
+/// from `ρ`, `δ²`, `δ z_c`, `μ`, `R` and `|c|²`: `S = L₋ L₊` as one square
+/// root of the product.
 #[inline]
-fn whole32(rho: f32, d: f32, zc: f32, mu: f32, r: f32, c2: f32) -> f32 {
-    let lm = Libm::sqrt((rho - r) * (rho - r) + d * d);
-    let lp = Libm::sqrt((rho + r) * (rho + r) + d * d);
-    let s = lm * lp;
-    let x = (r - rho) * (r + rho) - d * d;
+fn whole32(rho: f32, d2: f32, dz: f32, mu: f32, r: f32, c2: f32) -> f32 {
+    let s = Libm::sqrt(((rho - r) * (rho - r) + d2) * ((rho + r) * (rho + r) + d2));
+    let x = (r - rho) * (r + rho) - d2;
     let y = if x >= 0.0 {
         x + s
     } else {
-        4.0 * r * r * d * d / (s - x)
+        4.0 * r * r * d2 / (s - x)
     };
-    r * r * (mu * y + 2.0 * d * zc) / (s * (c2 + r * r + s))
+    r * r * (mu * y + 2.0 * dz) / (s * (c2 + r * r + s))
 }
 
 /// Every case the plain path leaves (straddling disks, grazing receivers,
@@ -258,6 +267,23 @@ fn whole32(rho: f32, d: f32, zc: f32, mu: f32, r: f32, c2: f32) -> f32 {
 #[cold]
 #[inline(never)]
 fn careful(receiver: Vec3, nv: Vec3, center: Vec3, mv: Vec3, radius: f32) -> f32 {
+    careful_in::<Careful>(receiver, nv, center, mv, radius)
+}
+
+/// The careful path's arithmetic: `f64` where the core has double
+/// precision in hardware (x86-64, AArch64: the hosts), double-`f32`
+/// ([`F2`]) everywhere else (Cortex-M, RISC-V…), so no software double
+/// precision is ever linked. One implementation, [`careful_in`], for both;
+/// the host tests run it in both (`tests` below, and the `vectors` binary
+/// of `examples/cortex-m` runs the `F2` one on the target).
+#[cfg(any(target_arch = "x86_64", target_arch = "aarch64"))]
+type Careful = f64;
+#[cfg(not(any(target_arch = "x86_64", target_arch = "aarch64")))]
+type Careful = F2;
+
+/// [`careful`] in the arithmetic `T`.
+#[inline]
+fn careful_in<T: Wide>(receiver: Vec3, nv: Vec3, center: Vec3, mv: Vec3, radius: f32) -> f32 {
     let big = max3(center.max_abs(), receiver.max_abs(), radius);
     let e = exponent_of(big);
     let (ch, cl) = difference(center.scaled_by_pow2(-e), receiver.scaled_by_pow2(-e));
@@ -271,12 +297,12 @@ fn careful(receiver: Vec3, nv: Vec3, center: Vec3, mv: Vec3, radius: f32) -> f32
     if !(radius > 0.0) {
         return 0.0;
     }
-    let c = W3::split(ch, cl);
+    let c = W3::<T>::split(ch, cl);
     let n = W3::unit(nv);
     let m = W3::unit(mv);
     let delta = -c.dot(m);
-    let r = F2::of(radius);
-    if !(delta.hi > 0.0) {
+    let r = T::of(radius);
+    if !(delta.lead() > 0.0) {
         return 0.0;
     }
     let zc = c.dot(n);
@@ -284,14 +310,14 @@ fn careful(receiver: Vec3, nv: Vec3, center: Vec3, mv: Vec3, radius: f32) -> f32
     let s = q.dot(q).sqrt();
     let rs = r * s;
     let disk = Disk::new(c, n, m, delta, zc, r);
-    let f = if (zc - rs).hi >= 0.0 {
+    let f = if (zc - rs).lead() >= 0.0 {
         disk.whole()
-    } else if (zc + rs).hi <= 0.0 {
-        F2::of(0.0)
+    } else if (zc + rs).lead() <= 0.0 {
+        T::of(0.0)
     } else {
         // Straddling (so s > 0): b along the chord, a the steepest ascent
         // of height in the disk's plane (n·a = s).
-        let b = q.scale(F2::of(1.0) / s);
+        let b = q.scale(T::of(1.0) / s);
         let a = m.cross(b);
         let xi0 = -zc / rs;
         // The Gauss rule where the smaller segment is small against its
@@ -299,16 +325,16 @@ fn careful(receiver: Vec3, nv: Vec3, center: Vec3, mv: Vec3, radius: f32) -> f32
         // disk at least 4 R away, its half-chord w = R √(1 − ξ₀²) at most
         // 1/16 of the distance of its midpoint c + ξ₀ R a (where the arc
         // and chord terms cancel by far more than |c| / R).
-        let (x, c2, r2) = (xi0.hi, disk.c2.hi, radius * radius);
+        let (x, c2, r2) = (xi0.lead(), disk.c2.lead(), radius * radius);
         let w2 = r2 * (1.0 - x) * (1.0 + x);
-        let mid2 = c2 + 2.0 * radius * x * c.dot(a).hi + r2 * x * x;
+        let mid2 = c2 + 2.0 * radius * x * c.dot(a).lead() + r2 * x * x;
         if r2 * 256.0 <= c2 || (r2 * 16.0 <= c2 && w2 * 256.0 <= mid2) {
             disk.small_segment(a, b, s, xi0)
         } else {
             disk.arc_and_chord(a, b, xi0)
         }
     };
-    unit_interval(f.f32())
+    unit_interval(f.to_f32())
 }
 
 /// The largest of three non-negative numbers (NaN-free here).
@@ -321,39 +347,38 @@ fn max3(a: f32, b: f32, c: f32) -> f32 {
 /// A vector of double-`f32` numbers, for [`careful`].
 #[derive(Clone, Copy)]
 #[repr(C)]
-struct W3 {
-    x: F2,
-    y: F2,
-    z: F2,
+struct W3<T> {
+    x: T,
+    y: T,
+    z: T,
 }
 
-impl W3 {
+impl<T: Wide> W3<T> {
     /// `hi + lo`, componentwise.
     #[inline]
-    fn split(hi: Vec3, lo: Vec3) -> W3 {
-        let (a, b) = (fast(hi.x, lo.x), fast(hi.y, lo.y));
+    fn split(hi: Vec3, lo: Vec3) -> W3<T> {
         W3 {
-            x: a,
-            y: b,
-            z: fast(hi.z, lo.z),
+            x: T::split(hi.x, lo.x),
+            y: T::split(hi.y, lo.y),
+            z: T::split(hi.z, lo.z),
         }
     }
     /// `v / |v|` for a finite non-zero `v` (scaled by a power of two
     /// first, so its square neither over- nor underflows).
     #[inline]
-    fn unit(v: Vec3) -> W3 {
+    fn unit(v: Vec3) -> W3<T> {
         let v = v.scaled_by_pow2(-exponent_of(v.max_abs()));
-        let l2 = F2::product(v.x, v.x) + F2::product(v.y, v.y) + F2::product(v.z, v.z);
-        let inv = F2::of(1.0) / l2.sqrt();
+        let l2 = T::product(v.x, v.x) + T::product(v.y, v.y) + T::product(v.z, v.z);
+        let inv = T::of(1.0) / l2.sqrt();
         W3 {
-            x: F2::of(v.x) * inv,
-            y: F2::of(v.y) * inv,
-            z: F2::of(v.z) * inv,
+            x: T::of(v.x) * inv,
+            y: T::of(v.y) * inv,
+            z: T::of(v.z) * inv,
         }
     }
     #[cfg_attr(target_arch = "arm", inline(never))]
     #[cfg_attr(not(target_arch = "arm"), inline)]
-    fn add(self, o: W3) -> W3 {
+    fn add(self, o: W3<T>) -> W3<T> {
         W3 {
             x: self.x + o.x,
             y: self.y + o.y,
@@ -362,7 +387,7 @@ impl W3 {
     }
     #[cfg_attr(target_arch = "arm", inline(never))]
     #[cfg_attr(not(target_arch = "arm"), inline)]
-    fn scale(self, k: F2) -> W3 {
+    fn scale(self, k: T) -> W3<T> {
         W3 {
             x: self.x * k,
             y: self.y * k,
@@ -371,12 +396,12 @@ impl W3 {
     }
     #[cfg_attr(target_arch = "arm", inline(never))]
     #[cfg_attr(not(target_arch = "arm"), inline)]
-    fn dot(self, o: W3) -> F2 {
+    fn dot(self, o: W3<T>) -> T {
         self.x * o.x + self.y * o.y + self.z * o.z
     }
     #[cfg_attr(target_arch = "arm", inline(never))]
     #[cfg_attr(not(target_arch = "arm"), inline)]
-    fn cross(self, o: W3) -> W3 {
+    fn cross(self, o: W3<T>) -> W3<T> {
         W3 {
             x: self.y * o.z - self.z * o.y,
             y: self.z * o.x - self.x * o.z,
@@ -385,35 +410,28 @@ impl W3 {
     }
 }
 
-/// `hi + lo` as a double-`f32` (`|lo|` below half an ulp of `hi`, as
-/// [`difference`] returns it).
-#[inline]
-fn fast(hi: f32, lo: f32) -> F2 {
-    F2 { hi, lo }
-}
-
-/// A disk seen from the receiver at the origin, in double-`f32`.
-struct Disk {
+/// A disk seen from the receiver at the origin, in the arithmetic `T`.
+struct Disk<T> {
     /// Centre, and its squared distance.
-    c: W3,
-    c2: F2,
+    c: W3<T>,
+    c2: T,
     /// Unit normals of the receiver and the disk.
-    n: W3,
-    m: W3,
+    n: W3<T>,
+    m: W3<T>,
     /// `δ`, `z_c`, `R`, `μ = −n·m`.
-    delta: F2,
-    zc: F2,
-    r: F2,
-    mu: F2,
+    delta: T,
+    zc: T,
+    r: T,
+    mu: T,
     /// `c + δ m`, the foot-to-centre vector in the disk's plane, and its
     /// length `ρ`.
-    cp: W3,
-    rho: F2,
+    cp: W3<T>,
+    rho: T,
 }
 
-impl Disk {
+impl<T: Wide> Disk<T> {
     #[inline]
-    fn new(c: W3, n: W3, m: W3, delta: F2, zc: F2, r: F2) -> Disk {
+    fn new(c: W3<T>, n: W3<T>, m: W3<T>, delta: T, zc: T, r: T) -> Disk<T> {
         let cm = c.cross(m);
         Disk {
             c,
@@ -431,7 +449,7 @@ impl Disk {
 
     /// `(L₋, L₊, S, A)`.
     #[inline]
-    fn lengths(&self) -> (F2, F2, F2, F2) {
+    fn lengths(&self) -> (T, T, T, T) {
         let (rho, r, d) = (self.rho, self.r, self.delta);
         let lm = ((rho - r) * (rho - r) + d * d).sqrt();
         let lp = ((rho + r) * (rho + r) + d * d).sqrt();
@@ -440,11 +458,11 @@ impl Disk {
 
     /// The whole disk's signed form factor (its closed form).
     #[inline(never)]
-    fn whole(&self) -> F2 {
+    fn whole(&self) -> T {
         let (_, _, s, a) = self.lengths();
         let (r, d, rho) = (self.r, self.delta, self.rho);
         let x = (r - rho) * (r + rho) - d * d;
-        let y = if x.hi >= 0.0 {
+        let y = if x.lead() >= 0.0 {
             x + s
         } else {
             (r * d).scale(2.0) * (r * d).scale(2.0) / (s - x)
@@ -454,13 +472,13 @@ impl Disk {
 
     /// A straddling disk by Lambert's contour over the visible arc and
     /// the chord.
-    fn arc_and_chord(&self, a: W3, b: W3, xi0: F2) -> F2 {
+    fn arc_and_chord(&self, a: W3<T>, b: W3<T>, xi0: T) -> T {
         let (r, d) = (self.r, self.delta);
-        let one = F2::of(1.0);
+        let one = T::of(1.0);
         let (lm, lp, s, big_a) = self.lengths();
         // Rim parameter t from e1, the rim point nearest the receiver's
         // foot: |x(t)|² = A − B cos t.
-        let e1 = if self.rho.hi > 0.0 {
+        let e1 = if self.rho.lead() > 0.0 {
             self.cp.scale(-one / self.rho)
         } else {
             a
@@ -471,7 +489,7 @@ impl Disk {
         let bb = (r * self.rho).scale(2.0);
         // The visible arc is t_n ± ψ₀ with cos t_n = ct, cos ψ₀ = ξ₀.
         // J0 = ∫ dt / (A − B cos t) = Δθ / S (Kepler's anomaly map).
-        let dtheta = atan2_f2(s * sp, big_a * xi0 - bb * ct).scale(2.0);
+        let dtheta = T::atan2(s * sp, big_a * xi0 - bb * ct).scale(2.0);
         let j0 = dtheta / s;
         // J1 = ∫ cos t / (A − B cos t) = (Δθ − Δt) / B + B Δθ / (S (A + S)),
         // with (Δθ − Δt) / 2 = atan2(Im, Re) and Im ∝ B.
@@ -481,48 +499,52 @@ impl Disk {
         let im_b = (sp * (lm * ct - dl * ss)).scale(2.0) / lsum;
         let im = im_b * bb;
         let re = lm * lm + lm * dl * (one - ct * xi0) + dl * dl * ss * xi0;
-        let ratio = if im.hi == 0.0 {
+        let ratio = if im.lead() == 0.0 {
             one / re
         } else {
-            atan2_f2(im, re) / im
+            T::atan2(im, re) / im
         };
         let j1 = im_b.scale(2.0) * ratio + bb * dtheta / (s * (big_a + s));
         // J2 = ∫ sin t / (A − B cos t) = ln(|x₂|² / |x₁|²) / B.
         let x1 = big_a - bb * (ct * xi0 + st * sp);
         let g = (st * sp).scale(2.0) / x1;
         let bg = bb * g;
-        let j2 = g * if bg.hi == 0.0 { one } else { log1p_f2(bg) / bg };
+        let j2 = g * if bg.lead() == 0.0 {
+            one
+        } else {
+            T::log1p(bg) / bg
+        };
         let (a1, a2) = (self.n.dot(e1), self.n.dot(e2));
         let arc = r * r * self.mu * j0 - r * (self.rho * self.mu + d * a1) * j1 - r * d * a2 * j2;
         // The chord, from x(t_n + ψ₀) back to x(t_n − ψ₀), in the tangent
         // plane: the signed angle it subtends.
         let mid = self.c.add(a.scale(r * xi0));
         let w = r * sp;
-        let chord = atan2_f2(
+        let chord = T::atan2(
             (w * self.n.dot(b.cross(mid))).scale(2.0),
             mid.dot(mid) - w * w,
         );
-        (arc + chord) * INV_TAU
+        (arc + chord) * T::INV_TAU
     }
 
     /// A small straddling disk by a Gauss rule on the smaller segment's
     /// area, whose integrand has one sign (the arc and chord terms would
     /// each be about `|c| / R` times larger than the result): in `f32`,
     /// from the double-`f32` geometry.
-    fn small_segment(&self, a: W3, b: W3, s: F2, xi0: F2) -> F2 {
+    fn small_segment(&self, a: W3<T>, b: W3<T>, s: T, xi0: T) -> T {
         // Segment {ξ ≥ ξ₁} along a' (the visible one for ξ₀ ≥ 0, else the
         // hidden one, mirrored).
-        let visible = xi0.hi >= 0.0;
+        let visible = xi0.lead() >= 0.0;
         let (ap, xi1) = if visible {
             (a, xi0)
         } else {
-            (a.scale(-F2::of(1.0)), -xi0)
+            (a.scale(-T::of(1.0)), -xi0)
         };
-        let hh = F2::of(1.0) - xi1;
-        let h = hh.f32();
-        let (r, c2) = (self.r.hi, self.c2.f32());
-        let alpha = 2.0 * r * self.c.dot(ap).f32() / c2;
-        let beta = 2.0 * r * self.c.dot(b).f32() / c2;
+        let hh = T::of(1.0) - xi1;
+        let h = hh.to_f32();
+        let (r, c2) = (self.r.lead(), self.c2.to_f32());
+        let alpha = 2.0 * r * self.c.dot(ap).to_f32() / c2;
+        let beta = 2.0 * r * self.c.dot(b).to_f32() / c2;
         let u00 = r * r / c2;
         let sh = Libm::sqrt(h);
         // ξ = 1 − h w², η = w √h √(2 − h w²) v; the integrand is even in w.
@@ -548,19 +570,13 @@ impl Disk {
         // The prefactor in double-`f32`: a dozen factors, whose `f32`
         // roundings would add up to several ulp.
         let rc = self.r / self.c2;
-        let seg = F2::product(sum, 2.0 / core::f32::consts::PI)
+        let seg = T::product(sum, 2.0 / core::f32::consts::PI)
             * (s * self.delta)
             * (rc * rc * self.r)
             * (hh * hh * hh.sqrt());
         if visible { seg } else { self.whole() + seg }
     }
 }
-
-/// `1 / (2π)` as a double-`f32`.
-const INV_TAU: F2 = F2 {
-    hi: 0.159_154_94,
-    lo: 6.420_638_2e-9,
-};
 
 /// Positive nodes and weights of the 12-point Gauss–Legendre rule on
 /// `[−1, 1]` (for an even integrand on `[0, 1]`).
@@ -583,3 +599,59 @@ const W_WEIGHTS: [f32; 6] = [
 /// Positive nodes and weights of the 4-point Gauss–Legendre rule.
 const V_NODES: [f32; 2] = [0.861_136_3, 0.339_981_04];
 const V_WEIGHTS: [f32; 2] = [0.347_854_84, 0.652_145_17];
+
+#[cfg(all(test, any(target_arch = "x86_64", target_arch = "aarch64")))]
+mod tests {
+    use super::*;
+    use crate::compensated::F2;
+
+    /// The careful path in the firmware's arithmetic (double-`f32`)
+    /// against the same code in `f64` on the host, on random poses of every
+    /// kind (in front, straddling, behind; radius 1e-6…10 of the distance,
+    /// the receiver at any height over the disk's plane): within 4 ulp of
+    /// the `f64` result (plus `2⁻⁴⁰` absolute, where the thinnest segments'
+    /// cancellation eats the double-`f32` digits), so the accuracy report's
+    /// host figures stand for the firmware too.
+    #[test]
+    fn double_f32_agrees_with_f64() {
+        let mut x: u64 = 0x2545_f491_4f6c_dd1d;
+        let mut u = || {
+            x ^= x << 13;
+            x ^= x >> 7;
+            x ^= x << 17;
+            (x >> 11) as f32 / (1u64 << 53) as f32
+        };
+        let dir = |u: &mut dyn FnMut() -> f32| loop {
+            let v = Vec3::new(2.0 * u() - 1.0, 2.0 * u() - 1.0, 2.0 * u() - 1.0);
+            let l = v.length_squared();
+            if l > 1e-3 && l <= 1.0 {
+                return v;
+            }
+        };
+        let (mut worst, mut nonzero) = (0.0_f64, 0);
+        for _ in 0..20_000 {
+            let p = dir(&mut u);
+            let n = dir(&mut u);
+            let m = dir(&mut u);
+            let d = 0.05 + 5.0 * u();
+            let c = p + dir(&mut u) * d;
+            let r = d * libm::powf(10.0, -6.0 * u() + 1.0);
+            let a = careful_in::<F2>(p, n, c, m, r);
+            let b = careful_in::<f64>(p, n, c, m, r);
+            let ulp = f64::from(f32::EPSILON) * f64::from(b.abs()).max(1e-38);
+            let err = (f64::from(a) - f64::from(b)).abs();
+            assert!(
+                err <= 4.0 * ulp + 2f64.powi(-40),
+                "{a:e} vs {b:e}: {p:?} {n:?} {c:?} {m:?} {r:e}"
+            );
+            if b > 0.0 {
+                nonzero += 1;
+                worst = worst.max(err / ulp);
+            }
+        }
+        // Most poses have a value (and the test would catch a path that
+        // returned 0 for both).
+        assert!(nonzero > 5_000, "{nonzero}");
+        assert!(worst < 4.0, "{worst}");
+    }
+}

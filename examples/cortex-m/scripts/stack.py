@@ -158,6 +158,7 @@ WRAPPERS = [
     ("culled", "pair_is_culled"),
     ("visibility", "with_visibility"),
     ("solid_angle", "projected_solid_angle"),
+    ("polygon_pair", "polygon_to_polygon"),
 ]
 for w, public in WRAPPERS:
     key = "5cases4call%d%s" % (len(w), w)
