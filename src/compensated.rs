@@ -295,6 +295,10 @@ pub(crate) trait Wide:
 {
     /// `1 / (2π)`.
     const INV_TAU: Self;
+    /// Whether the exponent range is `f32`'s, so that a vector must be
+    /// scaled to about 1 before its square (`F2`); `f64` squares any `f32`
+    /// safely.
+    const NARROW: bool;
     /// `x` exactly.
     fn of(x: f32) -> Self;
     /// `a · b` exactly.
@@ -322,6 +326,7 @@ impl Wide for F2 {
         hi: 0.159_154_94,
         lo: 6.420_638_2e-9,
     };
+    const NARROW: bool = true;
     #[inline]
     fn of(x: f32) -> F2 {
         F2::of(x)
@@ -362,6 +367,7 @@ impl Wide for F2 {
 
 impl Wide for f64 {
     const INV_TAU: f64 = 0.5 / core::f64::consts::PI;
+    const NARROW: bool = false;
     #[inline]
     fn of(x: f32) -> f64 {
         f64::from(x)

@@ -284,20 +284,19 @@ type Careful = F2;
 /// [`careful`] in the arithmetic `T`.
 #[inline]
 fn careful_in<T: Wide>(receiver: Vec3, nv: Vec3, center: Vec3, mv: Vec3, radius: f32) -> f32 {
+    // Scaled twice by powers of two (exactly): the positions below 2, then
+    // their exact separation and the radius to about 1 (the Gauss rule
+    // runs in f32 in either arithmetic).
     let big = max3(center.max_abs(), receiver.max_abs(), radius);
     let e = exponent_of(big);
     let (ch, cl) = difference(center.scaled_by_pow2(-e), receiver.scaled_by_pow2(-e));
     let radius = mul_pow2(radius, -e);
     let e = exponent_of(max3(ch.max_abs(), radius, 0.0));
-    let (ch, cl, radius) = (
-        ch.scaled_by_pow2(-e),
-        cl.scaled_by_pow2(-e),
-        mul_pow2(radius, -e),
-    );
+    let (ch, cl) = (ch.scaled_by_pow2(-e), cl.scaled_by_pow2(-e));
+    let (c, radius) = (W3::<T>::split(ch, cl), mul_pow2(radius, -e));
     if !(radius > 0.0) {
         return 0.0;
     }
-    let c = W3::<T>::split(ch, cl);
     let n = W3::unit(nv);
     let m = W3::unit(mv);
     let delta = -c.dot(m);
@@ -357,6 +356,8 @@ impl<T: Wide> W3<T> {
     /// `hi + lo`, componentwise.
     #[inline]
     fn split(hi: Vec3, lo: Vec3) -> W3<T> {
+        // `T::split` adds the parts: exact for `F2` when `lo` is a
+        // difference's error, within 2⁻⁵³ for `f64`.
         W3 {
             x: T::split(hi.x, lo.x),
             y: T::split(hi.y, lo.y),
@@ -367,7 +368,11 @@ impl<T: Wide> W3<T> {
     /// first, so its square neither over- nor underflows).
     #[inline]
     fn unit(v: Vec3) -> W3<T> {
-        let v = v.scaled_by_pow2(-exponent_of(v.max_abs()));
+        let v = if T::NARROW {
+            v.scaled_by_pow2(-exponent_of(v.max_abs()))
+        } else {
+            v
+        };
         let l2 = T::product(v.x, v.x) + T::product(v.y, v.y) + T::product(v.z, v.z);
         let inv = T::of(1.0) / l2.sqrt();
         W3 {
