@@ -306,11 +306,12 @@ pub(crate) trait Wide:
     /// `hi + lo` for `|lo|` at most half an ulp of `hi` (as [`difference`]
     /// returns them), exactly.
     fn split(hi: f32, lo: f32) -> Self;
-    /// The value to `f32` precision, its sign exact (a value below the
-    /// `f32` range may read as zero).
+    /// The value to `f32` precision, its sign exact.
     fn lead(self) -> f32;
     /// The nearest `f32` (or within an ulp of it).
     fn to_f32(self) -> f32;
+    /// Whether the value is exactly zero.
+    fn is_zero(self) -> bool;
     /// `self · k` for a power of two `k`, exactly.
     fn scale(self, k: f32) -> Self;
     /// `√self` for `self ≥ 0`.
@@ -348,6 +349,10 @@ impl Wide for F2 {
         self.f32()
     }
     #[inline]
+    fn is_zero(self) -> bool {
+        self.hi == 0.0
+    }
+    #[inline]
     fn scale(self, k: f32) -> F2 {
         F2::scale(self, k)
     }
@@ -382,11 +387,26 @@ impl Wide for f64 {
     }
     #[inline]
     fn lead(self) -> f32 {
-        self as f32
+        // Sign-exact: a value below the f32 range reads as its smallest
+        // normal, not as zero.
+        let f = self as f32;
+        if f == 0.0 && self != 0.0 {
+            if self > 0.0 {
+                f32::MIN_POSITIVE
+            } else {
+                -f32::MIN_POSITIVE
+            }
+        } else {
+            f
+        }
     }
     #[inline]
     fn to_f32(self) -> f32 {
         self as f32
+    }
+    #[inline]
+    fn is_zero(self) -> bool {
+        self == 0.0
     }
     #[inline]
     fn scale(self, k: f32) -> f64 {

@@ -284,16 +284,25 @@ type Careful = F2;
 /// [`careful`] in the arithmetic `T`.
 #[inline]
 fn careful_in<T: Wide>(receiver: Vec3, nv: Vec3, center: Vec3, mv: Vec3, radius: f32) -> f32 {
-    // Scaled twice by powers of two (exactly): the positions below 2, then
-    // their exact separation and the radius to about 1 (the Gauss rule
-    // runs in f32 in either arithmetic).
-    let big = max3(center.max_abs(), receiver.max_abs(), radius);
-    let e = exponent_of(big);
-    let (ch, cl) = difference(center.scaled_by_pow2(-e), receiver.scaled_by_pow2(-e));
-    let radius = mul_pow2(radius, -e);
-    let e = exponent_of(max3(ch.max_abs(), radius, 0.0));
-    let (ch, cl) = (ch.scaled_by_pow2(-e), cl.scaled_by_pow2(-e));
-    let (c, radius) = (W3::<T>::split(ch, cl), mul_pow2(radius, -e));
+    let (c, radius) = if T::NARROW {
+        // Scaled twice by powers of two (exactly): the positions below 2,
+        // then their exact separation and the radius to about 1.
+        let big = max3(center.max_abs(), receiver.max_abs(), radius);
+        let e = exponent_of(big);
+        let (ch, cl) = difference(center.scaled_by_pow2(-e), receiver.scaled_by_pow2(-e));
+        let radius = mul_pow2(radius, -e);
+        let e = exponent_of(max3(ch.max_abs(), radius, 0.0));
+        let (ch, cl) = (ch.scaled_by_pow2(-e), cl.scaled_by_pow2(-e));
+        (W3::<T>::split(ch, cl), mul_pow2(radius, -e))
+    } else {
+        // f64: the separation exact (or within 2⁻⁵³ of the larger), and no
+        // square of an f32 over- or underflows.
+        let (p, q) = (
+            W3::<T>::split(center, Vec3::ZERO),
+            W3::<T>::split(receiver, Vec3::ZERO),
+        );
+        (p.add(q.scale(T::of(-1.0))), radius)
+    };
     if !(radius > 0.0) {
         return 0.0;
     }
@@ -324,10 +333,12 @@ fn careful_in<T: Wide>(receiver: Vec3, nv: Vec3, center: Vec3, mv: Vec3, radius:
         // disk at least 4 R away, its half-chord w = R √(1 − ξ₀²) at most
         // 1/16 of the distance of its midpoint c + ξ₀ R a (where the arc
         // and chord terms cancel by far more than |c| / R).
-        let (x, c2, r2) = (xi0.lead(), disk.c2.lead(), radius * radius);
-        let w2 = r2 * (1.0 - x) * (1.0 + x);
-        let mid2 = c2 + 2.0 * radius * x * c.dot(a).lead() + r2 * x * x;
-        if r2 * 256.0 <= c2 || (r2 * 16.0 <= c2 && w2 * 256.0 <= mid2) {
+        // In units of |c|² (scale-free): u = R² / |c|².
+        let rc = r / disk.c2;
+        let (x, u) = (xi0.lead(), (rc * r).lead());
+        let w2 = u * (1.0 - x) * (1.0 + x);
+        let mid2 = 1.0 + 2.0 * x * (rc * c.dot(a)).lead() + u * x * x;
+        if u * 256.0 <= 1.0 || (u * 16.0 <= 1.0 && w2 * 256.0 <= mid2) {
             disk.small_segment(a, b, s, xi0)
         } else {
             disk.arc_and_chord(a, b, xi0)
@@ -504,7 +515,7 @@ impl<T: Wide> Disk<T> {
         let im_b = (sp * (lm * ct - dl * ss)).scale(2.0) / lsum;
         let im = im_b * bb;
         let re = lm * lm + lm * dl * (one - ct * xi0) + dl * dl * ss * xi0;
-        let ratio = if im.lead() == 0.0 {
+        let ratio = if im.is_zero() {
             one / re
         } else {
             T::atan2(im, re) / im
@@ -514,11 +525,7 @@ impl<T: Wide> Disk<T> {
         let x1 = big_a - bb * (ct * xi0 + st * sp);
         let g = (st * sp).scale(2.0) / x1;
         let bg = bb * g;
-        let j2 = g * if bg.lead() == 0.0 {
-            one
-        } else {
-            T::log1p(bg) / bg
-        };
+        let j2 = g * if bg.is_zero() { one } else { T::log1p(bg) / bg };
         let (a1, a2) = (self.n.dot(e1), self.n.dot(e2));
         let arc = r * r * self.mu * j0 - r * (self.rho * self.mu + d * a1) * j1 - r * d * a2 * j2;
         // The chord, from x(t_n + ψ₀) back to x(t_n − ψ₀), in the tangent
@@ -547,10 +554,11 @@ impl<T: Wide> Disk<T> {
         };
         let hh = T::of(1.0) - xi1;
         let h = hh.to_f32();
-        let (r, c2) = (self.r.lead(), self.c2.to_f32());
-        let alpha = 2.0 * r * self.c.dot(ap).to_f32() / c2;
-        let beta = 2.0 * r * self.c.dot(b).to_f32() / c2;
-        let u00 = r * r / c2;
+        // Scale-free ratios (no f32 under- or overflow at any scale).
+        let rc = self.r / self.c2;
+        let alpha = (rc * self.c.dot(ap)).scale(2.0).to_f32();
+        let beta = (rc * self.c.dot(b)).scale(2.0).to_f32();
+        let u00 = (rc * self.r).to_f32();
         let sh = Libm::sqrt(h);
         // ξ = 1 − h w², η = w √h √(2 − h w²) v; the integrand is even in w.
         let mut sum = 0.0;
