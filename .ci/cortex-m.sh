@@ -110,8 +110,9 @@ polygon_to_polygon (on top of point_to_polygon)|point_to_polygon,polygon_to_poly
 # every row lowered (polygon_to_polygon raised, point_to_disk_exact added)
 # to the figures after the lean, fields, diskexact and surfaces merges.
 # Issue 17 (branch diskf32): the exact disk's flash lowered to its
-# double-f32 figures + 2 %, its stack, instruction and polygon_to_polygon
-# stack ceilings added at their first measurement + 2 %; the M4F stack of
+# double-f32 figures + 2 %, its stack and instruction ceilings added at
+# the branch's final figures + 2 %, polygon_to_polygon's stack at its
+# first measurement + 2 %; the M4F stack of
 # point_to_point and point_to_disk raised by 32-40 B: the fused
 # multiply-add's inline assembly (values through core registers) enlarges
 # dot_split's frame (docs/firmware.md, "Budgets (issue 17)").
@@ -141,15 +142,15 @@ kernel + disk + polygon + clip_polygon flash M4F=16451
 kernel + disk + polygon + clip_polygon flash M0=23159
 polygon_to_polygon (on top of point_to_polygon) flash M4F=13889
 polygon_to_polygon (on top of point_to_polygon) flash M0=15015
-point_to_disk_exact flash M4F=9136
-point_to_disk_exact flash M0=12053
-point_to_disk_exact stack painted M4F=967
-point_to_disk_exact stack bound M4F=955
-point_to_disk_exact stack painted M0=1237
-point_to_disk_exact stack bound M0=1237
-point_to_disk_exact instructions exact straddling M4F=9958
-point_to_disk_exact instructions exact straddling small M4F=5007
-point_to_disk_exact instructions exact front M0=15059
+point_to_disk_exact flash M4F=9115
+point_to_disk_exact flash M0=11963
+point_to_disk_exact stack painted M4F=943
+point_to_disk_exact stack bound M4F=931
+point_to_disk_exact stack painted M0=1212
+point_to_disk_exact stack bound M0=1196
+point_to_disk_exact instructions exact straddling M4F=9002
+point_to_disk_exact instructions exact straddling small M4F=4673
+point_to_disk_exact instructions exact front M0=13983
 polygon_to_polygon (on top of point_to_polygon) stack painted M4F=4178
 polygon_to_polygon (on top of point_to_polygon) stack bound M4F=6577
 polygon_to_polygon (on top of point_to_polygon) stack painted M0=4178

@@ -5,10 +5,11 @@
 //! integral of Lambert's contour around the whole rim), written here
 //! without its cancelling difference; in the common case (ordinary scales,
 //! well-conditioned heights, the disk clearly clear of the tangent plane)
-//! it is evaluated in `f32`. Every other case goes to one careful path in
-//! double-`f32` (pairs of `f32`, about 44 bits, from error-free sums and
-//! products; no `f64` anywhere, so a core without double precision runs it
-//! on its `f32` unit): the whole disk's closed form again, or for a disk
+//! it is evaluated in `f32`. Every other case goes to one careful path,
+//! in `f64` on x86-64 and AArch64 and in double-`f32` elsewhere (pairs of
+//! `f32`, about 44 bits, from error-free sums and products: a core without
+//! double precision runs it on its `f32` unit, and no software `f64` is
+//! linked): the whole disk's closed form again, or for a disk
 //! straddling the plane the visible circular segment, one of two ways:
 //!
 //! - for a disk that is not small against its distance, Lambert's contour
@@ -18,8 +19,8 @@
 //!   that nothing divides by a vanishing quantity) plus the chord, which
 //!   lies in the tangent plane and contributes exactly the angle it
 //!   subtends. Its arc and chord terms cancel by up to a factor of about
-//!   `|c| / R` (and more in the near field): double-`f32` keeps that
-//!   below the `f32` result's rounding;
+//!   `|c| / R` (and more in the near field): `f64` or double-`f32` keeps
+//!   that below the `f32` result's rounding;
 //! - for a small disk (radius at most 1/16 of the distance), or a thin
 //!   segment (half-chord at most 1/16 of its distance) of a disk at least
 //!   four radii away, the area
@@ -28,7 +29,7 @@
 //!   substitution that removes the rim's square-root singularity; when the
 //!   visible segment is the larger one, the whole disk's closed form plus
 //!   the hidden segment's magnitude. Nothing cancels there, and the rule
-//!   runs in `f32` from the double-`f32` geometry.
+//!   runs in `f32` from the careful geometry.
 //!
 //! Sources: Lambert's contour integral (J. H. Lambert, *Photometria*,
 //! 1760), e.g. in M. F. Modest, *Radiative Heat Transfer*, ch. 4; the
@@ -70,10 +71,11 @@ use crate::vec3::Vec3;
 /// Use this function for the form factor of a real disk — round
 /// luminaires, ports and openings — at any size, distance and orientation,
 /// a disk straddling the receiver's horizon included. It costs less than
-/// [`point_to_disk`](crate::point_to_disk) for a disk wholly in front (336
-/// against 800 instructions per call, callgrind, on the accuracy report's
-/// `xdisk-front` cases) and about the same for straddling ones (920
-/// against 1182), measured by `examples/accuracy/scripts/disk_bench.sh`.
+/// [`point_to_disk`](crate::point_to_disk) for a disk wholly in front (387
+/// against 792 instructions per call, callgrind, on the accuracy report's
+/// `xdisk-front` cases, x86-64) and about the same for straddling ones
+/// (1056 against 1169), measured by
+/// `examples/accuracy/scripts/disk_bench.sh`.
 /// [`point_to_disk`](crate::point_to_disk) is the seed's approximation
 /// `A cos θr cos θs / (π d² + A)`, exact only on the axis of a parallel
 /// disk and unable to clip: keep it where the disk is a stand-in for a small piece of
@@ -105,28 +107,28 @@ use crate::vec3::Vec3;
 ///
 /// Against a 256-bit reference on the same `f32` inputs (Lambert's contour
 /// in its plain closed form; `examples/accuracy`, families `xdisk-*`,
-/// `cargo run --release --bin report -- --short`): disks wholly in front,
-/// median 0.45 ulp, at most 8.5 ulp (5000 cases; the full report's
-/// 50 000: median 0.44, at most 15.4 ulp, every case within a twentieth of
-/// `8 floor + 64 (ulp + 2⁻²⁴)`); straddling disks
-/// near, far and tiny (radius down to 1e-6 of the distance), medians
-/// 0.26, 0.30 and 0.36 ulp, 99 % within 3.0, 2.2 and 2.1 ulp (2000 cases
-/// each, the double-`f32` path; the largest errors, 153 and 28 ulp, are on
-/// the thinnest visible segments, where F is tiny and their absolute error
-/// 3e-8 and 1.5e-8, below a thousandth of the allowance);
-/// receivers grazing the disk's plane or disks grazing the tangent plane
-/// (1e-6…1e-2), median 0.26, at most 6.2 ulp: the plain path hands grazing
-/// poses to the double-`f32` one, so the `ε / cos` growth of an `f32`
-/// formulation does not
-/// appear. Dark poses give exactly 0. Checked against an `f64` area
+/// `report --short --check-goals --family xdisk-…`, on x86-64): disks
+/// wholly in front, median 0.44 ulp, at most 8.4 ulp (5000 cases; every
+/// case within a sixteenth of `8 floor + 64 (ulp + 2⁻²⁴)`); straddling
+/// disks near, far and tiny (radius down to 1e-6 of the distance), medians
+/// 0.25, 0.31 and 0.41 ulp, at most 0.50, 3.5 and 3.9 ulp (2000 cases
+/// each); receivers grazing the disk's plane or disks grazing the tangent
+/// plane (1e-6…1e-2), median 0.26, at most 5.2 ulp: the plain path hands
+/// grazing poses to the careful one, so the `ε / cos` growth of an `f32`
+/// formulation does not appear. The careful path runs in `f64` on x86-64
+/// and AArch64 and in double-`f32` elsewhere (Cortex-M): the two agree
+/// within 4 ulp on 20 000 random poses (`cargo test --lib
+/// point_to_disk_exact`). Dark poses give exactly 0. Checked against an `f64` area
 /// quadrature of the clipped disk (itself checked against Howell's coaxial
 /// and offset closed forms) by `tests/point_to_disk_exact.rs`.
 ///
 /// # Cost on cores without double precision
 ///
-/// No `f64` anywhere: the careful path (straddling disks, grazing or
-/// extreme poses) is double-`f32` arithmetic on the `f32` unit, with the
-/// fused multiply-add for its error-free products where the core has one.
+/// No `f64` on targets other than x86-64 and AArch64: there the careful
+/// path (straddling disks, grazing or extreme poses) is double-`f32`
+/// arithmetic on the `f32` unit, with the fused multiply-add for its
+/// error-free products where the core has one. On a core without any FPU
+/// (Cortex-M0) it costs more instructions than the soft `f64` it replaces.
 /// `bash .ci/cortex-m.sh` measures its flash and instructions per call on
 /// a Cortex-M4F and M0 (`docs/firmware.md`, "Budgets (issue 17)").
 #[inline]
@@ -255,15 +257,15 @@ fn whole32(rho: f32, d2: f32, dz: f32, mu: f32, r: f32, c2: f32) -> f32 {
 }
 
 /// Every case the plain path leaves (straddling disks, grazing receivers,
-/// extreme scales, ill-conditioned heights), in double-`f32` ([`F2`],
-/// about 44 bits) where the terms cancel and in `f32` where they do not:
-/// the positions and the radius scaled by powers of two to about 1 (so no
-/// square over- or underflows), the separation exact
-/// ([`difference`]), the unit normals, heights and lengths in `F2`; the
-/// straddling closed form keeps about 44 bits less the cancellation
-/// between its arc and chord terms (a factor of about `|c| / R`), far
-/// below `f32` rounding; the small disk's Gauss rule, whose integrand has
-/// one sign, in `f32` from `F2` inputs.
+/// extreme scales, ill-conditioned heights), in the arithmetic
+/// [`Careful`] where the terms cancel and in `f32` where they do not: for
+/// double-`f32` the positions and the radius scaled by powers of two to
+/// about 1 (so no square over- or underflows) and the separation exact
+/// ([`difference`]); the unit normals, heights and lengths in `Careful`;
+/// the straddling closed form keeps its 44 (double-`f32`) or 53 bits less
+/// the cancellation between its arc and chord terms (a factor of about
+/// `|c| / R`), far below `f32` rounding; the small disk's Gauss rule, whose
+/// integrand has one sign, in `f32` from scale-free ratios.
 #[cold]
 #[inline(never)]
 fn careful(receiver: Vec3, nv: Vec3, center: Vec3, mv: Vec3, radius: f32) -> f32 {
@@ -272,7 +274,7 @@ fn careful(receiver: Vec3, nv: Vec3, center: Vec3, mv: Vec3, radius: f32) -> f32
 
 /// The careful path's arithmetic: `f64` where the core has double
 /// precision in hardware (x86-64, AArch64: the hosts), double-`f32`
-/// ([`F2`]) everywhere else (Cortex-M, RISC-V…), so no software double
+/// ([`F2`](crate::compensated::F2)) everywhere else (Cortex-M, RISC-V…), so no software double
 /// precision is ever linked. One implementation, [`careful_in`], for both;
 /// the host tests run it in both (`tests` below, and the `vectors` binary
 /// of `examples/cortex-m` runs the `F2` one on the target).
