@@ -17,7 +17,14 @@
 //! product rule converges geometrically in `n`, the faster the farther
 //! apart they are relative to their sizes.
 //!
-//! Estimate: `Q(n)` and `Q(n + 1)` are computed from `n = n₀` up; the
+//! A-priori bound first: where `ENVELOPE_SAFETY` (4) times the largest
+//! relative error of `Q(n)` seen at the pair's separation or farther on
+//! the calibration pairs (`ENVELOPE`) is within `relative` for some
+//! `n ≤ n₀ + 2`, the lowest such `Q(n)` alone is returned with that
+//! bound (plus the rounding allowance): one order's kernel sums instead
+//! of two or three.
+//!
+//! Otherwise: `Q(n)` and `Q(n + 1)` are computed from `n = n₀` up; the
 //! first `n` with `SAFETY · |Q(n + 1) − Q(n)| ≤ relative · Q(n + 1)`
 //! returns `Q(n + 1)` with that bound (plus a rounding allowance). Where
 //! the error falls by at least `SAFETY` per order (geometric convergence
@@ -540,6 +547,18 @@ pub(crate) fn separated(
         f.is_finite().then_some(f)
     };
     let n0 = start_order(separation, relative);
+    // One order alone where the envelope already bounds its error, at
+    // most two orders above the comparison's first.
+    if let Some((n, bound)) =
+        envelope_order(separation, relative, n0.saturating_add(2).min(MAX_ORDER))
+    {
+        let value = q(n, &mut kernels)?;
+        return Some(Rule {
+            value: value.clamp(0.0, 1.0),
+            error: (bound / (1.0 - bound) + ROUNDING) * value,
+            kernels,
+        });
+    }
     // Nearer pairs converge more slowly at first: a wider margin.
     let safety = if separation >= 2.0 {
         SAFETY
@@ -560,6 +579,54 @@ pub(crate) fn separated(
         previous = value;
     }
     None
+}
+
+/// The separations (centre distance over the sum of the bounding radii)
+/// at which the rows of [`ENVELOPE`] begin.
+const EDGES: [f32; 13] = [
+    1.0, 1.1, 1.25, 1.5, 2.0, 2.5, 3.0, 4.0, 5.0, 7.0, 10.0, 15.0, 20.0,
+];
+
+/// `ENVELOPE[k][n − 1]`: the largest relative error `|Q(n) − F| / F` of
+/// the `n`-point product rule seen on 626 pairs of convex polygons of 3
+/// to 6 vertices (aspect down to 1 : 20, sizes up to 10 : 1 apart, tilted
+/// up to grazing, each wholly in front of the other) at separations from
+/// `EDGES[k]` up, against the `f64` rule of 12 points (itself within
+/// `1e-10` of 11 points): `python3 examples/pair_rule_envelope.py`. The
+/// rule's error falls geometrically with the order at a rate set by the
+/// separation (the kernel is analytic on the pair).
+#[allow(clippy::excessive_precision)]
+const ENVELOPE: [[f32; 6]; 13] = [
+    [3.8e-1, 4.8e-2, 4.3e-3, 4.4e-4, 5.8e-5, 6.7e-6],
+    [3.8e-1, 4.8e-2, 4.3e-3, 4.4e-4, 5.8e-5, 6.7e-6],
+    [3.2e-1, 3.4e-2, 2.5e-3, 4.4e-4, 5.8e-5, 3.9e-6],
+    [2.9e-1, 3.4e-2, 1.5e-3, 4.4e-4, 5.8e-5, 3.9e-6],
+    [2.9e-1, 1.2e-2, 2.5e-4, 1.0e-5, 2.6e-7, 6.1e-9],
+    [2.0e-1, 5.5e-3, 1.3e-4, 2.6e-6, 4.3e-8, 1.4e-9],
+    [1.6e-1, 2.8e-3, 3.2e-5, 4.4e-7, 2.4e-9, 9.2e-11],
+    [1.6e-1, 6.3e-4, 3.0e-6, 2.1e-8, 7.8e-11, 2.0e-12],
+    [1.6e-1, 6.3e-4, 3.0e-6, 1.4e-8, 5.3e-11, 1.4e-13],
+    [1.6e-1, 2.4e-4, 6.0e-7, 8.9e-10, 3.3e-12, 2.0e-14],
+    [1.6e-1, 2.4e-4, 2.6e-7, 2.6e-10, 2.4e-13, 2.0e-14],
+    [3.3e-2, 1.7e-5, 5.8e-9, 3.9e-12, 2.2e-14, 2.0e-14],
+    [3.3e-2, 8.5e-6, 8.0e-10, 6.8e-13, 1.3e-14, 1.6e-14],
+];
+
+/// The factor on [`ENVELOPE`] in the a-priori bound.
+const ENVELOPE_SAFETY: f32 = 4.0;
+
+/// The lowest order `n ≤ highest` whose a-priori bound `ENVELOPE_SAFETY ·
+/// ENVELOPE[k][n − 1]` (`k` the last row beginning at or below
+/// `separation`) is within `relative`, with that bound.
+fn envelope_order(separation: f32, relative: f32, highest: usize) -> Option<(usize, f32)> {
+    let k = EDGES.iter().rposition(|&e| separation >= e)?;
+    let row = ENVELOPE.get(k)?;
+    row.iter()
+        .take(highest)
+        .map(|&e| ENVELOPE_SAFETY * e)
+        .enumerate()
+        .find(|&(_, b)| b <= relative)
+        .map(|(i, b)| (i.saturating_add(1), b))
 }
 
 /// `2⁻²⁴`: the nearest centres the rule takes.
