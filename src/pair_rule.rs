@@ -312,10 +312,11 @@ pub(crate) struct Local {
     area: f32,
 }
 
-/// The orders kept in [`Local`] sets (3 on hosts: most pairs need no
-/// more; none on ARM, to save stack).
+/// The orders kept in [`Local`] sets (4 on hosts: most pairs need no
+/// more, and a tile's 32 sources then take 64 KiB of stack; none on ARM,
+/// to save stack).
 #[cfg(not(target_arch = "arm"))]
-pub(crate) const LOCAL_ORDERS: usize = 3;
+pub(crate) const LOCAL_ORDERS: usize = 4;
 /// See the other definition.
 #[cfg(target_arch = "arm")]
 pub(crate) const LOCAL_ORDERS: usize = 0;

@@ -117,6 +117,11 @@ impl<'a> Patch<'a> {
     /// `None` for a culled pair.
     pub(crate) fn facing(&self, other: &Patch) -> Option<Facing> {
         let (lo_a, hi_a) = self.heights(other);
+        // Wholly on or behind the other's plane: culled, whatever the
+        // other's heights (the finite case of the test below).
+        if hi_a <= 0.0 && lo_a.is_finite() {
+            return None;
+        }
         let (lo_b, hi_b) = other.heights(self);
         if (lo_a + hi_a + lo_b + hi_b).is_finite() {
             // The test of `behind_plane` (no prescale needed).
