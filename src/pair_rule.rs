@@ -20,7 +20,8 @@
 //! A-priori bound first: where `ENVELOPE_SAFETY` (4) times the largest
 //! relative error of `Q(n)` seen at the pair's separation or farther on
 //! the calibration pairs (`ENVELOPE`) is within `relative` for some
-//! `n ≤ n₀ + 2`, the lowest such `Q(n)` alone is returned with that
+//! `n ≤ 6` (`n ≤ n₀ + 2` for pairs less than twice [`MIN_SEPARATION`]
+//! apart), the lowest such `Q(n)` alone is returned with that
 //! bound (plus the rounding allowance): one order's kernel sums instead
 //! of two or three.
 //!
@@ -548,11 +549,18 @@ pub(crate) fn separated(
         f.is_finite().then_some(f)
     };
     let n0 = start_order(separation, relative);
-    // One order alone where the envelope already bounds its error, at
-    // most two orders above the comparison's first.
-    if let Some((n, bound)) =
-        envelope_order(separation, relative, n0.saturating_add(2).min(MAX_ORDER))
-    {
+    // One order alone where the envelope already bounds its error: any
+    // order for pairs at least 2 apart (there the comparison would reach
+    // it), at most two above the comparison's first for nearer ones.
+    if let Some((n, bound)) = envelope_order(
+        separation,
+        relative,
+        if separation >= 2.0 {
+            MAX_ORDER
+        } else {
+            n0.saturating_add(2).min(MAX_ORDER)
+        },
+    ) {
         let value = q(n, &mut kernels)?;
         return Some(Rule {
             value: value.clamp(0.0, 1.0),
