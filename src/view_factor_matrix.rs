@@ -169,8 +169,8 @@ pub fn view_factor_matrix<P: AsRef<[Vec3]>>(
 /// `1e-2` to `1e-6` on eleven seeded families of pairs (separated, far,
 /// tiny, large, near parallel, near perpendicular, sharing an edge,
 /// touching at a corner, near and tilted, slivers, straddling), the
-/// estimate at least 3.3 times the error against an independent `f64`
-/// reference (`cargo test --release --test matrix_estimates --
+/// estimate at least 3.1 times the error against an independent `f64`
+/// reference (`MATRIX_SCAN=60`, 60 pairs a family) (`cargo test --release --test matrix_estimates --
 /// --nocapture`). Subdivided closed boxes (cube, 4 × 4 patches a face;
 /// 1 × 2 × 3 box, 3 × 3) sum their rows to 1 within 4e-7 at `1e-4` and
 /// the default, and their patch factors summed back to faces meet Howell
@@ -182,18 +182,21 @@ pub fn view_factor_matrix<P: AsRef<[Vec3]>>(
 /// # Cost
 ///
 /// Each unordered pair once; culled and coplanar pairs two plane tests.
-/// A separated pair costs `(n² + (n+1)²)`-squared kernel evaluations for
-/// quadrilaterals, `n` from 1 to 8 as the tolerance and the separation
-/// need (about 50 at `1e-2`, 100 at `1e-4`, 350 at `1e-6` for the
-/// floor–ceiling pairs of an 8 × 8-patch cube: `cargo run --release
-/// --example matrix_cost`); a near pair 4 logarithms and 4 arctangents per
+/// A separated pair costs `n⁴` kernel evaluations for quadrilaterals
+/// where the a-priori bound from its separation suffices, `n⁴ + (n+1)⁴`
+/// for each pair of orders compared otherwise, `n` from 1 to 8 as the
+/// tolerance and the separation need (about 16 at `1e-2`, 80 at `1e-4`,
+/// 256 at `1e-6` for the floor–ceiling pairs of an 8 × 8-patch cube:
+/// `cargo run --release --example matrix_cost`); a near pair 4 logarithms and 4 arctangents per
 /// pair of parallel edges (none for perpendicular ones), 72 of each per
 /// pair of skew ones. The
 /// stack holds two tiles of prepared patches (32 patches a tile on 64-bit
 /// hosts, 2 on ARM) and the product rule's points (every order to 8 of
 /// the receiver on hosts; on ARM orders to 3, one set at a time): about
 /// 31 KiB on a 64-bit host, under 2 KiB on ARM beside the adaptive
-/// quadrature's.
+/// quadrature's; on hosts also each column tile's sources' points of
+/// orders 1 to 4 (32 sources × 4 orders × 4 arrays × 4 chunks of 8
+/// `f32`, about 70 KiB).
 pub fn view_factor_rows<P: AsRef<[Vec3]>, V: FnMut(usize, usize) -> f32>(
     polygons: &[P],
     rows: Range<usize>,
