@@ -5,7 +5,8 @@ random convex polygons (3 to 6 vertices, aspect down to 1:20, sizes up to
 into the same pieces as the crate's rule, in f64, against the 12-point
 rule (kept where it is within 1e-10 of the 11-point one). Prints, for
 each separation edge, the largest relative error seen at that separation
-or farther. Plain Python 3, no packages; about 10 minutes.
+or farther, rounded up to two digits. Plain Python 3, no packages;
+about 15 minutes.
 
     python3 examples/pair_rule_envelope.py
 """
@@ -96,7 +97,13 @@ modes=[
     ([11,12,13],150,lambda: random.choice([random.uniform(1,2),random.uniform(1,4),math.exp(random.uniform(0,math.log(40))),random.uniform(1,1.3)])),
     ([21,22,23],120,lambda: random.uniform(1,3)),
     ([31,32,33],70,lambda: math.exp(random.uniform(math.log(2.5),math.log(30)))),
+    ([41,42],150,lambda: random.choice([random.uniform(1,2),random.uniform(1,4),math.exp(random.uniform(0,math.log(40))),random.uniform(1,1.3)])),
 ]
+def up(x):
+    # rounded up to two digits
+    if x<=0: return 0.0
+    p=10**math.floor(math.log10(x)-1)
+    return math.ceil(x/p-1e-9)*p
 for seeds,N,pick in modes:
     for seed in seeds:
         run(seed,N,pick)
@@ -104,4 +111,4 @@ edges=[1.0,1.1,1.25,1.5,2.0,2.5,3.0,4.0,5.0,7.0,10.0,15.0,20.0]
 print(len(rows),'pairs; separation from, pairs, largest |Q(n) - F| / F for n = 1..6')
 for e in edges:
     s=[r for r in rows if r[0]>=e]
-    print('%5.2f %4d'%(e,len(s)),' '.join('%.1e'%max(abs(r[n]) for r in s) for n in range(1,7)))
+    print('%5.2f %4d'%(e,len(s)),' '.join('%.1e'%up(max(abs(r[n]) for r in s)) for n in range(1,7)))

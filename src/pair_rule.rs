@@ -597,28 +597,29 @@ const EDGES: [f32; 13] = [
 ];
 
 /// `ENVELOPE[k][n − 1]`: the largest relative error `|Q(n) − F| / F` of
-/// the `n`-point product rule seen on 626 pairs of convex polygons of 3
+/// the `n`-point product rule seen on 791 pairs of convex polygons of 3
 /// to 6 vertices (aspect down to 1 : 20, sizes up to 10 : 1 apart, tilted
 /// up to grazing, each wholly in front of the other) at separations from
 /// `EDGES[k]` up, against the `f64` rule of 12 points (itself within
-/// `1e-10` of 11 points): `python3 examples/pair_rule_envelope.py`. The
+/// `1e-10` of 11 points), rounded up to two digits: `python3
+/// examples/pair_rule_envelope.py`. The
 /// rule's error falls geometrically with the order at a rate set by the
 /// separation (the kernel is analytic on the pair).
 #[allow(clippy::excessive_precision)]
 const ENVELOPE: [[f32; 6]; 13] = [
-    [3.8e-1, 4.8e-2, 4.3e-3, 4.4e-4, 5.8e-5, 6.7e-6],
-    [3.8e-1, 4.8e-2, 4.3e-3, 4.4e-4, 5.8e-5, 6.7e-6],
-    [3.2e-1, 3.4e-2, 2.5e-3, 4.4e-4, 5.8e-5, 3.9e-6],
-    [2.9e-1, 3.4e-2, 1.5e-3, 4.4e-4, 5.8e-5, 3.9e-6],
-    [2.9e-1, 1.2e-2, 2.5e-4, 1.0e-5, 2.6e-7, 6.1e-9],
-    [2.0e-1, 5.5e-3, 1.3e-4, 2.6e-6, 4.3e-8, 1.4e-9],
-    [1.6e-1, 2.8e-3, 3.2e-5, 4.4e-7, 2.4e-9, 9.2e-11],
-    [1.6e-1, 6.3e-4, 3.0e-6, 2.1e-8, 7.8e-11, 2.0e-12],
-    [1.6e-1, 6.3e-4, 3.0e-6, 1.4e-8, 5.3e-11, 1.4e-13],
-    [1.6e-1, 2.4e-4, 6.0e-7, 8.9e-10, 3.3e-12, 2.0e-14],
-    [1.6e-1, 2.4e-4, 2.6e-7, 2.6e-10, 2.4e-13, 2.0e-14],
-    [3.3e-2, 1.7e-5, 5.8e-9, 3.9e-12, 2.2e-14, 2.0e-14],
-    [3.3e-2, 8.5e-6, 8.0e-10, 6.8e-13, 1.3e-14, 1.6e-14],
+    [4.2e-01, 5.2e-02, 5.5e-03, 5.1e-04, 5.8e-05, 6.8e-06],
+    [3.8e-01, 5.2e-02, 5.5e-03, 5.1e-04, 5.8e-05, 6.8e-06],
+    [3.2e-01, 3.5e-02, 2.5e-03, 4.5e-04, 5.8e-05, 3.9e-06],
+    [2.9e-01, 3.5e-02, 1.6e-03, 4.5e-04, 5.8e-05, 3.9e-06],
+    [2.9e-01, 1.2e-02, 2.6e-04, 1.1e-05, 2.6e-07, 6.2e-09],
+    [2.0e-01, 5.5e-03, 1.4e-04, 2.6e-06, 4.3e-08, 1.4e-09],
+    [1.7e-01, 4.7e-03, 3.6e-05, 5.3e-07, 1.5e-08, 9.3e-11],
+    [1.6e-01, 6.4e-04, 3.2e-06, 2.4e-08, 8.4e-11, 2.1e-12],
+    [1.6e-01, 6.4e-04, 3.0e-06, 1.4e-08, 5.4e-11, 1.4e-13],
+    [1.6e-01, 2.4e-04, 6.0e-07, 8.9e-10, 3.3e-12, 2.1e-14],
+    [1.6e-01, 2.4e-04, 2.7e-07, 2.6e-10, 2.5e-13, 2.1e-14],
+    [3.3e-02, 1.7e-05, 5.8e-09, 4.0e-12, 2.3e-14, 2.1e-14],
+    [3.3e-02, 8.6e-06, 8.0e-10, 6.9e-13, 1.4e-14, 1.6e-14],
 ];
 
 /// The factor on [`ENVELOPE`] in the a-priori bound.

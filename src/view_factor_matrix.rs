@@ -169,7 +169,7 @@ pub fn view_factor_matrix<P: AsRef<[Vec3]>>(
 /// `1e-2` to `1e-6` on eleven seeded families of pairs (separated, far,
 /// tiny, large, near parallel, near perpendicular, sharing an edge,
 /// touching at a corner, near and tilted, slivers, straddling), the
-/// estimate at least 3.1 times the error against an independent `f64`
+/// estimate at least 3.5 times the error against an independent `f64`
 /// reference (`MATRIX_SCAN=60`, 60 pairs a family) (`cargo test --release --test matrix_estimates --
 /// --nocapture`). Subdivided closed boxes (cube, 4 × 4 patches a face;
 /// 1 × 2 × 3 box, 3 × 3) sum their rows to 1 within 4e-7 at `1e-4` and
