@@ -20,8 +20,8 @@
 //! A-priori bound first: where `ENVELOPE_SAFETY` (4) times the largest
 //! relative error of `Q(n)` seen at the pair's separation or farther on
 //! the calibration pairs (`ENVELOPE`) is within `relative` for some
-//! `n ≤ 6` (`n ≤ n₀ + 2` for pairs less than twice [`MIN_SEPARATION`]
-//! apart), the lowest such `Q(n)` alone is returned with that
+//! `n ≤ 6` (for pairs at least 2 apart: nearer, fresh calibration pairs
+//! exceeded the envelope), the lowest such `Q(n)` alone is returned with that
 //! bound (plus the rounding allowance): one order's kernel sums instead
 //! of two or three.
 //!
@@ -549,18 +549,15 @@ pub(crate) fn separated(
         f.is_finite().then_some(f)
     };
     let n0 = start_order(separation, relative);
-    // One order alone where the envelope already bounds its error: any
-    // order for pairs at least 2 apart (there the comparison would reach
-    // it), at most two above the comparison's first for nearer ones.
-    if let Some((n, bound)) = envelope_order(
-        separation,
-        relative,
-        if separation >= 2.0 {
-            MAX_ORDER
-        } else {
-            n0.saturating_add(2).min(MAX_ORDER)
-        },
-    ) {
+    // One order alone where the envelope already bounds its error, for
+    // pairs at least `ENVELOPE_FROM` apart (nearer, fresh calibration
+    // pairs exceeded the envelope by up to 1.64 times).
+    let envelope = if separation >= ENVELOPE_FROM {
+        envelope_order(separation, relative, MAX_ORDER)
+    } else {
+        None
+    };
+    if let Some((n, bound)) = envelope {
         let value = q(n, &mut kernels)?;
         return Some(Rule {
             value: value.clamp(0.0, 1.0),
@@ -621,6 +618,9 @@ const ENVELOPE: [[f32; 6]; 13] = [
     [3.3e-02, 1.7e-05, 5.8e-09, 4.0e-12, 2.3e-14, 2.1e-14],
     [3.3e-02, 8.6e-06, 8.0e-10, 6.9e-13, 1.4e-14, 1.6e-14],
 ];
+
+/// The least separation at which the a-priori bound is used.
+const ENVELOPE_FROM: f32 = 2.0;
 
 /// The factor on [`ENVELOPE`] in the a-priori bound.
 const ENVELOPE_SAFETY: f32 = 4.0;
