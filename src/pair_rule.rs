@@ -17,7 +17,7 @@
 //! product rule converges geometrically in `n`, the faster the farther
 //! apart they are relative to their sizes.
 //!
-//! A-priori bound first: where `ENVELOPE_SAFETY` (4) times the largest
+//! A-priori bound first: where `ENVELOPE_SAFETY` (8) times the largest
 //! relative error of `Q(n)` seen at the pair's separation or farther on
 //! the calibration pairs (`ENVELOPE`) is within `relative` for some
 //! `n ≤ 6` (for pairs at least 2 apart: nearer, fresh calibration pairs
@@ -550,8 +550,8 @@ pub(crate) fn separated(
     };
     let n0 = start_order(separation, relative);
     // One order alone where the envelope already bounds its error, for
-    // pairs at least `ENVELOPE_FROM` apart (nearer, fresh calibration
-    // pairs exceeded the envelope by up to 1.64 times).
+    // pairs at least `ENVELOPE_FROM` apart (the nearest fresh calibration
+    // pairs exceeded the envelope the most often).
     let envelope = if separation >= ENVELOPE_FROM {
         envelope_order(separation, relative, MAX_ORDER)
     } else {
@@ -622,8 +622,9 @@ const ENVELOPE: [[f32; 6]; 13] = [
 /// The least separation at which the a-priori bound is used.
 const ENVELOPE_FROM: f32 = 2.0;
 
-/// The factor on [`ENVELOPE`] in the a-priori bound.
-const ENVELOPE_SAFETY: f32 = 4.0;
+/// The factor on [`ENVELOPE`] in the a-priori bound (fresh calibration
+/// pairs reached up to 2.59 times the envelope).
+const ENVELOPE_SAFETY: f32 = 8.0;
 
 /// The lowest order `n ≤ highest` whose a-priori bound `ENVELOPE_SAFETY ·
 /// ENVELOPE[k][n − 1]` (`k` the last row beginning at or below
