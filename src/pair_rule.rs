@@ -17,7 +17,7 @@
 //! product rule converges geometrically in `n`, the faster the farther
 //! apart they are relative to their sizes.
 //!
-//! A-priori bound first: where `ENVELOPE_SAFETY` (8) times the largest
+//! A-priori bound first: where `ENVELOPE_SAFETY` (16) times the largest
 //! relative error of `Q(n)` seen at the pair's separation or farther on
 //! the calibration pairs (`ENVELOPE`) is within `relative` for some
 //! `n ≤ 6` (for pairs at least 2 apart: nearer, fresh calibration pairs
@@ -623,8 +623,8 @@ const ENVELOPE: [[f32; 6]; 13] = [
 const ENVELOPE_FROM: f32 = 2.0;
 
 /// The factor on [`ENVELOPE`] in the a-priori bound (fresh calibration
-/// pairs reached up to 2.59 times the envelope).
-const ENVELOPE_SAFETY: f32 = 8.0;
+/// pairs at separations from 2 reached up to 3.48 times the envelope).
+const ENVELOPE_SAFETY: f32 = 16.0;
 
 /// The lowest order `n ≤ highest` whose a-priori bound `ENVELOPE_SAFETY ·
 /// ENVELOPE[k][n − 1]` (`k` the last row beginning at or below
