@@ -17,7 +17,15 @@
 //! product rule converges geometrically in `n`, the faster the farther
 //! apart they are relative to their sizes.
 //!
-//! Estimate: `Q(n)` and `Q(n + 1)` are computed from `n = n₀` up; the
+//! A-priori bound first: where `ENVELOPE_SAFETY` (16) times the largest
+//! relative error of `Q(n)` seen at the pair's separation or farther on
+//! the calibration pairs (`ENVELOPE`) is within `relative` for some
+//! `n ≤ 6` (for pairs at least 2 apart: nearer, fresh calibration pairs
+//! exceeded the envelope), the lowest such `Q(n)` alone is returned with that
+//! bound (plus the rounding allowance): one order's kernel sums instead
+//! of two or three.
+//!
+//! Otherwise: `Q(n)` and `Q(n + 1)` are computed from `n = n₀` up; the
 //! first `n` with `SAFETY · |Q(n + 1) − Q(n)| ≤ relative · Q(n + 1)`
 //! returns `Q(n + 1)` with that bound (plus a rounding allowance). Where
 //! the error falls by at least `SAFETY` per order (geometric convergence
@@ -305,10 +313,11 @@ pub(crate) struct Local {
     area: f32,
 }
 
-/// The orders kept in [`Local`] sets (3 on hosts: most pairs need no
-/// more; none on ARM, to save stack).
+/// The orders kept in [`Local`] sets (4 on hosts: most pairs need no
+/// more, and a tile's 32 sources then take 64 KiB of stack; none on ARM,
+/// to save stack).
 #[cfg(not(target_arch = "arm"))]
-pub(crate) const LOCAL_ORDERS: usize = 3;
+pub(crate) const LOCAL_ORDERS: usize = 4;
 /// See the other definition.
 #[cfg(target_arch = "arm")]
 pub(crate) const LOCAL_ORDERS: usize = 0;
@@ -540,6 +549,22 @@ pub(crate) fn separated(
         f.is_finite().then_some(f)
     };
     let n0 = start_order(separation, relative);
+    // One order alone where the envelope already bounds its error, for
+    // pairs at least `ENVELOPE_FROM` apart (the nearest fresh calibration
+    // pairs exceeded the envelope the most often).
+    let envelope = if separation >= ENVELOPE_FROM {
+        envelope_order(separation, relative, MAX_ORDER)
+    } else {
+        None
+    };
+    if let Some((n, bound)) = envelope {
+        let value = q(n, &mut kernels)?;
+        return Some(Rule {
+            value: value.clamp(0.0, 1.0),
+            error: (bound / (1.0 - bound) + ROUNDING) * value,
+            kernels,
+        });
+    }
     // Nearer pairs converge more slowly at first: a wider margin.
     let safety = if separation >= 2.0 {
         SAFETY
@@ -560,6 +585,59 @@ pub(crate) fn separated(
         previous = value;
     }
     None
+}
+
+/// The separations (centre distance over the sum of the bounding radii)
+/// at which the rows of [`ENVELOPE`] begin.
+const EDGES: [f32; 13] = [
+    1.0, 1.1, 1.25, 1.5, 2.0, 2.5, 3.0, 4.0, 5.0, 7.0, 10.0, 15.0, 20.0,
+];
+
+/// `ENVELOPE[k][n − 1]`: the largest relative error `|Q(n) − F| / F` of
+/// the `n`-point product rule seen on 791 pairs of convex polygons of 3
+/// to 6 vertices (aspect down to 1 : 20, sizes up to 10 : 1 apart, tilted
+/// up to grazing, each wholly in front of the other) at separations from
+/// `EDGES[k]` up, against the `f64` rule of 12 points (itself within
+/// `1e-10` of 11 points), rounded up to two digits: `python3
+/// examples/pair_rule_envelope.py`. The
+/// rule's error falls geometrically with the order at a rate set by the
+/// separation (the kernel is analytic on the pair).
+#[allow(clippy::excessive_precision)]
+const ENVELOPE: [[f32; 6]; 13] = [
+    [4.2e-01, 5.2e-02, 5.5e-03, 5.1e-04, 5.8e-05, 6.8e-06],
+    [3.8e-01, 5.2e-02, 5.5e-03, 5.1e-04, 5.8e-05, 6.8e-06],
+    [3.2e-01, 3.5e-02, 2.5e-03, 4.5e-04, 5.8e-05, 3.9e-06],
+    [2.9e-01, 3.5e-02, 1.6e-03, 4.5e-04, 5.8e-05, 3.9e-06],
+    [2.9e-01, 1.2e-02, 2.6e-04, 1.1e-05, 2.6e-07, 6.2e-09],
+    [2.0e-01, 5.5e-03, 1.4e-04, 2.6e-06, 4.3e-08, 1.4e-09],
+    [1.7e-01, 4.7e-03, 3.6e-05, 5.3e-07, 1.5e-08, 9.3e-11],
+    [1.6e-01, 6.4e-04, 3.2e-06, 2.4e-08, 8.4e-11, 2.1e-12],
+    [1.6e-01, 6.4e-04, 3.0e-06, 1.5e-08, 5.4e-11, 1.4e-13],
+    [1.6e-01, 2.4e-04, 6.0e-07, 8.9e-10, 3.3e-12, 2.1e-14],
+    [1.6e-01, 2.4e-04, 2.7e-07, 2.6e-10, 2.5e-13, 2.1e-14],
+    [3.3e-02, 1.7e-05, 5.8e-09, 4.0e-12, 2.3e-14, 2.1e-14],
+    [3.3e-02, 8.6e-06, 8.0e-10, 6.9e-13, 1.4e-14, 1.6e-14],
+];
+
+/// The least separation at which the a-priori bound is used.
+const ENVELOPE_FROM: f32 = 2.0;
+
+/// The factor on [`ENVELOPE`] in the a-priori bound (fresh calibration
+/// pairs at separations from 2 reached up to 3.48 times the envelope).
+const ENVELOPE_SAFETY: f32 = 16.0;
+
+/// The lowest order `n ≤ highest` whose a-priori bound `ENVELOPE_SAFETY ·
+/// ENVELOPE[k][n − 1]` (`k` the last row beginning at or below
+/// `separation`) is within `relative`, with that bound.
+fn envelope_order(separation: f32, relative: f32, highest: usize) -> Option<(usize, f32)> {
+    let k = EDGES.iter().rposition(|&e| separation >= e)?;
+    let row = ENVELOPE.get(k)?;
+    row.iter()
+        .take(highest)
+        .map(|&e| ENVELOPE_SAFETY * e)
+        .enumerate()
+        .find(|&(_, b)| b <= relative)
+        .map(|(i, b)| (i.saturating_add(1), b))
 }
 
 /// `2⁻²⁴`: the nearest centres the rule takes.
