@@ -119,6 +119,9 @@ polygon_to_polygon (on top of point_to_polygon)|point_to_polygon,polygon_to_poly
 # point_to_point and point_to_disk raised by 32-40 B: the fused
 # multiply-add's inline assembly (values through core registers) enlarges
 # dot_split's frame (docs/firmware.md, "Budgets (issue 17)").
+# After merging both: polygon_to_polygon's static stack bound with issue
+# 16's 52-byte leaves (48 before) is 6824~ / 7068~ B (this script on the
+# merged main); its ceilings are those + 2 %.
 CEILINGS='
 point_to_point flash M4F=2289
 point_to_point flash M0=4766
@@ -155,9 +158,9 @@ point_to_disk_exact instructions exact straddling M4F=9002
 point_to_disk_exact instructions exact straddling small M4F=4673
 point_to_disk_exact instructions exact front M0=13983
 polygon_to_polygon (on top of point_to_polygon) stack painted M4F=4178
-polygon_to_polygon (on top of point_to_polygon) stack bound M4F=6577
+polygon_to_polygon (on top of point_to_polygon) stack bound M4F=6961
 polygon_to_polygon (on top of point_to_polygon) stack painted M0=4178
-polygon_to_polygon (on top of point_to_polygon) stack bound M0=6892
+polygon_to_polygon (on top of point_to_polygon) stack bound M0=7210
 '
 # A row stands here before its function does: the flash loop below skips a
 # row whose probe functions are not in src/probe.rs (FUNCTIONS) yet, and the
