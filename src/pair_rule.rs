@@ -203,7 +203,7 @@ impl Points {
     /// The points of `local` (a source's, about its centre) moved by
     /// `shift`, with their heights over the plane through the origin with
     /// normal `other`.
-    fn shifted(&mut self, local: &Local, shift: Vec3, other: Vec3) {
+    fn shifted(&mut self, local: &Local<'_>, shift: Vec3, other: Vec3) {
         let chunks = local.count.div_ceil(LANES);
         let out = self
             .x
@@ -301,52 +301,68 @@ fn generate(
     (area > 0.0 && area.is_finite()).then_some((m, area))
 }
 
-/// The lowest orders' points of a source, about its centre, kept for the
-/// rows of a tile (each source meets every receiver of the tile).
-#[derive(Clone, Copy)]
-pub(crate) struct Local {
-    x: [F; LOCAL_CHUNKS],
-    y: [F; LOCAL_CHUNKS],
-    z: [F; LOCAL_CHUNKS],
-    w: [F; LOCAL_CHUNKS],
+/// One kept order's points of a source, about its centre (a view into
+/// its [`Source`]'s pool).
+struct Local<'s> {
+    x: &'s [F],
+    y: &'s [F],
+    z: &'s [F],
+    w: &'s [F],
     count: usize,
     area: f32,
 }
 
-/// The orders kept in [`Local`] sets (4 on hosts: most pairs need no
-/// more, and a tile's 32 sources then take 64 KiB of stack; none on ARM,
-/// to save stack).
+/// The orders whose points a [`Source`] keeps (6 on hosts: the a-priori
+/// bound takes orders up to 6 alone at the default tolerance, and a
+/// tile's 32 sources then take about 100 KiB of stack; none on ARM, to
+/// save stack).
 #[cfg(not(target_arch = "arm"))]
-pub(crate) const LOCAL_ORDERS: usize = 4;
+pub(crate) const LOCAL_ORDERS: usize = 6;
 /// See the other definition.
 #[cfg(target_arch = "arm")]
 pub(crate) const LOCAL_ORDERS: usize = 0;
 
-/// The chunks of a [`Local`] set.
-const LOCAL_CHUNKS: usize = (MAX_PIECES * LOCAL_ORDERS * LOCAL_ORDERS).div_ceil(LANES);
+/// The first chunk of each kept order's points in a [`Source`]'s pool
+/// (order `n` at `OFFSETS[n − 1]..OFFSETS[n]`, `⌈2 n² / LANES⌉` chunks).
+const OFFSETS: [usize; LOCAL_ORDERS + 1] = offsets();
 
-impl Local {
-    const EMPTY: Local = Local {
-        x: [F::splat(0.0); LOCAL_CHUNKS],
-        y: [F::splat(0.0); LOCAL_CHUNKS],
-        z: [F::splat(0.0); LOCAL_CHUNKS],
-        w: [F::splat(0.0); LOCAL_CHUNKS],
-        count: 0,
-        area: 0.0,
-    };
+/// The prefix sums of the kept orders' chunk counts.
+const fn offsets() -> [usize; LOCAL_ORDERS + 1] {
+    let mut o = [0_usize; LOCAL_ORDERS + 1];
+    let mut n = 1;
+    while n <= LOCAL_ORDERS {
+        o[n] = o[n - 1] + (MAX_PIECES * n * n).div_ceil(LANES);
+        n += 1;
+    }
+    o
 }
 
-/// A source's [`Local`] sets, filled when first needed.
+/// The chunks of a [`Source`]'s pool.
+const POOL: usize = OFFSETS[LOCAL_ORDERS];
+
+/// The lowest orders' points of a source, about its centre, kept for the
+/// rows of a tile (each source meets every receiver of the tile), each
+/// order filled when first needed.
 #[derive(Clone, Copy)]
 pub(crate) struct Source {
-    sets: [Local; LOCAL_ORDERS],
-    /// Whether each set is filled (`Some(false)`: the patch has none).
+    x: [F; POOL],
+    y: [F; POOL],
+    z: [F; POOL],
+    w: [F; POOL],
+    count: [usize; LOCAL_ORDERS],
+    area: [f32; LOCAL_ORDERS],
+    /// Whether each order is filled (`Some(false)`: the patch has none).
     filled: [Option<bool>; LOCAL_ORDERS],
 }
 
 impl Source {
     pub(crate) const EMPTY: Source = Source {
-        sets: [Local::EMPTY; LOCAL_ORDERS],
+        x: [F::splat(0.0); POOL],
+        y: [F::splat(0.0); POOL],
+        z: [F::splat(0.0); POOL],
+        w: [F::splat(0.0); POOL],
+        count: [0; LOCAL_ORDERS],
+        area: [0.0; LOCAL_ORDERS],
         filled: [None; LOCAL_ORDERS],
     };
 
@@ -355,26 +371,38 @@ impl Source {
         self.filled = [None; LOCAL_ORDERS];
     }
 
-    /// The set of `order` for `patch`, or `None` beyond the kept orders.
-    fn at(&mut self, patch: &Patch, order: usize) -> Option<&Local> {
+    /// The points of `order` for `patch`, or `None` beyond the kept orders.
+    fn at(&mut self, patch: &Patch, order: usize) -> Option<Local<'_>> {
         let i = order.checked_sub(1)?;
+        let range = *OFFSETS.get(i)?..*OFFSETS.get(order)?;
         let filled = self.filled.get_mut(i)?;
-        let set = self.sets.get_mut(i)?;
         if filled.is_none() {
             let arrays = Arrays {
-                x: &mut set.x,
-                y: &mut set.y,
-                z: &mut set.z,
-                w: &mut set.w,
+                x: self.x.get_mut(range.clone())?,
+                y: self.y.get_mut(range.clone())?,
+                z: self.z.get_mut(range.clone())?,
+                w: self.w.get_mut(range.clone())?,
                 h: None,
             };
             let got = generate(patch, order, Vec3::ZERO, Vec3::ZERO, arrays);
-            if let Some((count, area)) = got {
-                (set.count, set.area) = (count, area);
+            if let (Some((count, area)), Some(c), Some(a)) =
+                (got, self.count.get_mut(i), self.area.get_mut(i))
+            {
+                (*c, *a) = (count, area);
             }
             *filled = Some(got.is_some());
         }
-        (*filled == Some(true)).then_some(&*set)
+        if *filled != Some(true) {
+            return None;
+        }
+        Some(Local {
+            x: self.x.get(range.clone())?,
+            y: self.y.get(range.clone())?,
+            z: self.z.get(range.clone())?,
+            w: self.w.get(range)?,
+            count: *self.count.get(i)?,
+            area: *self.area.get(i)?,
+        })
     }
 }
 
@@ -538,7 +566,7 @@ pub(crate) fn separated(
     } = receiver;
     let mut q = |n: usize, kernels: &mut u32| -> Option<f32> {
         if let Some(local) = source.at(b, n) {
-            pb.shifted(local, d, a.normal);
+            pb.shifted(&local, d, a.normal);
         } else if !pb.fill(b, n, d, a.normal) {
             return None;
         }

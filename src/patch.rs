@@ -138,12 +138,20 @@ impl<'a> Patch<'a> {
 
     /// The least and greatest height of a vertex over `other`'s plane.
     fn heights(&self, other: &Patch) -> (f32, f32) {
-        self.vertices
-            .iter()
-            .fold((f32::INFINITY, f32::NEG_INFINITY), |(lo, hi), &v| {
-                let h = other.normal.dot(v - other.origin);
-                (lo.min(h), hi.max(h))
-            })
+        // Plain comparisons (a NaN height is skipped, as `f32::min` does,
+        // without its NaN handling's extra instructions).
+        let (n, o) = (other.normal, other.origin);
+        let (mut lo, mut hi) = (f32::INFINITY, f32::NEG_INFINITY);
+        for &v in self.vertices {
+            let h = n.dot(v - o);
+            if h < lo {
+                lo = h;
+            }
+            if h > hi {
+                hi = h;
+            }
+        }
+        (lo, hi)
     }
 
     /// `A_self / A_other`, computed without overflow.
