@@ -322,19 +322,25 @@ pub(crate) const LOCAL_ORDERS: usize = 6;
 #[cfg(target_arch = "arm")]
 pub(crate) const LOCAL_ORDERS: usize = 0;
 
-/// The first chunk of order `k + 1`'s points in a [`Source`]'s pool (order
-/// `n` at `offset(n − 1)..offset(n)`, `⌈2 n² / LANES⌉` chunks).
-const fn offset(k: usize) -> usize {
-    let (mut sum, mut n) = (0_usize, 1_usize);
-    while n <= k {
-        sum += (MAX_PIECES * n * n).div_ceil(LANES);
+/// The first chunk of each kept order's points in a [`Source`]'s pool
+/// (order `n` at `OFFSETS[n − 1]..OFFSETS[n]`, `⌈2 n² / LANES⌉` chunks).
+const OFFSETS: [usize; LOCAL_ORDERS + 1] = offsets();
+
+/// The prefix sums of the kept orders' chunk counts (evaluated at compile
+/// time only: an index out of range would fail the build, not a call).
+#[allow(clippy::indexing_slicing)]
+const fn offsets() -> [usize; LOCAL_ORDERS + 1] {
+    let mut o = [0_usize; LOCAL_ORDERS + 1];
+    let mut n = 1;
+    while n <= LOCAL_ORDERS {
+        o[n] = o[n - 1] + (MAX_PIECES * n * n).div_ceil(LANES);
         n += 1;
     }
-    sum
+    o
 }
 
 /// The chunks of a [`Source`]'s pool.
-const POOL: usize = offset(LOCAL_ORDERS);
+const POOL: usize = OFFSETS[LOCAL_ORDERS];
 
 /// The lowest orders' points of a source, about its centre, kept for the
 /// rows of a tile (each source meets every receiver of the tile), each
@@ -370,10 +376,7 @@ impl Source {
     /// The points of `order` for `patch`, or `None` beyond the kept orders.
     fn at(&mut self, patch: &Patch, order: usize) -> Option<Local<'_>> {
         let i = order.checked_sub(1)?;
-        if order > LOCAL_ORDERS {
-            return None;
-        }
-        let range = offset(i)..offset(order);
+        let range = *OFFSETS.get(i)?..*OFFSETS.get(order)?;
         let filled = self.filled.get_mut(i)?;
         if filled.is_none() {
             let arrays = Arrays {
