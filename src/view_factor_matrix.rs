@@ -199,8 +199,8 @@ pub fn view_factor_matrix<P: AsRef<[Vec3]>>(
 /// the receiver on hosts; on ARM orders to 3, one set at a time): about
 /// 31 KiB on a 64-bit host, under 2 KiB on ARM beside the adaptive
 /// quadrature's; on hosts also each column tile's sources' points of
-/// orders 1 to 4 (32 sources × 4 orders × 4 arrays × 4 chunks of 8
-/// `f32`, about 70 KiB).
+/// orders 1 to 6 (32 sources × 4 arrays × 25 chunks of 8 `f32`, about
+/// 100 KiB).
 pub fn view_factor_rows<P: AsRef<[Vec3]>, V: FnMut(usize, usize) -> f32>(
     polygons: &[P],
     rows: Range<usize>,
