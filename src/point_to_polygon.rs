@@ -219,7 +219,11 @@ pub(crate) fn form_factor<M: Backend>(
         start,
         low,
     } = match (plane.scaled_holds(), frame.scaled_rel()) {
-        (Some(holds), Some(rel)) => survey(vertices, n, source_normal, holds, rel),
+        // On ARM one copy of the pass (the general one, the same
+        // arithmetic): 200 bytes less on the Cortex-M4F.
+        (Some(holds), Some(rel)) if cfg!(not(target_arch = "arm")) => {
+            survey(vertices, n, source_normal, holds, rel)
+        }
         _ => survey(
             vertices,
             n,
@@ -272,7 +276,7 @@ fn regrouped_sum<M: Backend>(
         return 0.0;
     };
 
-    let q = Anchor::new::<M>(frame.rel(anchor));
+    let q = Anchor::new::<M>(rel(frame, anchor));
     let mut sum = Sum::new(n, &q);
     // The edge's start: its input, receiver-relative position and height,
     // and (while it is kept) its clipped-polygon vertex.
@@ -289,11 +293,11 @@ fn regrouped_sum<M: Backend>(
         let Some(&b) = vertices.get(j) else {
             break;
         };
-        let rb = frame.rel(b);
+        let rb = rel(frame, b);
         let hb = n.dot(rb);
         let (a_in, b_in) = (ha >= 0.0, hb >= 0.0);
         if a_in || b_in {
-            let e = frame.edge(a, b);
+            let e = edge(frame, a, b);
             // The edge's moment: its great circle's axis, |c| = |rₐ × r_b|.
             let c = moment::<M>(frame, a, b, ra, e);
             // The kept part of the edge: from `from` to `to`, with
@@ -301,11 +305,11 @@ fn regrouped_sum<M: Backend>(
             // the edge's sum for every case.
             let (pb, px);
             let (from, to, s, d) = if a_in && b_in {
-                pb = q.vertex::<M>(rb, frame.edge(anchor, b));
+                pb = q.vertex::<M>(rb, edge(frame, anchor, b));
                 (&prev, &pb, c.1, ra.dot(rb))
             } else {
                 // Leaves the half-space at x, or enters at y.
-                let (rx, dx) = crossing(&q, n, frame.edge(anchor, a), e, c.0, (ha, hb));
+                let (rx, dx) = crossing(&q, n, edge(frame, anchor, a), e, c.0, (ha, hb));
                 px = q.vertex::<M>(rx, dx);
                 if a_in {
                     (&prev, &px, frame_length::<M>(ra.cross(rx)), ra.dot(rx))
@@ -315,7 +319,7 @@ fn regrouped_sum<M: Backend>(
                     // (`prev` is where the source left it: every edge
                     // between is below the plane.)
                     sum.horizon::<M>(&prev, &px);
-                    pb = q.vertex::<M>(rb, frame.edge(anchor, b));
+                    pb = q.vertex::<M>(rb, edge(frame, anchor, b));
                     (&px, &pb, frame_length::<M>(rx.cross(rb)), rx.dot(rb))
                 }
             };
@@ -325,6 +329,22 @@ fn regrouped_sum<M: Backend>(
         (a, ra, ha) = (b, rb, hb);
     }
     unit_interval(sum.total() * (0.5 / PI))
+}
+
+/// [`ReceiverFrame::edge`] for [`regrouped_sum`]: out of line on ARM, one
+/// copy for the loop's four calls; inline on the host.
+#[cfg_attr(target_arch = "arm", inline(never))]
+#[cfg_attr(not(target_arch = "arm"), inline(always))]
+fn edge(frame: &ReceiverFrame, a: Vec3, b: Vec3) -> Vec3 {
+    frame.edge(a, b)
+}
+
+/// [`ReceiverFrame::rel`] for [`regrouped_sum`], out of line on ARM like
+/// [`edge`].
+#[cfg_attr(target_arch = "arm", inline(never))]
+#[cfg_attr(not(target_arch = "arm"), inline(always))]
+fn rel(frame: &ReceiverFrame, v: Vec3) -> Vec3 {
+    frame.rel(v)
 }
 
 /// What the first pass over the vertices finds.
