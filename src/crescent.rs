@@ -36,7 +36,6 @@ use crate::kahan::KahanSum;
 use crate::math::Backend;
 use crate::plane::ReceiverFrame;
 use crate::scale::frame_length;
-
 use crate::vec3::Vec3;
 
 /// The largest ratio `Σ |D| / Σ D` for which the crescent sum is kept:
@@ -143,18 +142,18 @@ fn arc<M: Backend>(n: Vec3, r1: Vec3, h1: f32, e: Vec3, h2: f32) -> Option<f32> 
     }
     // The moment from the edge vector: a short piece keeps its digits.
     let c = r1.cross(e);
-    let k = length::<M>(c);
+    let k = frame_length::<M>(c);
     if !(k > 0.0) {
         return None;
     }
     let p = n.dot(c);
     let dh = h2 - h1;
     let r2 = r1 + e;
-    let (l1, l2) = (length::<M>(r1), length::<M>(r2));
+    let (l1, l2) = (frame_length::<M>(r1), frame_length::<M>(r2));
     let rising = dh * l1 * l1 > h1 * r1.dot(e);
     let falling = dh * l2 * l2 < h2 * r2.dot(e);
     let top = if rising && falling {
-        length::<M>(r1 * dh - e * h1) / k
+        frame_length::<M>(r1 * dh - e * h1) / k
     } else {
         (h1 / l1).max(h2 / l2)
     };
@@ -193,12 +192,4 @@ fn arc<M: Backend>(n: Vec3, r1: Vec3, h1: f32, e: Vec3, h2: f32) -> Option<f32> 
     }
     let d = p * integral * step;
     d.is_finite().then_some(d)
-}
-
-/// [`frame_length`] for [`arc`]'s four lengths: out of line on ARM (one
-/// copy), inline on the host.
-#[cfg_attr(target_arch = "arm", inline(never))]
-#[cfg_attr(not(target_arch = "arm"), inline(always))]
-fn length<M: Backend>(v: Vec3) -> f32 {
-    frame_length::<M>(v)
 }

@@ -219,11 +219,7 @@ pub(crate) fn form_factor<M: Backend>(
         start,
         low,
     } = match (plane.scaled_holds(), frame.scaled_rel()) {
-        // On ARM one copy of the pass (the general one, the same
-        // arithmetic): 200 bytes less on the Cortex-M4F.
-        (Some(holds), Some(rel)) if cfg!(not(target_arch = "arm")) => {
-            survey(vertices, n, source_normal, holds, rel)
-        }
+        (Some(holds), Some(rel)) => survey(vertices, n, source_normal, holds, rel),
         _ => survey(
             vertices,
             n,
