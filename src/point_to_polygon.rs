@@ -343,6 +343,14 @@ fn rel(frame: &ReceiverFrame, v: Vec3) -> Vec3 {
     frame.rel(v)
 }
 
+/// [`frame_length_of`] for the regrouped sum's moments and vertices: out
+/// of line on ARM (one copy for both), inline on the host.
+#[cfg_attr(target_arch = "arm", inline(never))]
+#[cfg_attr(not(target_arch = "arm"), inline(always))]
+fn length_of<M: Backend>(v: Vec3, v2: f32) -> f32 {
+    frame_length_of::<M>(v, v2)
+}
+
 /// What the first pass over the vertices finds.
 struct Survey {
     /// Every vertex within the planarity tolerance.
@@ -464,7 +472,7 @@ fn moment<M: Backend>(frame: &ReceiverFrame, a: Vec3, b: Vec3, ra: Vec3, e: Vec3
     let c = ra.cross(e);
     let c2 = c.length_squared();
     if c2 * 4096.0 >= ra.length_squared() * e.length_squared() {
-        return (c, frame_length_of::<M>(c, c2));
+        return (c, length_of::<M>(c, c2));
     }
     moment_split::<M>(frame, a, b)
 }
@@ -556,7 +564,7 @@ impl Anchor {
     #[cfg_attr(not(target_arch = "arm"), inline)]
     fn vertex<M: Backend>(&self, r: Vec3, d: Vec3) -> Point {
         let r2 = r.length_squared();
-        let len = frame_length_of::<M>(r, r2);
+        let len = length_of::<M>(r, r2);
         // r̂ − q̂ = [d − q̂ (d · (r_q + r)) / (|r_q| + |r|)] / |r|: exact
         // algebra that never subtracts two nearly equal unit vectors, and
         // accurate to ε |d| / |r|. When the vertex is nearer the receiver
