@@ -8,7 +8,9 @@ use crate::math::Backend;
 use crate::math::Libm;
 use crate::plane::polygon_normal;
 use crate::point_to_polygon::{point_to_polygon, unit_interval};
-use crate::region::{POLYGON_VERTICES, Poly, Region, clip, convex_parts};
+use crate::region::{
+    PIECE_VERTICES, POLYGON_VERTICES, Poly, Region, clip, convex_parts, is_convex, piece_factor,
+};
 use crate::scale::{exponent_of, normal_pow2};
 use crate::vec3::Vec3;
 
@@ -181,7 +183,7 @@ pub fn point_to_polygon_occluded_by<O: Occluders + ?Sized>(
     let mut region = Region::new(Vec3::Z);
     let (lo, hi) = (view.lo, view.hi);
     occluders.visit_near(lo, hi, |o| view.add(&mut region, o).map(|()| false))?;
-    view.finish(&region)
+    view.finish(&mut region)
 }
 
 /// Vertex heights within this fraction of the vertex's largest coordinate
@@ -214,6 +216,22 @@ pub(crate) struct View<'a> {
     pub(crate) lo: Vec3,
     pub(crate) hi: Vec3,
     geom: Geometry,
+    /// The first occluder in view, while it is the only one and its shadow
+    /// was found without the region (see [`lone_shadow`]).
+    lone: Option<Lone>,
+}
+
+/// The shadow of a lone convex occluder, kept out of the region until a
+/// second occluder needs the region.
+struct Lone {
+    /// The occluder's part in the slab (receiver-relative, scaled).
+    part: Poly<PART_VERTICES>,
+    /// Its plane's unit normal.
+    normal: Vec3,
+    /// The factor of the source's covered part.
+    covered: f32,
+    /// Whether the shadow meets the source.
+    cuts: bool,
 }
 
 /// The receiver-relative frame, scaled by `2^e` so that the source's
@@ -302,6 +320,7 @@ impl<'a> View<'a> {
                 depth: 0.0,
                 faces: [Vec3::ZERO; 4],
             },
+            lone: None,
         }
     }
 
@@ -371,28 +390,62 @@ impl<'a> View<'a> {
 
     /// The shadow of an occluder that may be in view.
     #[inline(never)]
-    fn cast(&self, region: &mut Region, o: &[Vec3]) -> Result<(), Error> {
+    fn cast(&mut self, region: &mut Region, o: &[Vec3]) -> Result<(), Error> {
         let normal = polygon_normal::<Libm>(o)?;
         let mut rel: Poly<POLYGON_VERTICES> = Poly::new();
         for &x in o {
             rel.push(self.geom.rel(x))?;
         }
-        let g = &self.geom;
         if !region.started {
             let mut src: Poly<POLYGON_VERTICES> = Poly::new();
             for &x in self.source {
-                src.push(g.rel(x))?;
+                src.push(self.geom.rel(x))?;
             }
-            region.n = g.n;
-            region.start(src.as_slice(), g.m)?;
+            if self.lone.is_none() {
+                // The first occluder in view: its shadow without the
+                // region, where it applies.
+                self.lone = lone_shadow(&self.geom, src.as_slice(), rel.as_slice(), normal)?;
+                if self.lone.is_some() {
+                    return Ok(());
+                }
+            }
+            self.start(region, src.as_slice())?;
         }
+        let g = &self.geom;
         convex_parts(rel.as_slice(), normal, PART_VERTICES - 3, |part| {
             shadow(g, region, part, normal)
         })
     }
 
+    /// Puts the source into the region, and the lone occluder's shadow
+    /// if there is one.
+    fn start(&mut self, region: &mut Region, src: &[Vec3]) -> Result<(), Error> {
+        let g = &self.geom;
+        region.n = g.n;
+        region.start(src, g.m)?;
+        if let Some(lone) = self.lone.take() {
+            shadow(g, region, lone.part.as_slice(), lone.normal)?;
+        }
+        Ok(())
+    }
+
     /// The form factor of what is left visible.
-    pub(crate) fn finish(&self, region: &Region) -> Result<f32, Error> {
+    pub(crate) fn finish(&mut self, region: &mut Region) -> Result<f32, Error> {
+        if let Some(lone) = &self.lone {
+            if !lone.cuts {
+                return Ok(self.f0);
+            }
+            // Up to half the source covered the difference is accurate;
+            // beyond, the region gives the visible pieces.
+            if lone.covered <= 0.5 * self.f0 {
+                return Ok(unit_interval(self.f0 - lone.covered));
+            }
+            let mut src: Poly<POLYGON_VERTICES> = Poly::new();
+            for &x in self.source {
+                src.push(self.geom.rel(x))?;
+            }
+            self.start(region, src.as_slice())?;
+        }
         if !region.changed {
             return Ok(self.f0);
         }
@@ -411,24 +464,106 @@ impl<'a> View<'a> {
     }
 }
 
-/// Removes from the region the shadow of one convex part of an occluder
-/// (receiver-relative, scaled), whose plane has unit normal `normal`.
-fn shadow(g: &Geometry, region: &mut Region, part: &[Vec3], normal: Vec3) -> Result<(), Error> {
-    // The three clips, skipped when the part is wholly inside them (the
-    // common case: an occluder between the receiver and the source).
+/// The part of an occluder part in the slab between the receiver's
+/// parallel plane and the source's, in front of the tangent plane: the
+/// three clips, skipped when the part is wholly inside them (the common
+/// case: an occluder between the receiver and the source).
+fn slab(g: &Geometry, part: &[Vec3]) -> Result<Poly<PART_VERTICES>, Error> {
+    let c: Poly<PART_VERTICES> = Poly::from_slice(part)?;
     let inside = part
         .iter()
         .all(|&x| g.n.dot(x) >= 0.0 && g.m.dot(x) <= 0.0 && g.m.dot(x) + g.depth >= 0.0);
-    let clipped: Poly<PART_VERTICES>;
-    let v = if inside {
-        part
-    } else {
-        let c: Poly<PART_VERTICES> = Poly::from_slice(part)?;
-        let c = clip(&c, g.n, 0.0)?;
-        let c = clip(&c, -g.m, 0.0)?;
-        clipped = clip(&c, g.m, g.depth)?;
-        clipped.as_slice()
+    if inside {
+        return Ok(c);
+    }
+    let c = clip(&c, g.n, 0.0)?;
+    let c = clip(&c, -g.m, 0.0)?;
+    clip(&c, g.m, g.depth)
+}
+
+/// The shadow of the first occluder in view without the region, for a
+/// convex source and a convex occluder of few vertices wholly deeper than
+/// an eighth of the way from the receiver to the source (after the
+/// slab's clips): the shadow is the occluder's central projection onto
+/// the source's plane, convex; its part on the source is that projection
+/// clipped to the source's edges, and its factor is the covered factor.
+/// `None` where it does not apply (the region then does the work).
+fn lone_shadow(
+    g: &Geometry,
+    src: &[Vec3],
+    rel: &[Vec3],
+    normal: Vec3,
+) -> Result<Option<Lone>, Error> {
+    // Only an occluder wholly in the slab (no clips: `shadow` takes the
+    // others).
+    let inside = rel
+        .iter()
+        .all(|&x| g.n.dot(x) >= 0.0 && g.m.dot(x) <= 0.0 && g.m.dot(x) + g.depth >= 0.0);
+    if !inside
+        || rel.len() > PART_VERTICES - 3
+        || src.len() > PIECE_VERTICES
+        || !is_convex(rel, normal)
+        || !is_convex(src, g.m)
+    {
+        return Ok(None);
+    }
+    let mut lone = Lone {
+        part: Poly::from_slice(rel)?,
+        normal,
+        covered: 0.0,
+        cuts: false,
     };
+    let Some(&first) = rel.first() else {
+        return Ok(Some(lone));
+    };
+    // No shadow (as in `shadow`): seen edge-on.
+    let w = normal.dot(first);
+    if w == 0.0 {
+        return Ok(Some(lone));
+    }
+    // The projection `x · (−depth / m · x)`; near the receiver's level
+    // it grows without bound: left to the region.
+    let near = -0.125 * g.depth;
+    if rel.iter().any(|&x| !(g.m.dot(x) <= near)) {
+        return Ok(None);
+    }
+    // Counter-clockwise about `m` (the source's winding) when the
+    // receiver is on the back of the occluder's plane (`w < 0`).
+    let mut shadow: Poly<POLYGON_VERTICES> = Poly::new();
+    let mut project = |x: Vec3| shadow.push(x * (-g.depth / g.m.dot(x)));
+    if w < 0.0 {
+        rel.iter().try_for_each(|&x| project(x))?;
+    } else {
+        rel.iter().rev().try_for_each(|&x| project(x))?;
+    }
+    // Clipped to the left of each source edge, `(m × e) · (x − a) ≥ 0`,
+    // where a vertex is to its right (a shadow wholly inside the source
+    // needs no clip).
+    let mut a = src.last().copied().unwrap_or(Vec3::ZERO);
+    for &b in src {
+        let k = g.m.cross(b - a);
+        let o = k.dot(a);
+        if !shadow.as_slice().iter().all(|&x| k.dot(x) >= o) {
+            let Some(k) = unit(k) else {
+                return Ok(None);
+            };
+            shadow = clip(&shadow, k, -k.dot(a))?;
+            if shadow.as_slice().len() < 3 {
+                return Ok(Some(lone));
+            }
+        }
+        a = b;
+    }
+    lone.covered = piece_factor(g.n, shadow.as_slice())?;
+    lone.cuts = true;
+    Ok(Some(lone))
+}
+
+/// Removes from the region the shadow of one convex part of an occluder
+/// (receiver-relative, scaled), whose plane has unit normal `normal`.
+fn shadow(g: &Geometry, region: &mut Region, part: &[Vec3], normal: Vec3) -> Result<(), Error> {
+    let clipped = slab(g, part)?;
+    let v = clipped.as_slice();
     let Some(&first) = v.first() else {
         return Ok(());
     };

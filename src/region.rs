@@ -232,7 +232,7 @@ impl Region {
 /// rounding has left without area, or so thin that its plane is lost to
 /// rounding (a sliver whose factor is below the rounding of the others),
 /// contributes nothing.
-fn piece_factor(n: Vec3, piece: &[Vec3]) -> Result<f32, Error> {
+pub(crate) fn piece_factor(n: Vec3, piece: &[Vec3]) -> Result<f32, Error> {
     match form_factor::<Libm>(Vec3::ZERO, n, piece) {
         Ok(f) => Ok(f),
         Err(Error::ZeroArea | Error::TooFewVertices | Error::NonPlanar) => Ok(0.0),
@@ -311,14 +311,19 @@ fn turn(a: Vec3, b: Vec3, c: Vec3, m: Vec3) -> f32 {
 
 /// Whether a polygon turns left (or goes straight) at every vertex about
 /// `m`: convex, for a simple polygon.
-fn is_convex(v: &[Vec3], m: Vec3) -> bool {
+pub(crate) fn is_convex(v: &[Vec3], m: Vec3) -> bool {
     let n = v.len();
-    (0..n).all(
-        |i| match (v.get((i + n - 1) % n), v.get(i), v.get((i + 1) % n)) {
-            (Some(&a), Some(&b), Some(&c)) => turn(a, b, c, m) >= 0.0,
-            _ => false,
-        },
-    )
+    let (Some(&a), Some(&b)) = (v.get(n.wrapping_sub(2)), v.get(n.wrapping_sub(1))) else {
+        return true;
+    };
+    let (mut a, mut b) = (a, b);
+    for &c in v {
+        if !(turn(a, b, c, m) >= 0.0) {
+            return false;
+        }
+        (a, b) = (b, c);
+    }
+    true
 }
 
 /// Calls `emit` with convex parts of a simple polygon (normal `m`), each
