@@ -219,6 +219,9 @@ pub(crate) struct View<'a> {
     /// The first occluder in view, while it is the only one and its shadow
     /// was found without the region (see [`lone_shadow`]).
     lone: Option<Lone>,
+    /// Whether the first occluder in the box was offered to
+    /// [`lone_shadow`].
+    tried: bool,
 }
 
 /// The shadow of a lone convex occluder, kept out of the region until a
@@ -248,8 +251,13 @@ struct Geometry {
     /// The receiver's height over the source's plane, scaled.
     depth: f32,
     /// The faces of the pyramid over the source's bounding rectangle,
-    /// unit normals pointing in.
+    /// unit normals pointing in (computed by [`Geometry::faces`] when
+    /// first needed: a lone occluder needs none).
     faces: [Vec3; 4],
+    faced: bool,
+    /// The source's longest edge and its centroid.
+    longest: Vec3,
+    centre: Vec3,
 }
 
 impl Geometry {
@@ -319,8 +327,12 @@ impl<'a> View<'a> {
                 m: Vec3::Z,
                 depth: 0.0,
                 faces: [Vec3::ZERO; 4],
+                faced: false,
+                longest: Vec3::ZERO,
+                centre: Vec3::ZERO,
             },
             lone: None,
+            tried: false,
         }
     }
 
@@ -354,8 +366,13 @@ impl<'a> View<'a> {
                 }
             }
         }
-        if self.geom.outside(o) {
-            return Ok(());
+        if self.tried {
+            if !self.geom.faced {
+                self.geom.faces(self.source);
+            }
+            if self.geom.outside(o) {
+                return Ok(());
+            }
         }
         self.cast(region, o)
     }
@@ -391,6 +408,36 @@ impl<'a> View<'a> {
     /// The shadow of an occluder that may be in view.
     #[inline(never)]
     fn cast(&mut self, region: &mut Region, o: &[Vec3]) -> Result<(), Error> {
+        if !self.tried {
+            // The first occluder in the box: its shadow without the
+            // region where that applies, else (and for an invalid
+            // occluder, whose error only counts in view) the usual test
+            // first.
+            self.tried = true;
+            if o.len() <= PART_VERTICES - 3
+                && self.source.len() <= PIECE_VERTICES
+                && let Ok(normal) = polygon_normal::<Libm>(o)
+            {
+                let mut src: Poly<POLYGON_VERTICES> = Poly::new();
+                for &x in self.source {
+                    src.push(self.geom.rel(x))?;
+                }
+                let mut rel: Poly<POLYGON_VERTICES> = Poly::new();
+                for &x in o {
+                    rel.push(self.geom.rel(x))?;
+                }
+                self.lone = lone_shadow(&self.geom, src.as_slice(), rel.as_slice(), normal)?;
+                if self.lone.is_some() {
+                    return Ok(());
+                }
+            }
+            if !self.geom.faced {
+                self.geom.faces(self.source);
+            }
+            if self.geom.outside(o) {
+                return Ok(());
+            }
+        }
         let normal = polygon_normal::<Libm>(o)?;
         let mut rel: Poly<POLYGON_VERTICES> = Poly::new();
         for &x in o {
@@ -400,14 +447,6 @@ impl<'a> View<'a> {
             let mut src: Poly<POLYGON_VERTICES> = Poly::new();
             for &x in self.source {
                 src.push(self.geom.rel(x))?;
-            }
-            if self.lone.is_none() {
-                // The first occluder in view: its shadow without the
-                // region, where it applies.
-                self.lone = lone_shadow(&self.geom, src.as_slice(), rel.as_slice(), normal)?;
-                if self.lone.is_some() {
-                    return Ok(());
-                }
             }
             self.start(region, src.as_slice())?;
         }
@@ -423,7 +462,9 @@ impl<'a> View<'a> {
         let g = &self.geom;
         region.n = g.n;
         region.start(src, g.m)?;
-        if let Some(lone) = self.lone.take() {
+        if let Some(lone) = self.lone.take()
+            && lone.cuts
+        {
             shadow(g, region, lone.part.as_slice(), lone.normal)?;
         }
         Ok(())
@@ -617,6 +658,9 @@ fn geometry(receiver: Vec3, receiver_normal: Vec3, source: &[Vec3]) -> Option<Ge
         m: Vec3::Z,
         depth: 0.0,
         faces: [Vec3::ZERO; 4],
+        faced: false,
+        longest: Vec3::ZERO,
+        centre: Vec3::ZERO,
     };
     // The source's Newell normal, its longest edge, its centroid.
     let (mut area, mut longest, mut best, mut centre) =
@@ -642,36 +686,55 @@ fn geometry(receiver: Vec3, receiver_normal: Vec3, source: &[Vec3]) -> Option<Ge
     if !(depth > 0.0) {
         return None;
     }
-    let u = unit(m.cross(longest))?;
-    let w = m.cross(u);
-    let (mut umin, mut umax, mut wmin, mut wmax) = (f32::MAX, f32::MIN, f32::MAX, f32::MIN);
-    for &v in source {
-        let r = g.rel(v);
-        let (x, y) = (u.dot(r), w.dot(r));
-        umin = umin.min(x);
-        umax = umax.max(x);
-        wmin = wmin.min(y);
-        wmax = wmax.max(y);
-    }
-    // Widened a little: the faces must not cut into the source by rounding.
-    let pad = MARGIN * ((umax - umin) + (wmax - wmin) + depth);
-    let (umin, umax, wmin, wmax) = (umin - pad, umax + pad, wmin - pad, wmax + pad);
-    let corner = |x: f32, y: f32| u * x + w * y - m * depth;
-    let corners = [
-        corner(umin, wmin),
-        corner(umax, wmin),
-        corner(umax, wmax),
-        corner(umin, wmax),
-    ];
-    let [.., mut prev] = corners;
-    for (face, &c) in g.faces.iter_mut().zip(corners.iter()) {
-        let k = unit(prev.cross(c))?;
-        *face = if k.dot(centre) < 0.0 { -k } else { k };
-        prev = c;
-    }
     g.m = m;
     g.depth = depth;
+    g.longest = longest;
+    g.centre = centre;
     Some(g)
+}
+
+impl Geometry {
+    /// The faces of the pyramid over the source's bounding rectangle
+    /// (left at zero, which skips nothing, where they have no direction).
+    #[cold]
+    #[inline(never)]
+    fn faces(&mut self, source: &[Vec3]) {
+        self.faced = true;
+        let (m, depth, centre) = (self.m, self.depth, self.centre);
+        let Some(u) = unit(m.cross(self.longest)) else {
+            return;
+        };
+        let w = m.cross(u);
+        let (mut umin, mut umax, mut wmin, mut wmax) = (f32::MAX, f32::MIN, f32::MAX, f32::MIN);
+        for &v in source {
+            let r = self.rel(v);
+            let (x, y) = (u.dot(r), w.dot(r));
+            umin = umin.min(x);
+            umax = umax.max(x);
+            wmin = wmin.min(y);
+            wmax = wmax.max(y);
+        }
+        // Widened a little: the faces must not cut into the source by rounding.
+        let pad = MARGIN * ((umax - umin) + (wmax - wmin) + depth);
+        let (umin, umax, wmin, wmax) = (umin - pad, umax + pad, wmin - pad, wmax + pad);
+        let corner = |x: f32, y: f32| u * x + w * y - m * depth;
+        let corners = [
+            corner(umin, wmin),
+            corner(umax, wmin),
+            corner(umax, wmax),
+            corner(umin, wmax),
+        ];
+        let mut faces = [Vec3::ZERO; 4];
+        let [.., mut prev] = corners;
+        for (face, &c) in faces.iter_mut().zip(corners.iter()) {
+            let Some(k) = unit(prev.cross(c)) else {
+                return;
+            };
+            *face = if k.dot(centre) < 0.0 { -k } else { k };
+            prev = c;
+        }
+        self.faces = faces;
+    }
 }
 
 /// Whether every vertex passes `beyond`.
