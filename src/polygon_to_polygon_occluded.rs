@@ -4,10 +4,12 @@
 
 use crate::error::Error;
 use crate::math::Libm;
+use crate::occluded::point_to_polygon_occluded;
 use crate::occluded::{Occluders, point_to_polygon_occluded_by};
 use crate::plane::polygon_normal;
+use crate::point_to_polygon::point_to_polygon;
 use crate::polygon_to_polygon::{Estimate, Tolerance};
-use crate::region::{Poly, clip, convex_parts};
+use crate::region::{Poly, clip, convex_parts, is_convex};
 use crate::triangle_rule::{NODES, POINTS};
 use crate::vec3::Vec3;
 
@@ -317,6 +319,47 @@ pub(crate) fn integrate(
     })
 }
 
+/// Whether one convex occluder hides the whole source from the whole
+/// receiver: then `F = 0` exactly. For a convex occluder `O` the points
+/// that see the source wholly covered by `O` form a convex set (for two
+/// such points `p₁`, `p₂` and a source point `s`, the segment between
+/// the points where `p₁ → s` and `p₂ → s` meet `O` lies in `O` and
+/// separates any point of `p₁ p₂` from `s` in the triangle `p₁ p₂ s`),
+/// so the receiver, in its vertices' convex hull, lies in it when every
+/// vertex does: each vertex sees part of the source unoccluded
+/// (`point_to_polygon > 0`) and nothing of it past `O` alone
+/// (`point_to_polygon_occluded = 0`, exact for a covered source). The
+/// number of point factors taken when it holds, `None` when not.
+fn umbra<O: Occluders + ?Sized>(
+    receiver: &[Vec3],
+    nr: Vec3,
+    source: &[Vec3],
+    occluders: &O,
+) -> Result<Option<u32>, Error> {
+    let (lo, hi) = bounds(receiver, source);
+    let mut found = None;
+    let mut evaluations = 0_u32;
+    occluders.visit_near(lo, hi, |o| {
+        let Ok(normal) = polygon_normal::<Libm>(o) else {
+            return Ok(false);
+        };
+        if !is_convex(o, normal) {
+            return Ok(false);
+        }
+        for &x in receiver {
+            evaluations = evaluations.saturating_add(2);
+            if !(point_to_polygon(x, nr, source)? > 0.0
+                && point_to_polygon_occluded(x, nr, source, &[o])? == 0.0)
+            {
+                return Ok(false);
+            }
+        }
+        found = Some(evaluations);
+        Ok(true)
+    })?;
+    Ok(found)
+}
+
 /// The box around two polygons.
 fn bounds(a: &[Vec3], b: &[Vec3]) -> (Vec3, Vec3) {
     let first = a.first().or(b.first()).copied().unwrap_or(Vec3::ZERO);
@@ -468,6 +511,14 @@ pub fn polygon_to_polygon_occluded_with<O: Occluders + ?Sized>(
             value: 0.0,
             error: 0.0,
             evaluations: 0,
+            converged: true,
+        });
+    }
+    if let Some(evaluations) = umbra(receiver, nr, source, occluders)? {
+        return Ok(Estimate {
+            value: 0.0,
+            error: 0.0,
+            evaluations,
             converged: true,
         });
     }

@@ -229,3 +229,26 @@ fn a_wall_standing_on_the_receiver() {
     }
     stats.print("a wall standing on the receiver (a jump at its foot)");
 }
+
+/// A receiver wholly in one convex occluder's umbra gives exactly 0 from
+/// its vertices alone; one whose corners see a sliver past the occluder
+/// goes on to the quadrature and is not 0.
+#[test]
+fn a_receiver_in_the_umbra_is_exactly_zero() {
+    let receiver = up(-0.1, 0.1, -0.1, 0.1, 0.0);
+    let source = down(-0.1, 0.1, -0.1, 0.1, 2.0);
+    // Every segment from the receiver to the source meets z = 1 within
+    // |x|, |y| ≤ 0.1.
+    let plate = up(-0.5, 0.5, -0.5, 0.5, 1.0);
+    let got =
+        polygon_to_polygon_occluded_with(&receiver, &source, &[&plate[..]], &Tolerance::DEFAULT)
+            .unwrap();
+    assert_eq!((got.value, got.error), (0.0, 0.0), "{got:?}");
+    assert!(got.converged && got.evaluations <= 8, "{got:?}");
+    // The vertical segment over a corner passes beside this plate.
+    let plate = up(-0.099, 0.099, -0.099, 0.099, 1.0);
+    let got =
+        polygon_to_polygon_occluded_with(&receiver, &source, &[&plate[..]], &Tolerance::DEFAULT)
+            .unwrap();
+    assert!(got.value > 0.0 && got.evaluations > 8, "{got:?}");
+}
