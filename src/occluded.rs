@@ -133,7 +133,12 @@ impl<P: AsRef<[Vec3]>, const N: usize> Occluders for [P; N] {
 /// Per occluder out of view: a bounding-box test, and for those inside the
 /// box a plane test of each vertex; per occluder in view: its clips and one
 /// plane cut per shadow edge and piece; then one contour sum per visible
-/// piece (or per covered piece, plus the source's, when fewer).
+/// piece (or per covered piece, plus the source's, when fewer). The first
+/// convex occluder in the box, wholly between the two planes, casts its
+/// shadow without the pieces: its central projection onto the source's
+/// plane, clipped to the source's edges where it crosses them, and that
+/// polygon's contour sum (one plate in view: 3.6 `point_to_polygon`
+/// calls, `bash examples/occlusion_cost.sh`).
 /// `cargo run --release --example occlusion_cost` measures it against
 /// [`point_to_polygon`].
 ///

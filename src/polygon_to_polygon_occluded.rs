@@ -471,6 +471,11 @@ pub fn polygon_to_polygon_occluded<P: AsRef<[Vec3]>>(
 /// it) and split at most 16 levels deep. The estimate adds `2⁻¹⁸ F` for
 /// rounding.
 ///
+/// A receiver whose vertices all see part of the source unoccluded and
+/// none of it past one convex occluder alone lies in that occluder's
+/// umbra (a convex set): the result is then `0.0` exactly, error 0, from
+/// two point factors a vertex.
+///
 /// # Conventions
 ///
 /// Those of [`polygon_to_polygon`](crate::polygon_to_polygon) for the two
