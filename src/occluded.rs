@@ -545,9 +545,10 @@ fn lone_shadow(
     let inside = rel
         .iter()
         .all(|&x| g.n.dot(x) >= 0.0 && g.m.dot(x) <= 0.0 && g.m.dot(x) + g.depth >= 0.0);
+    // The projection gains at most one vertex per source edge: room in
+    // a part's capacity (one copy of the clip for both paths).
     if !inside
-        || rel.len() > PART_VERTICES - 3
-        || src.len() > PIECE_VERTICES
+        || rel.len() + src.len() > PART_VERTICES
         || !is_convex(rel, normal)
         || !is_convex(src, g.m)
     {
@@ -575,7 +576,7 @@ fn lone_shadow(
     }
     // Counter-clockwise about `m` (the source's winding) when the
     // receiver is on the back of the occluder's plane (`w < 0`).
-    let mut shadow: Poly<POLYGON_VERTICES> = Poly::new();
+    let mut shadow: Poly<PART_VERTICES> = Poly::new();
     let mut project = |x: Vec3| shadow.push(x * (-g.depth / g.m.dot(x)));
     if w < 0.0 {
         rel.iter().try_for_each(|&x| project(x))?;
