@@ -137,7 +137,7 @@ impl<P: AsRef<[Vec3]>, const N: usize> Occluders for [P; N] {
 /// convex occluder in the box, wholly between the two planes, casts its
 /// shadow without the pieces: its central projection onto the source's
 /// plane, clipped to the source's edges where it crosses them, and that
-/// polygon's contour sum (one plate in view: 3.6 `point_to_polygon`
+/// polygon's contour sum (one plate in view: 3.8 `point_to_polygon`
 /// calls, `bash examples/occlusion_cost.sh`).
 /// `cargo run --release --example occlusion_cost` measures it against
 /// [`point_to_polygon`].
@@ -413,6 +413,8 @@ impl<'a> View<'a> {
     /// The shadow of an occluder that may be in view.
     #[inline(never)]
     fn cast(&mut self, region: &mut Region, o: &[Vec3]) -> Result<(), Error> {
+        let normal = polygon_normal::<Libm>(o);
+        let mut rel: Poly<POLYGON_VERTICES> = Poly::new();
         if !self.tried {
             // The first occluder in the box: its shadow without the
             // region where that applies, else (and for an invalid
@@ -421,13 +423,12 @@ impl<'a> View<'a> {
             self.tried = true;
             if o.len() <= PART_VERTICES - 3
                 && self.source.len() <= PIECE_VERTICES
-                && let Ok(normal) = polygon_normal::<Libm>(o)
+                && let Ok(normal) = normal
             {
                 let mut src: Poly<POLYGON_VERTICES> = Poly::new();
                 for &x in self.source {
                     src.push(self.geom.rel(x))?;
                 }
-                let mut rel: Poly<POLYGON_VERTICES> = Poly::new();
                 for &x in o {
                     rel.push(self.geom.rel(x))?;
                 }
@@ -443,10 +444,11 @@ impl<'a> View<'a> {
                 return Ok(());
             }
         }
-        let normal = polygon_normal::<Libm>(o)?;
-        let mut rel: Poly<POLYGON_VERTICES> = Poly::new();
-        for &x in o {
-            rel.push(self.geom.rel(x))?;
+        let normal = normal?;
+        if rel.as_slice().is_empty() {
+            for &x in o {
+                rel.push(self.geom.rel(x))?;
+            }
         }
         if !region.started {
             let mut src: Poly<POLYGON_VERTICES> = Poly::new();
@@ -601,6 +603,11 @@ fn lone_shadow(
         }
         a = b;
     }
+    // Most of the source covered (by area in its plane, a proxy for the
+    // factor): the region gives the visible remainder at once.
+    if LONE_AREA * plane_area(g.m, src) < plane_area(g.m, shadow.as_slice()) {
+        return Ok(None);
+    }
     lone.covered = piece_factor(g.n, shadow.as_slice())?;
     lone.cuts = true;
     Ok(Some(lone))
@@ -741,6 +748,24 @@ impl Geometry {
         }
         self.faces = faces;
     }
+}
+
+/// The largest fraction of the source's area the lone path's shadow may
+/// cover: beyond it the covered factor would likely exceed half the
+/// source's (the difference then cancels) and the region's visible
+/// pieces are taken instead.
+const LONE_AREA: f32 = 0.75;
+
+/// Twice the area of a polygon in a plane with unit normal `m`
+/// (positive counter-clockwise about `m`).
+fn plane_area(m: Vec3, p: &[Vec3]) -> f32 {
+    let mut a = p.last().copied().unwrap_or(Vec3::ZERO);
+    let mut sum = Vec3::ZERO;
+    for &b in p {
+        sum += a.cross(b);
+        a = b;
+    }
+    m.dot(sum)
 }
 
 /// Whether every vertex passes `beyond`.
