@@ -8,7 +8,9 @@ use crate::math::Backend;
 use crate::math::Libm;
 use crate::plane::polygon_normal;
 use crate::point_to_polygon::{point_to_polygon, unit_interval};
-use crate::region::{POLYGON_VERTICES, Poly, Region, clip, convex_parts};
+use crate::region::{
+    PIECE_VERTICES, POLYGON_VERTICES, Poly, Region, clip, convex_parts, is_convex, piece_factor,
+};
 use crate::scale::{exponent_of, normal_pow2};
 use crate::vec3::Vec3;
 
@@ -131,7 +133,12 @@ impl<P: AsRef<[Vec3]>, const N: usize> Occluders for [P; N] {
 /// Per occluder out of view: a bounding-box test, and for those inside the
 /// box a plane test of each vertex; per occluder in view: its clips and one
 /// plane cut per shadow edge and piece; then one contour sum per visible
-/// piece (or per covered piece, plus the source's, when fewer).
+/// piece (or per covered piece, plus the source's, when fewer). The first
+/// convex occluder in the box, wholly between the two planes, casts its
+/// shadow without the pieces: its central projection onto the source's
+/// plane, clipped to the source's edges where it crosses them, and that
+/// polygon's contour sum (one plate in view: 3.8 `point_to_polygon`
+/// calls, `bash examples/occlusion_cost.sh`).
 /// `cargo run --release --example occlusion_cost` measures it against
 /// [`point_to_polygon`].
 ///
@@ -181,7 +188,7 @@ pub fn point_to_polygon_occluded_by<O: Occluders + ?Sized>(
     let mut region = Region::new(Vec3::Z);
     let (lo, hi) = (view.lo, view.hi);
     occluders.visit_near(lo, hi, |o| view.add(&mut region, o).map(|()| false))?;
-    view.finish(&region)
+    view.finish(&mut region)
 }
 
 /// Vertex heights within this fraction of the vertex's largest coordinate
@@ -214,6 +221,25 @@ pub(crate) struct View<'a> {
     pub(crate) lo: Vec3,
     pub(crate) hi: Vec3,
     geom: Geometry,
+    /// The first occluder in view, while it is the only one and its shadow
+    /// was found without the region (see [`lone_shadow`]).
+    lone: Option<Lone>,
+    /// Whether the first occluder in the box was offered to
+    /// [`lone_shadow`].
+    tried: bool,
+}
+
+/// The shadow of a lone convex occluder, kept out of the region until a
+/// second occluder needs the region.
+struct Lone {
+    /// The occluder's part in the slab (receiver-relative, scaled).
+    part: Poly<PART_VERTICES>,
+    /// Its plane's unit normal.
+    normal: Vec3,
+    /// The factor of the source's covered part.
+    covered: f32,
+    /// Whether the shadow meets the source.
+    cuts: bool,
 }
 
 /// The receiver-relative frame, scaled by `2^e` so that the source's
@@ -230,8 +256,13 @@ struct Geometry {
     /// The receiver's height over the source's plane, scaled.
     depth: f32,
     /// The faces of the pyramid over the source's bounding rectangle,
-    /// unit normals pointing in.
+    /// unit normals pointing in (computed by [`Geometry::faces`] when
+    /// first needed: a lone occluder needs none).
     faces: [Vec3; 4],
+    faced: bool,
+    /// The source's longest edge and its centroid.
+    longest: Vec3,
+    centre: Vec3,
 }
 
 impl Geometry {
@@ -301,7 +332,12 @@ impl<'a> View<'a> {
                 m: Vec3::Z,
                 depth: 0.0,
                 faces: [Vec3::ZERO; 4],
+                faced: false,
+                longest: Vec3::ZERO,
+                centre: Vec3::ZERO,
             },
+            lone: None,
+            tried: false,
         }
     }
 
@@ -335,8 +371,13 @@ impl<'a> View<'a> {
                 }
             }
         }
-        if self.geom.outside(o) {
-            return Ok(());
+        if self.tried {
+            if !self.geom.faced {
+                self.geom.faces(self.source);
+            }
+            if self.geom.outside(o) {
+                return Ok(());
+            }
         }
         self.cast(region, o)
     }
@@ -371,28 +412,88 @@ impl<'a> View<'a> {
 
     /// The shadow of an occluder that may be in view.
     #[inline(never)]
-    fn cast(&self, region: &mut Region, o: &[Vec3]) -> Result<(), Error> {
-        let normal = polygon_normal::<Libm>(o)?;
+    fn cast(&mut self, region: &mut Region, o: &[Vec3]) -> Result<(), Error> {
+        let normal = polygon_normal::<Libm>(o);
         let mut rel: Poly<POLYGON_VERTICES> = Poly::new();
-        for &x in o {
-            rel.push(self.geom.rel(x))?;
+        if !self.tried {
+            // The first occluder in the box: its shadow without the
+            // region where that applies, else (and for an invalid
+            // occluder, whose error only counts in view) the usual test
+            // first.
+            self.tried = true;
+            if o.len() <= PART_VERTICES - 3
+                && self.source.len() <= PIECE_VERTICES
+                && let Ok(normal) = normal
+            {
+                let mut src: Poly<POLYGON_VERTICES> = Poly::new();
+                for &x in self.source {
+                    src.push(self.geom.rel(x))?;
+                }
+                for &x in o {
+                    rel.push(self.geom.rel(x))?;
+                }
+                self.lone = lone_shadow(&self.geom, src.as_slice(), rel.as_slice(), normal)?;
+                if self.lone.is_some() {
+                    return Ok(());
+                }
+            }
+            if !self.geom.faced {
+                self.geom.faces(self.source);
+            }
+            if self.geom.outside(o) {
+                return Ok(());
+            }
         }
-        let g = &self.geom;
+        let normal = normal?;
+        if rel.as_slice().is_empty() {
+            for &x in o {
+                rel.push(self.geom.rel(x))?;
+            }
+        }
         if !region.started {
             let mut src: Poly<POLYGON_VERTICES> = Poly::new();
             for &x in self.source {
-                src.push(g.rel(x))?;
+                src.push(self.geom.rel(x))?;
             }
-            region.n = g.n;
-            region.start(src.as_slice(), g.m)?;
+            self.start(region, src.as_slice())?;
         }
+        let g = &self.geom;
         convex_parts(rel.as_slice(), normal, PART_VERTICES - 3, |part| {
             shadow(g, region, part, normal)
         })
     }
 
+    /// Puts the source into the region, and the lone occluder's shadow
+    /// if there is one.
+    fn start(&mut self, region: &mut Region, src: &[Vec3]) -> Result<(), Error> {
+        let g = &self.geom;
+        region.n = g.n;
+        region.start(src, g.m)?;
+        if let Some(lone) = self.lone.take()
+            && lone.cuts
+        {
+            shadow(g, region, lone.part.as_slice(), lone.normal)?;
+        }
+        Ok(())
+    }
+
     /// The form factor of what is left visible.
-    pub(crate) fn finish(&self, region: &Region) -> Result<f32, Error> {
+    pub(crate) fn finish(&mut self, region: &mut Region) -> Result<f32, Error> {
+        if let Some(lone) = &self.lone {
+            if !lone.cuts {
+                return Ok(self.f0);
+            }
+            // Up to half the source covered the difference is accurate;
+            // beyond, the region gives the visible pieces.
+            if lone.covered <= 0.5 * self.f0 {
+                return Ok(unit_interval(self.f0 - lone.covered));
+            }
+            let mut src: Poly<POLYGON_VERTICES> = Poly::new();
+            for &x in self.source {
+                src.push(self.geom.rel(x))?;
+            }
+            self.start(region, src.as_slice())?;
+        }
         if !region.changed {
             return Ok(self.f0);
         }
@@ -411,24 +512,112 @@ impl<'a> View<'a> {
     }
 }
 
-/// Removes from the region the shadow of one convex part of an occluder
-/// (receiver-relative, scaled), whose plane has unit normal `normal`.
-fn shadow(g: &Geometry, region: &mut Region, part: &[Vec3], normal: Vec3) -> Result<(), Error> {
-    // The three clips, skipped when the part is wholly inside them (the
-    // common case: an occluder between the receiver and the source).
+/// The part of an occluder part in the slab between the receiver's
+/// parallel plane and the source's, in front of the tangent plane: the
+/// three clips, skipped when the part is wholly inside them (the common
+/// case: an occluder between the receiver and the source).
+fn slab(g: &Geometry, part: &[Vec3]) -> Result<Poly<PART_VERTICES>, Error> {
+    let c: Poly<PART_VERTICES> = Poly::from_slice(part)?;
     let inside = part
         .iter()
         .all(|&x| g.n.dot(x) >= 0.0 && g.m.dot(x) <= 0.0 && g.m.dot(x) + g.depth >= 0.0);
-    let clipped: Poly<PART_VERTICES>;
-    let v = if inside {
-        part
-    } else {
-        let c: Poly<PART_VERTICES> = Poly::from_slice(part)?;
-        let c = clip(&c, g.n, 0.0)?;
-        let c = clip(&c, -g.m, 0.0)?;
-        clipped = clip(&c, g.m, g.depth)?;
-        clipped.as_slice()
+    if inside {
+        return Ok(c);
+    }
+    let c = clip(&c, g.n, 0.0)?;
+    let c = clip(&c, -g.m, 0.0)?;
+    clip(&c, g.m, g.depth)
+}
+
+/// The shadow of the first occluder in view without the region, for a
+/// convex source and a convex occluder of few vertices wholly deeper than
+/// an eighth of the way from the receiver to the source (after the
+/// slab's clips): the shadow is the occluder's central projection onto
+/// the source's plane, convex; its part on the source is that projection
+/// clipped to the source's edges, and its factor is the covered factor.
+/// `None` where it does not apply (the region then does the work).
+fn lone_shadow(
+    g: &Geometry,
+    src: &[Vec3],
+    rel: &[Vec3],
+    normal: Vec3,
+) -> Result<Option<Lone>, Error> {
+    // Only an occluder wholly in the slab (no clips: `shadow` takes the
+    // others).
+    let inside = rel
+        .iter()
+        .all(|&x| g.n.dot(x) >= 0.0 && g.m.dot(x) <= 0.0 && g.m.dot(x) + g.depth >= 0.0);
+    // The projection gains at most one vertex per source edge: room in
+    // a part's capacity (one copy of the clip for both paths).
+    if !inside
+        || rel.len() + src.len() > PART_VERTICES
+        || !is_convex(rel, normal)
+        || !is_convex(src, g.m)
+    {
+        return Ok(None);
+    }
+    let mut lone = Lone {
+        part: Poly::from_slice(rel)?,
+        normal,
+        covered: 0.0,
+        cuts: false,
     };
+    let Some(&first) = rel.first() else {
+        return Ok(Some(lone));
+    };
+    // No shadow (as in `shadow`): seen edge-on.
+    let w = normal.dot(first);
+    if w == 0.0 {
+        return Ok(Some(lone));
+    }
+    // The projection `x · (−depth / m · x)`; near the receiver's level
+    // it grows without bound: left to the region.
+    let near = -0.125 * g.depth;
+    if rel.iter().any(|&x| !(g.m.dot(x) <= near)) {
+        return Ok(None);
+    }
+    // Counter-clockwise about `m` (the source's winding) when the
+    // receiver is on the back of the occluder's plane (`w < 0`).
+    let mut shadow: Poly<PART_VERTICES> = Poly::new();
+    let mut project = |x: Vec3| shadow.push(x * (-g.depth / g.m.dot(x)));
+    if w < 0.0 {
+        rel.iter().try_for_each(|&x| project(x))?;
+    } else {
+        rel.iter().rev().try_for_each(|&x| project(x))?;
+    }
+    // Clipped to the left of each source edge, `(m × e) · (x − a) ≥ 0`,
+    // where a vertex is to its right (a shadow wholly inside the source
+    // needs no clip).
+    let mut a = src.last().copied().unwrap_or(Vec3::ZERO);
+    for &b in src {
+        let k = g.m.cross(b - a);
+        let o = k.dot(a);
+        if !shadow.as_slice().iter().all(|&x| k.dot(x) >= o) {
+            let Some(k) = unit(k) else {
+                return Ok(None);
+            };
+            shadow = clip(&shadow, k, -k.dot(a))?;
+            if shadow.as_slice().len() < 3 {
+                return Ok(Some(lone));
+            }
+        }
+        a = b;
+    }
+    // Most of the source covered (by area in its plane, a proxy for the
+    // factor): the region gives the visible remainder at once.
+    if LONE_AREA * plane_area(g.m, src) < plane_area(g.m, shadow.as_slice()) {
+        return Ok(None);
+    }
+    lone.covered = piece_factor(g.n, shadow.as_slice())?;
+    lone.cuts = true;
+    Ok(Some(lone))
+}
+
+/// Removes from the region the shadow of one convex part of an occluder
+/// (receiver-relative, scaled), whose plane has unit normal `normal`.
+fn shadow(g: &Geometry, region: &mut Region, part: &[Vec3], normal: Vec3) -> Result<(), Error> {
+    let clipped = slab(g, part)?;
+    let v = clipped.as_slice();
     let Some(&first) = v.first() else {
         return Ok(());
     };
@@ -482,6 +671,9 @@ fn geometry(receiver: Vec3, receiver_normal: Vec3, source: &[Vec3]) -> Option<Ge
         m: Vec3::Z,
         depth: 0.0,
         faces: [Vec3::ZERO; 4],
+        faced: false,
+        longest: Vec3::ZERO,
+        centre: Vec3::ZERO,
     };
     // The source's Newell normal, its longest edge, its centroid.
     let (mut area, mut longest, mut best, mut centre) =
@@ -507,36 +699,73 @@ fn geometry(receiver: Vec3, receiver_normal: Vec3, source: &[Vec3]) -> Option<Ge
     if !(depth > 0.0) {
         return None;
     }
-    let u = unit(m.cross(longest))?;
-    let w = m.cross(u);
-    let (mut umin, mut umax, mut wmin, mut wmax) = (f32::MAX, f32::MIN, f32::MAX, f32::MIN);
-    for &v in source {
-        let r = g.rel(v);
-        let (x, y) = (u.dot(r), w.dot(r));
-        umin = umin.min(x);
-        umax = umax.max(x);
-        wmin = wmin.min(y);
-        wmax = wmax.max(y);
-    }
-    // Widened a little: the faces must not cut into the source by rounding.
-    let pad = MARGIN * ((umax - umin) + (wmax - wmin) + depth);
-    let (umin, umax, wmin, wmax) = (umin - pad, umax + pad, wmin - pad, wmax + pad);
-    let corner = |x: f32, y: f32| u * x + w * y - m * depth;
-    let corners = [
-        corner(umin, wmin),
-        corner(umax, wmin),
-        corner(umax, wmax),
-        corner(umin, wmax),
-    ];
-    let [.., mut prev] = corners;
-    for (face, &c) in g.faces.iter_mut().zip(corners.iter()) {
-        let k = unit(prev.cross(c))?;
-        *face = if k.dot(centre) < 0.0 { -k } else { k };
-        prev = c;
-    }
     g.m = m;
     g.depth = depth;
+    g.longest = longest;
+    g.centre = centre;
     Some(g)
+}
+
+impl Geometry {
+    /// The faces of the pyramid over the source's bounding rectangle
+    /// (left at zero, which skips nothing, where they have no direction).
+    #[cold]
+    #[inline(never)]
+    fn faces(&mut self, source: &[Vec3]) {
+        self.faced = true;
+        let (m, depth, centre) = (self.m, self.depth, self.centre);
+        let Some(u) = unit(m.cross(self.longest)) else {
+            return;
+        };
+        let w = m.cross(u);
+        let (mut umin, mut umax, mut wmin, mut wmax) = (f32::MAX, f32::MIN, f32::MAX, f32::MIN);
+        for &v in source {
+            let r = self.rel(v);
+            let (x, y) = (u.dot(r), w.dot(r));
+            umin = umin.min(x);
+            umax = umax.max(x);
+            wmin = wmin.min(y);
+            wmax = wmax.max(y);
+        }
+        // Widened a little: the faces must not cut into the source by rounding.
+        let pad = MARGIN * ((umax - umin) + (wmax - wmin) + depth);
+        let (umin, umax, wmin, wmax) = (umin - pad, umax + pad, wmin - pad, wmax + pad);
+        let corner = |x: f32, y: f32| u * x + w * y - m * depth;
+        let corners = [
+            corner(umin, wmin),
+            corner(umax, wmin),
+            corner(umax, wmax),
+            corner(umin, wmax),
+        ];
+        let mut faces = [Vec3::ZERO; 4];
+        let [.., mut prev] = corners;
+        for (face, &c) in faces.iter_mut().zip(corners.iter()) {
+            let Some(k) = unit(prev.cross(c)) else {
+                return;
+            };
+            *face = if k.dot(centre) < 0.0 { -k } else { k };
+            prev = c;
+        }
+        self.faces = faces;
+    }
+}
+
+/// The largest fraction of the source's area the lone path's shadow may
+/// cover: beyond it the covered factor would likely exceed half the
+/// source's (the difference then cancels) and the region's visible
+/// pieces are taken instead.
+const LONE_AREA: f32 = 0.75;
+
+/// Twice the area of a polygon in a plane with unit normal `m`
+/// (positive counter-clockwise about `m`).
+fn plane_area(m: Vec3, p: &[Vec3]) -> f32 {
+    let mut a = p.last().copied().unwrap_or(Vec3::ZERO);
+    let mut sum = Vec3::ZERO;
+    for &b in p {
+        sum += a.cross(b);
+        a = b;
+    }
+    m.dot(sum)
 }
 
 /// Whether every vertex passes `beyond`.
