@@ -309,6 +309,11 @@ struct PairValue {
 }
 
 impl PairValue {
+    /// Whether the value and its estimate are finite numbers.
+    fn is_finite(&self) -> bool {
+        self.value.is_finite() && self.error.is_finite()
+    }
+
     /// The other direction by reciprocity, `F(b → a) = F(a → b) A_a / A_b`
     /// (the same relative estimate).
     fn reciprocal(self, ratio: f32) -> PairValue {
@@ -467,20 +472,37 @@ fn fill_tile<P: AsRef<[Vec3]>>(
                     summary.occluded = summary.occluded.saturating_add(entries);
                     continue;
                 }
+                let flipped = Facing {
+                    a_over_b: facing.b_over_a,
+                    b_over_a: facing.a_over_b,
+                };
+                // The other direction by reciprocity, or directly where the
+                // area ratio leaves the range of f32 (a polygon of subnormal
+                // area beside a finite one: `0 · ∞`).
                 let (fij, fji) = if i < j {
                     let f = pair(a, b, facing, &mut receiver, source, tolerance)
                         .map_err(|e| in_row(e, i))?;
-                    (f, f.reciprocal(a.area_ratio(b)))
-                } else {
-                    let mut other = Receiver::EMPTY;
-                    let flipped = Facing {
-                        a_over_b: facing.b_over_a,
-                        b_over_a: facing.a_over_b,
+                    let r = f.reciprocal(a.area_ratio(b));
+                    let r = if r.is_finite() {
+                        r
+                    } else {
+                        let (mut other, mut none) = (Receiver::EMPTY, Source::EMPTY);
+                        pair(b, a, flipped, &mut other, &mut none, tolerance)
+                            .map_err(|e| in_row(e, j))?
                     };
-                    let mut none = Source::EMPTY;
+                    (f, r)
+                } else {
+                    let (mut other, mut none) = (Receiver::EMPTY, Source::EMPTY);
                     let f = pair(b, a, flipped, &mut other, &mut none, tolerance)
                         .map_err(|e| in_row(e, i))?;
-                    (f.reciprocal(b.area_ratio(a)), f)
+                    let r = f.reciprocal(b.area_ratio(a));
+                    let r = if r.is_finite() {
+                        r
+                    } else {
+                        pair(a, b, facing, &mut receiver, source, tolerance)
+                            .map_err(|e| in_row(e, i))?
+                    };
+                    (r, f)
                 };
                 summary = summary.merge(record(put, i, j, fij, vij));
                 if both {

@@ -157,8 +157,19 @@ fn fill<P: AsRef<[Vec3]>, Q: AsRef<[Vec3]>>(
             if let Some(x) = matrix.get_mut(i * n + j) {
                 *x = e.value;
             }
+            let reciprocal = (e.value * ratio).clamp(0.0, 1.0);
+            // Directly where the area ratio leaves the range of f32 (a
+            // polygon of subnormal area beside a finite one: `0 · ∞`).
+            let back = if reciprocal.is_finite() {
+                reciprocal
+            } else {
+                let b = pair(polygons, extra, j, i, source, receiver, tolerance)
+                    .map_err(|e| LocatedError::at(e, Argument::Polygons, j))?;
+                summary.evaluations = summary.evaluations.saturating_add(u64::from(b.evaluations));
+                b.value
+            };
             if let Some(x) = matrix.get_mut(j * n + i) {
-                *x = (e.value * ratio).clamp(0.0, 1.0);
+                *x = back;
             }
             summary.evaluations = summary.evaluations.saturating_add(u64::from(e.evaluations));
             if !e.converged {

@@ -437,3 +437,42 @@ fn kernel_cosine_cancelling_by_1e16() {
         "got {got:e}, want {want:e}"
     );
 }
+
+/// `view_factor_matrix` target (seed 1798081802, CI's fuzz run at
+/// 806712a): a square beside a polygon of subnormal area gave `NaN` for
+/// `F(1 → 0)`: the matrix took it by reciprocity, `F(0 → 1) · A₀ / A₁`,
+/// and the area ratio overflowed (`0 · ∞`). The entry is now computed
+/// directly wherever the reciprocal is not finite.
+#[test]
+fn reciprocal_of_a_subnormal_area_was_nan() {
+    use formfactor::{Tolerance, view_factor_rows};
+    let v = Vec3::new;
+    let s = 1.399_965_6_f32;
+    let square = vec![
+        v(0.0, 0.0, 0.0),
+        v(s, 0.0, 0.0),
+        v(s, s, 0.0),
+        v(0.0, s, 0.0),
+    ];
+    let tiny = vec![
+        v(2.137_262e-39, 4.511_997e-39, 3.728_335_6e-38),
+        v(2.138_478e-39, 4.511_992e-39, 3.728_335_6e-38),
+        v(1.796e-42, 2.26e-41, 0.0),
+        v(0.0, 0.0, 0.0),
+    ];
+    let polys = [square, tiny];
+    let mut m = [0.0_f32; 4];
+    match view_factor_rows(
+        &polys,
+        0..2,
+        &mut m,
+        &Tolerance::new(1e-3, 50_000),
+        |_, _| 1.0,
+    ) {
+        Ok(_) => assert!(m.iter().all(|f| (0.0..=1.0).contains(f)), "{m:?}"),
+        Err(e) => assert!(
+            [Error::NonFinite, Error::ZeroArea, Error::NonPlanar].contains(&e.error),
+            "{e:?}"
+        ),
+    }
+}
