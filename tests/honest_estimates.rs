@@ -540,3 +540,37 @@ fn parallel_rectangles(xs: [f64; 2], ys: [f64; 2], xis: [f64; 2], etas: [f64; 2]
     }
     s / (2.0 * core::f64::consts::PI * (xs[1] - xs[0]) * (ys[1] - ys[0]))
 }
+
+/// Fuzz finding 12, OPEN (`polygon_to_polygon` target, constructed mode,
+/// seed 616161 within 100 s, at 28d8445): plates sharing an edge at a
+/// dihedral angle of 11.5° (the target's smallest, 0.2 rad), at
+/// `relative: 1e-4`. The receiver's factor is `0.39599034` with an
+/// estimate of `6.4e-5`, converged, against the reference `0.3958623`
+/// (an error of `1.28e-4`, twice the estimate and three times the
+/// tolerance); at the default tolerance the same pair is right
+/// (`0.39586234`, error 6e-8). The triangles along the shared edge, where
+/// the source leans over the receiver at a small angle, are accepted by
+/// their rule-against-children difference before it is reliable.
+/// `#[ignore]`d while open; the target tolerates this class (pairs
+/// sharing an edge at less than 20°) behind `tolerate_known_findings()`.
+#[test]
+#[ignore = "open finding 12: the estimate misses edge-sharing plates at small angles"]
+fn edge_sharing_plates_at_a_small_angle() {
+    let r = [
+        v(0.0, 0.0, 0.0),
+        v(0.3, 0.0, 0.0),
+        v(0.3, 0.465_237_44, 0.0),
+        v(0.0, 0.465_237_44, 0.0),
+    ];
+    let s = [
+        v(0.3, 0.0, 0.0),
+        v(0.0, 0.0, 0.0),
+        v(0.0, 0.196_019_93, 0.039_735_21),
+        v(0.3, 0.196_019_93, 0.039_735_21),
+    ];
+    let want = surface::polygon_to_polygon(&poly64(&r), &poly64(&s), 1e-9);
+    for relative in [1e-2_f32, 1e-3, 1e-4, 1e-5] {
+        let e = polygon_to_polygon_with(&r, &s, &Tolerance::new(relative, 200_000)).unwrap();
+        assert_honest(&e, want, relative, &format!("11.5 degrees at {relative:e}"));
+    }
+}
