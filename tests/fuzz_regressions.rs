@@ -476,3 +476,38 @@ fn reciprocal_of_a_subnormal_area_was_nan() {
         ),
     }
 }
+
+/// `disk_sampling` target (seed 1798083049, CI's fuzz run at bf4ccc7):
+/// the target asked a constant hook `v` to give `v · F₁` within
+/// `2 q ε F₁`, but this non-convex hexagon, seen nearly edge-on, sums
+/// fan terms of both signs (`F₁ = 1.7e-8` from terms near `2e-6`), so the
+/// rounding is relative to their mass: `4.4e-6 F₁` here, the same at
+/// 12b3542. The target now checks that budget on convex sources only;
+/// here the results must still be form factors, and a hook of ones must
+/// give `Unoccluded`'s bits.
+#[test]
+fn non_convex_fan_terms_cancel_under_a_constant_hook() {
+    use formfactor::{Unoccluded, point_to_polygon_disks};
+    let v = Vec3::new;
+    let p = v(-2.693_634, -6.287_948_6, -7.392_410_3);
+    let n = v(-0.659_035_86, 0.659_901_74, -0.360_834_36);
+    let poly = [
+        v(-2.187_118_5, -3.861_572_3, -4.274_719),
+        v(-2.119_308_5, -4.029_800_4, -4.075_454_7),
+        v(-2.119_308_5, -4.078_369, -3.979_065),
+        v(-2.218_979, -4.018_966_7, -3.899_139_4),
+        v(-2.261_688_2, -3.925_674_4, -3.999_527),
+        v(-2.203_415, -3.939_499, -4.087_738),
+    ];
+    let f1 = point_to_polygon_disks(p, n, &poly, 1, &mut Unoccluded).unwrap();
+    let mut ones = |_: Vec3, _: Vec3| 1.0_f32;
+    let f_ones = point_to_polygon_disks(p, n, &poly, 1, &mut ones).unwrap();
+    assert_eq!(f1.to_bits(), f_ones.to_bits());
+    let mut hook = |_: Vec3, _: Vec3| 0.601_565_36_f32;
+    let fv = point_to_polygon_disks(p, n, &poly, 1, &mut hook).unwrap();
+    assert!(
+        (0.0..=1.0).contains(&f1) && (0.0..=1.0).contains(&fv),
+        "{f1} {fv}"
+    );
+    assert!(fv <= f1, "{fv} > {f1}");
+}

@@ -13,8 +13,10 @@
 //!   disk centre;
 //! - constructed poses: `Unoccluded` and a hook returning `1.0` give the
 //!   same bits; a hook returning `0.0` gives exactly `0.0`; a constant
-//!   hook `v` gives `v · F₁` within `2 q ε F₁` (`q` the number of queries:
-//!   the sum's rounding); the source reversed gives exactly `0.0`; a grid
+//!   hook `v` gives `v · F₁` within `2 q ε F₁` for convex sources (`q` the
+//!   number of queries: the sum's rounding; a non-convex source's fan
+//!   terms cancel, so its rounding is relative to their mass, which the
+//!   target does not see: there, a form factor); the source reversed gives exactly `0.0`; a grid
 //!   translation (the same geometry) changes nothing beyond `2 q ε F`;
 //! - convergence: for a convex source wholly in front of the tangent plane
 //!   (every vertex above it by `0.1` of its distance) and at least twice
@@ -136,10 +138,18 @@ fn pose_checks(input: &Input) {
     let (fv, _) = sample(p, n, poly, s, &[v]);
     let fv = fv.unwrap_or_else(|e| panic!("{e:?} with visibility {v}: {ctx}"));
     let want = f64::from(v) * f64::from(f1);
-    assert!(
-        (f64::from(fv) - want).abs() <= budget(f1),
-        "visibility {v}: {fv:e} vs {want:e}: {ctx}"
-    );
+    // The sum's rounding is relative to its terms' mass. A convex source's
+    // fan has one orientation, so the mass is F; a non-convex one's terms
+    // cancel (a hexagon seen nearly edge-on: F 1.7e-8 from terms near
+    // 2e-6, seed 1798083049), and the target does not see their mass.
+    if pose.convex {
+        assert!(
+            (f64::from(fv) - want).abs() <= budget(f1),
+            "visibility {v}: {fv:e} vs {want:e}: {ctx}"
+        );
+    } else {
+        assert!(is_form_factor(fv), "visibility {v}: {fv:e}: {ctx}");
+    }
 
     let mut reversed = poly.to_vec();
     reversed.reverse();
