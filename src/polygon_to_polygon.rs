@@ -411,8 +411,8 @@ pub fn polygon_to_polygon(receiver: &[Vec3], source: &[Vec3]) -> Result<f32, Err
 /// | `1e-4` | `1e-2` | `polygon_to_polygon_in::<1024>`, 1 000 000 | 375 116 | yes |
 /// | `1e-4`..`1e-6` | default | default | 18 000–31 000 | no (`error` ≈ 0.25 ≥ the true `2e-4`..`2e-6`) |
 ///
-/// 1024 leaves are 52 KiB of stack: on the host, run it on a thread with
-/// room (`std::thread::Builder::stack_size`).
+/// 1024 leaves are 52 KiB of stack: call it on a thread (or a firmware
+/// task) whose stack has that room beside the caller's own.
 ///
 /// # Errors
 ///
