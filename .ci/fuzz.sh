@@ -75,6 +75,8 @@ for t in "${targets[@]}"; do
   if ! cargo fuzz run -s none -a "$t" "$corpus/$t" "seeds/$t" -- \
       -max_total_time="$secs" -seed="$seed" -print_final_stats=1 > "$corpus/$t.log" 2>&1; then
     tail -n 60 "$corpus/$t.log"
+    echo "--- the failure:" >&2
+    grep -A3 -m1 "panicked at" "$corpus/$t.log" | cut -c1-2000 >&2 || true
     echo "fuzz.sh: $t failed with seed $seed (replay: FUZZ_SEED=$seed FUZZ_TARGETS=$t bash .ci/fuzz.sh); artifacts:" >&2
     ls -l "artifacts/$t" >&2 || true
     exit 1

@@ -129,20 +129,24 @@ pub(crate) fn triangle_polygon_squared(t: &[Vec3; 3], nt: Vec3, s: &[Vec3], ns: 
 /// The squared distances between the triangle `t` (unit normal `nt`) and
 /// the boundary of the polygon `s` (its closed chain of edges): to the
 /// nearest edge, and to the nearest edge farther than `touch` (infinite
-/// when there is none). An edge that crosses the triangle is at 0. The
-/// point factor of a polygon is analytic away from its boundary, so these
-/// distances are the scales on which it varies: the second is what a
-/// triangle touching the boundary (a shared edge or corner) has beyond the
-/// contact.
+/// when there is none); and whether an edge within `touch` leaves the
+/// triangle's plane (a *point contact*: an edge lying in the plane, a
+/// shared edge, touches along a line). An edge that crosses the triangle
+/// is at 0. The point factor of a polygon is analytic away from its
+/// boundary, so these distances are the scales on which it varies: the
+/// second is what a triangle touching the boundary along a shared edge
+/// has beyond the contact. About a point contact (a source corner on the
+/// triangle, an edge leaving it or passing through it) the point factor is
+/// homogeneous of degree 0, its limit depending on the direction.
 pub(crate) fn triangle_boundary_squared(
     t: &[Vec3; 3],
     nt: Vec3,
     s: &[Vec3],
     touch: f32,
-) -> (f32, f32) {
+) -> (f32, f32, bool) {
     let [t0, _, _] = *t;
     let touch2 = touch * touch;
-    let (mut all, mut rest) = (f32::INFINITY, f32::INFINITY);
+    let (mut all, mut rest, mut point) = (f32::INFINITY, f32::INFINITY, false);
     let sn = s.iter().skip(1).chain(s.iter().take(1));
     for (&c, &d) in s.iter().zip(sn) {
         let (hc, hd) = (nt.dot(c - t0), nt.dot(d - t0));
@@ -160,7 +164,9 @@ pub(crate) fn triangle_boundary_squared(
         all = all.min(e);
         if e > touch2 {
             rest = rest.min(e);
+        } else if hc.abs() > touch || hd.abs() > touch {
+            point = true;
         }
     }
-    (all, rest)
+    (all, rest, point)
 }

@@ -32,10 +32,16 @@
 //! than `g` miss altogether, so that a rule and its children agree to the
 //! last bit and their difference says nothing (issue 16: unit squares
 //! `1e-4` apart gave `0.9999985` against `0.9998001`, converged after 140
-//! evaluations). A triangle touching the boundary (a shared edge or corner,
-//! within the corners' rounding) is measured against the boundary beyond
-//! the contact: the integrand is self-similar about the contact, which the
-//! comparison follows, but not about the other edges. The estimate also
+//! evaluations). A triangle touching the boundary along a line (a shared
+//! edge, within the corners' rounding) is measured against the boundary
+//! beyond the contact: the integrand is self-similar about the line, which
+//! the comparison follows, but not about the other edges. A triangle that
+//! the boundary touches at a point (a source corner on the receiver, a
+//! source edge leaving a shared corner or crossing the receiver) is
+//! unresolved whatever its size: about the point the integrand depends on
+//! the direction alone, and a rule and its children agreed there by
+//! chance, 100 times closer than their error (issue 16, finding 12). The
+//! estimate also
 //! counts what rounding the nodes and the heights to `f32` can do, in
 //! proportion to the pair's conditioning (see [`Estimate::error`]): large
 //! where only a sliver of one polygon is in front of the other.
@@ -945,7 +951,7 @@ impl<const N: usize> Refinement<'_, N> {
         if d2 <= h2 * (1.0 / 1_048_576.0) {
             // Touching (or nearly): what the rule must resolve is the
             // boundary beyond the contact.
-            d2 = self.boundary_distance(&t);
+            d2 = self.boundary(&t).0;
         }
         if h2 > ratio2 * d2 {
             (h2 / (ratio2 * d2)).min(MAX_TRUST)
@@ -955,23 +961,35 @@ impl<const N: usize> Refinement<'_, N> {
     }
 
     /// The squared distance from sub-triangle `t` to the source's boundary
-    /// that its rule has to resolve: to the nearest edge, or, where the
-    /// triangle touches the boundary (within [`TOUCHING`] of its largest
-    /// coordinate, its corners' rounding), to the nearest edge beyond the
-    /// contact (a shared edge or corner is self-similar about the contact,
-    /// which the four-children comparison follows; the other edges are
-    /// not).
-    fn boundary_distance(&self, t: &[Vec3; 3]) -> f32 {
+    /// that its rule has to resolve, and whether the boundary touches it at
+    /// a point.
+    ///
+    /// The distance is to the nearest edge, or, where the triangle touches
+    /// the boundary (within [`TOUCHING`] of its largest coordinate, its
+    /// corners' rounding), to the nearest edge beyond the contact. An edge
+    /// lying along one of the triangle's edges (a shared edge) is a *line
+    /// contact*: the integrand is self-similar about the line, which the
+    /// four-children comparison follows as the triangles shrink. Any other
+    /// touching edge is a *point contact* (a source corner on the
+    /// receiver, an edge leaving a shared corner or crossing the receiver):
+    /// about such a point the point factor is homogeneous of degree 0, its
+    /// limit depending on the direction, and a rule and its children can
+    /// agree by chance (see [`Refinement::unresolved`]).
+    fn boundary(&self, t: &[Vec3; 3]) -> (f32, bool) {
         let touch = t.iter().fold(0.0_f32, |m, p| m.max(p.max_abs())) * TOUCHING;
-        let (all, rest) = triangle_boundary_squared(t, self.fan.normal, self.source, touch);
-        if all > touch * touch { all } else { rest }
+        let (all, rest, point) = triangle_boundary_squared(t, self.fan.normal, self.source, touch);
+        if all > touch * touch {
+            (all, false)
+        } else {
+            (rest, point)
+        }
     }
 
     /// The bound on the rule's error of a sub-triangle too large for its
-    /// distance to the source's boundary, else 0.
+    /// distance to the source's boundary or touching it at a point, else 0.
     ///
     /// ```text
-    /// unresolved:  h > UNRESOLVED_RATIO · d   (d > 0)
+    /// unresolved:  h > UNRESOLVED_RATIO · d   (d > 0),  or a point contact
     /// bound     =  a · max(m, 1 − m),   m = fine / a
     /// ```
     ///
@@ -984,11 +1002,20 @@ impl<const N: usize> Refinement<'_, N> {
     /// step of width `g` under a source edge), which the four-children
     /// comparison cannot see; since the point factor lies in `[0, 1]`, the
     /// triangle's true share lies in `[0, a]` and the rule's error is at
-    /// most the bound. A triangle touching the boundary (`d ≤ 2⁻²¹` of its
-    /// largest coordinate, its corners' rounding: a shared edge or corner)
-    /// is exempt: the contact is on its boundary, the
-    /// integrand is self-similar about it, and the comparison follows it
-    /// as the triangles shrink.
+    /// most the bound.
+    ///
+    /// A triangle touching the boundary along a line (a shared edge) is
+    /// measured against the boundary beyond the contact ([`Refinement::boundary`]).
+    /// A triangle touching it at a point is unresolved whatever its size:
+    /// about the point the integrand depends on the direction alone, the
+    /// child holding the point is a scaled copy of its parent, and the
+    /// rule's error there shrinks with the area only, while the difference
+    /// between a rule and its children can vanish by chance (issue 16,
+    /// finding 12: plates sharing an edge at 11.5°, a leaf beside the
+    /// shared corner 100 times less than its error; a source corner on the
+    /// receiver's edge, 65 times). The bound shrinks by 4 per level along
+    /// the chain of triangles holding the point, so it costs a few splits
+    /// per contact (measured in `docs/surfaces-estimates.md`).
     fn unresolved(&self, root: &Root, (u, v, s): (f32, f32, f32), fine: f32) -> f32 {
         let p0 = root.a + root.e1 * u + root.e2 * v;
         let t = [p0, p0 + root.e1 * s, p0 + root.e2 * s];
@@ -1001,8 +1028,8 @@ impl<const N: usize> Refinement<'_, N> {
         if !h2.is_finite() || share == 0.0 {
             return 0.0;
         }
-        let d2 = self.boundary_distance(&t);
-        if h2 > UNRESOLVED_RATIO * UNRESOLVED_RATIO * d2 {
+        let (d2, point) = self.boundary(&t);
+        if point || h2 > UNRESOLVED_RATIO * UNRESOLVED_RATIO * d2 {
             let m = (fine.abs() / share).clamp(0.0, 1.0);
             share * m.max(1.0 - m)
         } else {

@@ -541,20 +541,20 @@ fn parallel_rectangles(xs: [f64; 2], ys: [f64; 2], xis: [f64; 2], etas: [f64; 2]
     s / (2.0 * core::f64::consts::PI * (xs[1] - xs[0]) * (ys[1] - ys[0]))
 }
 
-/// Fuzz finding 12, OPEN (`polygon_to_polygon` target, constructed mode,
-/// seed 616161 within 100 s, at 28d8445): plates sharing an edge at a
-/// dihedral angle of 11.5° (the target's smallest, 0.2 rad), at
-/// `relative: 1e-4`. The receiver's factor is `0.39599034` with an
-/// estimate of `6.4e-5`, converged, against the reference `0.3958623`
-/// (an error of `1.28e-4`, twice the estimate and three times the
-/// tolerance); at the default tolerance the same pair is right
-/// (`0.39586234`, error 6e-8). The triangles along the shared edge, where
-/// the source leans over the receiver at a small angle, are accepted by
-/// their rule-against-children difference before it is reliable.
-/// `#[ignore]`d while open; the target tolerates this class (pairs
-/// sharing an edge at less than 20°) behind `tolerate_known_findings()`.
+/// Fuzz finding 12 (`polygon_to_polygon` target, constructed mode, seed
+/// 616161 within 100 s, at 28d8445): plates sharing an edge at a dihedral
+/// angle of 11.5° (the target's smallest, 0.2 rad), at `relative: 1e-4`.
+/// The receiver's factor was `0.39599034` with an estimate of `6.4e-5`,
+/// converged, against the reference `0.3958623` (an error of `1.28e-4`,
+/// twice the estimate and three times the tolerance). Cause: the two
+/// leaves beside the shared corners, where the source's lateral edges
+/// leave the receiver's corners at 11.5° above its side edges, had their
+/// rule and children agree within `6e-7` while both were `6.2e-5` off
+/// (the point factor is homogeneous of degree 0 about the corner, with a
+/// narrow feature along the side edge that neither rule's nodes see).
+/// Fixed by treating every triangle that the source's boundary touches
+/// at a point as unresolved (its bound `a · max(m, 1 − m)`).
 #[test]
-#[ignore = "open finding 12: the estimate misses edge-sharing plates at small angles"]
 fn edge_sharing_plates_at_a_small_angle() {
     let r = [
         v(0.0, 0.0, 0.0),
@@ -573,4 +573,133 @@ fn edge_sharing_plates_at_a_small_angle() {
         let e = polygon_to_polygon_with(&r, &s, &Tolerance::new(relative, 200_000)).unwrap();
         assert_honest(&e, want, relative, &format!("11.5 degrees at {relative:e}"));
     }
+}
+
+/// Fuzz finding 12, the same cause in CI's run (`polygon_to_polygon`
+/// target, seed 1798085962, at e209776): a shared edge at 50°, at
+/// `relative: 1e-4`, the value `0.107570834` with an estimate of
+/// `1.22e-5`, converged, against `0.10758370` (error `1.29e-5`).
+#[test]
+fn lateral_edge_leaving_a_shared_corner() {
+    let r = [
+        v(0.0, 0.0, 0.0),
+        v(0.3, 0.0, 0.0),
+        v(0.3, 1.100_121_3, 0.0),
+        v(0.0, 1.100_121_3, 0.0),
+    ];
+    let s = [
+        v(0.3, 0.0, 0.0),
+        v(0.0, 0.0, 0.0),
+        v(0.0, 0.127_725_6, 0.153_903_11),
+        v(0.3, 0.127_725_6, 0.153_903_11),
+    ];
+    let want = surface::polygon_to_polygon(&poly64(&r), &poly64(&s), 1e-9);
+    for relative in [1e-2_f32, 1e-3, 1e-4, 1e-5] {
+        let e = polygon_to_polygon_with(&r, &s, &Tolerance::new(relative, 200_000)).unwrap();
+        assert_honest(&e, want, relative, &format!("50 degrees at {relative:e}"));
+    }
+}
+
+/// Finding 12's other form (found by the scan below): a source whose
+/// shared edge ends inside the receiver's edge, its corner at
+/// `(0.1634894, 0, 0)` on the receiver's edge from 0 to `0.2547`, at 95°.
+/// At `relative: 1e-5` the value was `0.10262772` with an estimate of
+/// `1.47e-6`, converged, against `0.10262524` (error `2.47e-6`): the leaf
+/// holding the corner on its edge had its rule and children agree within
+/// `3.8e-8` while both were `2.5e-6` off.
+#[test]
+fn source_corner_on_the_receivers_edge() {
+    let (r, s) = edge_sharing(
+        95.184_715,
+        0.254_693_06,
+        0.330_062_9,
+        0.305_517_05,
+        0.0,
+        0.163_489_4,
+    );
+    let want = surface::polygon_to_polygon(&poly64(&r), &poly64(&s), 1e-9);
+    for relative in [1e-2_f32, 1e-3, 1e-4, 1e-5] {
+        let e = polygon_to_polygon_with(&r, &s, &Tolerance::new(relative, 200_000)).unwrap();
+        assert_honest(&e, want, relative, &format!("95 degrees at {relative:e}"));
+    }
+}
+
+/// A receiver `[0, a] × [0, b]` in `z = 0` facing up, and a source on the
+/// segment `[x0, x1]` of its edge `y = 0`, `w` wide, leaning at `degrees`
+/// to the receiver (the dihedral angle between their faces).
+fn edge_sharing(degrees: f32, a: f32, b: f32, w: f32, x0: f32, x1: f32) -> ([Vec3; 4], [Vec3; 4]) {
+    let t = degrees.to_radians();
+    let (cy, sz) = (w * t.cos(), w * t.sin());
+    (
+        [
+            v(0.0, 0.0, 0.0),
+            v(a, 0.0, 0.0),
+            v(a, b, 0.0),
+            v(0.0, b, 0.0),
+        ],
+        [
+            v(x1, 0.0, 0.0),
+            v(x0, 0.0, 0.0),
+            v(x0, cy, sz),
+            v(x1, cy, sz),
+        ],
+    )
+}
+
+/// Finding 12's class at large: seeded edge-sharing pairs (dihedral angle
+/// 2°..175°, sizes over two decades, the source's edge on the receiver's,
+/// beyond it, or ending inside it) at `relative` 1e-2..1e-5, every
+/// estimate against the `f64` nested quadrature (`docs/surfaces-estimates.md`
+/// has the figures before and after the fix). `cargo test --release --test honest_estimates edge_sharing_pairs
+/// -- --nocapture` prints the worst error/estimate ratio and the
+/// evaluations; `EDGE_SCAN=n` scans `n` pairs (default 60, 8 in debug).
+#[test]
+fn edge_sharing_pairs_are_honest() {
+    let n: usize = std::env::var("EDGE_SCAN")
+        .ok()
+        .and_then(|s| s.parse().ok())
+        .unwrap_or(if cfg!(debug_assertions) { 8 } else { 60 });
+    let mut rng = common::Rng(1);
+    let (mut worst, mut evaluations, mut results) = (0.0_f64, 0_u64, 0);
+    let mut below = Vec::new();
+    for _ in 0..n {
+        let deg = rng.range(2.0, 175.0) as f32;
+        let a = rng.range(-1.5, 0.5).exp() as f32;
+        let b = rng.range(-2.5, 1.5).exp() as f32;
+        let w = rng.range(-3.0, 1.0).exp() as f32;
+        let x0 = if rng.unit() < 0.5 {
+            0.0
+        } else {
+            rng.range(-0.5, 0.5) as f32 * a
+        };
+        let x1 = if rng.unit() < 0.5 {
+            a
+        } else {
+            a + rng.range(-0.5, 0.5) as f32 * a
+        };
+        if x1 <= x0 + 0.01 {
+            continue;
+        }
+        let (r, s) = edge_sharing(deg, a, b, w, x0, x1);
+        let want = surface::polygon_to_polygon(&poly64(&r), &poly64(&s), 1e-10);
+        for relative in [1e-2_f32, 1e-3, 1e-4, 1e-5] {
+            let e = polygon_to_polygon_with(&r, &s, &Tolerance::new(relative, 1_000_000)).unwrap();
+            let what = format!("{deg} degrees, {a} x {b}, w {w}, edge {x0}..{x1} at {relative:e}");
+            let err = (f64::from(e.value) - want).abs();
+            if err > f64::from(e.error) {
+                below.push(format!(
+                    "{what}: estimate {:e} below the error {err:e} (F {want}): {e:?}",
+                    e.error
+                ));
+            }
+            worst = worst.max(err / f64::from(e.error));
+            evaluations += u64::from(e.evaluations);
+            results += 1;
+        }
+    }
+    println!(
+        "edge-sharing scan: {results} results, {} estimates below the error, worst error/estimate {worst:.3}, {evaluations} evaluations",
+        below.len()
+    );
+    assert!(below.is_empty(), "{}", below.join("\n"));
 }

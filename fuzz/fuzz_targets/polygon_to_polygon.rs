@@ -27,7 +27,7 @@
 use arbitrary::Arbitrary;
 use formfactor::{Error, Tolerance, Vec3, polygon_to_polygon_with};
 use formfactor_fuzz::{
-    V3, direction, finding_12, frame, range, tolerate_known_findings, vec, vertex_list_error,
+    V3, direction, frame, range, vec, vertex_list_error,
 };
 use libfuzzer_sys::fuzz_target;
 
@@ -257,11 +257,6 @@ fuzz_target!(|input: Input| {
     let (r64, s64) = (to64(&r), to64(&s));
     // Polygons crossing each other are outside the documented claims.
     if surface::crossing(&r64, &s64) {
-        return;
-    }
-    // Open finding 12: the estimate of plates sharing an edge at a small
-    // angle (fuzz/src/lib.rs).
-    if tolerate_known_findings() && finding_12(&r, &s) {
         return;
     }
     let (ar, as_) = (surface::area(&r64), surface::area(&s64));

@@ -578,39 +578,11 @@ pub fn pow2_scale(v: Vec3, e: i32) -> Vec3 {
 /// the target it hit skips the one property it breaks, for the inputs it
 /// concerns only (a predicate next to this function), so a campaign keeps
 /// looking for others; `FUZZ_STRICT=1` makes them fail again, to confirm a
-/// fix. Open: 12 ([`finding_12`]). Findings 1, 2, 4–9 and 11 are fixed
-/// and their tolerances removed; findings 3 and 10 were fixed before they
-/// had one.
+/// fix. Open: none. Findings 1, 2, 4–9, 11 and 12 are fixed and their
+/// tolerances removed; findings 3 and 10 were fixed before they had one.
 pub fn tolerate_known_findings() -> bool {
     static STRICT: std::sync::OnceLock<bool> = std::sync::OnceLock::new();
     !*STRICT.get_or_init(|| std::env::var_os("FUZZ_STRICT").is_some_and(|v| v == "1"))
-}
-
-/// Finding 12 (open; `edge_sharing_plates_at_a_small_angle` in
-/// `tests/honest_estimates.rs`): `polygon_to_polygon`'s estimate misses
-/// the error of plates sharing an edge whose planes meet at a small angle
-/// (11.5° at `relative: 1e-4`: error twice the estimate). The class: two
-/// polygons with two vertices in common whose planes meet at less than
-/// 20° (their Newell normals at more than 160°).
-pub fn finding_12(r: &[Vec3], s: &[Vec3]) -> bool {
-    let shared = r.iter().filter(|a| s.iter().any(|b| a == &b)).count();
-    let newell = |p: &[Vec3]| {
-        let mut n = [0.0_f64; 3];
-        for (k, a) in p.iter().enumerate() {
-            let b = p[(k + 1) % p.len()];
-            let (ax, ay, az) = (f64::from(a.x), f64::from(a.y), f64::from(a.z));
-            let (bx, by, bz) = (f64::from(b.x), f64::from(b.y), f64::from(b.z));
-            n[0] += (ay - by) * (az + bz);
-            n[1] += (az - bz) * (ax + bx);
-            n[2] += (ax - bx) * (ay + by);
-        }
-        n
-    };
-    let (m, n) = (newell(r), newell(s));
-    let dot = m[0] * n[0] + m[1] * n[1] + m[2] * n[2];
-    let len = (m[0] * m[0] + m[1] * m[1] + m[2] * m[2]).sqrt()
-        * (n[0] * n[0] + n[1] * n[1] + n[2] * n[2]).sqrt();
-    shared >= 2 && r.len() >= 3 && s.len() >= 3 && dot < -(20.0_f64.to_radians().cos()) * len
 }
 
 /// [`contract_tolerance`]'s tolerance alone.
