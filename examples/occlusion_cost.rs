@@ -150,22 +150,22 @@ fn run(case: &str, s: &Scene, tree: &OccluderTree<'_, [Vec3; 4]>) -> Result<f32,
     match case {
         "quad" => each(s, |p, src| point_to_polygon(p, Vec3::Z, src)),
         "none" => each(s, |p, src| {
-            point_to_polygon_occluded::<&[Vec3]>(p, Vec3::Z, src, &[])
+            point_to_polygon_occluded::<&[Vec3]>(p, Vec3::Z, src, &[]).map_err(Error::from)
         }),
         "one" => each(s, |p, src| {
-            point_to_polygon_occluded(p, Vec3::Z, src, &s.one)
+            point_to_polygon_occluded(p, Vec3::Z, src, &s.one).map_err(Error::from)
         }),
         "baffle" => each(s, |p, src| {
-            point_to_polygon_occluded(p, Vec3::Z, src, &s.baffle)
+            point_to_polygon_occluded(p, Vec3::Z, src, &s.baffle).map_err(Error::from)
         }),
         "far1000" => each(s, |p, src| {
-            point_to_polygon_occluded(p, Vec3::Z, src, &s.far)
+            point_to_polygon_occluded(p, Vec3::Z, src, &s.far).map_err(Error::from)
         }),
         "near1000" => each(s, |p, src| {
-            point_to_polygon_occluded(p, Vec3::Z, src, &s.near)
+            point_to_polygon_occluded(p, Vec3::Z, src, &s.near).map_err(Error::from)
         }),
         "tree100k" => each(s, |p, src| {
-            point_to_polygon_occluded_by(p, Vec3::Z, src, tree)
+            point_to_polygon_occluded_by(p, Vec3::Z, src, tree).map_err(Error::from)
         }),
         _ => Ok(0.0),
     }

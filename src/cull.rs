@@ -1,6 +1,6 @@
 //! Culling: is one polygon wholly behind another?
 
-use crate::error::Error;
+use crate::error::{Argument, Error, LocatedError};
 use crate::math::Libm;
 use crate::plane::{check_vertices, polygon_normal};
 use crate::vec3::Vec3;
@@ -24,14 +24,21 @@ use crate::vec3::Vec3;
 ///
 /// # Errors
 ///
-/// [`Error::TooFewVertices`] and [`Error::NonFinite`] for either polygon;
-/// [`Error::ZeroArea`] and [`Error::NonPlanar`] for `reference`, which must
-/// have a plane.
-pub fn is_wholly_behind(polygon: &[Vec3], reference: &[Vec3]) -> Result<bool, Error> {
-    check_vertices(polygon)?;
-    let normal = polygon_normal::<Libm>(reference)?;
+/// A [`LocatedError`] naming the argument, in this order:
+/// [`Error::TooFewVertices`] and [`Error::NonFinite`] for `polygon`
+/// ([`Argument::Polygon`]); then [`Error::TooFewVertices`],
+/// [`Error::NonFinite`], [`Error::ZeroArea`] and [`Error::NonPlanar`] for
+/// `reference` ([`Argument::Reference`]), which must have a plane. The
+/// index is `None`.
+pub fn is_wholly_behind(polygon: &[Vec3], reference: &[Vec3]) -> Result<bool, LocatedError> {
+    check_vertices(polygon).map_err(|e| LocatedError::whole(e, Argument::Polygon))?;
+    let normal = polygon_normal::<Libm>(reference)
+        .map_err(|e| LocatedError::whole(e, Argument::Reference))?;
     let Some(&origin) = reference.first() else {
-        return Err(Error::TooFewVertices);
+        return Err(LocatedError::whole(
+            Error::TooFewVertices,
+            Argument::Reference,
+        ));
     };
     Ok(behind_plane(polygon, normal, origin))
 }
@@ -54,7 +61,9 @@ pub(crate) fn behind_plane(polygon: &[Vec3], normal: Vec3, origin: Vec3) -> bool
 }
 
 /// Whether a pair of one-sided polygons can be skipped: either one is wholly
-/// behind the other ([`is_wholly_behind`] in both directions).
+/// behind the other ([`is_wholly_behind`] in both directions). The test is
+/// symmetric: the names `receiver` and `source` only say which argument an
+/// error is about.
 ///
 /// Two one-sided surfaces exchange energy only if each is at least partly
 /// in front of the other. When this returns `true`, the form factors between
@@ -64,11 +73,27 @@ pub(crate) fn behind_plane(polygon: &[Vec3], normal: Vec3, origin: Vec3) -> bool
 ///
 /// # Errors
 ///
-/// Those of [`is_wholly_behind`], for both polygons as reference.
-pub fn pair_is_culled(a: &[Vec3], b: &[Vec3]) -> Result<bool, Error> {
-    // Both directions are evaluated, so that an invalid `b` is reported
-    // even when `a` is already known to be behind it.
-    let a_behind_b = is_wholly_behind(a, b)?;
-    let b_behind_a = is_wholly_behind(b, a)?;
-    Ok(a_behind_b || b_behind_a)
+/// Those of [`is_wholly_behind`], for both polygons as reference, as a
+/// [`LocatedError`] naming [`Argument::Receiver`] or [`Argument::Source`]
+/// (index `None`): first [`Error::TooFewVertices`] and
+/// [`Error::NonFinite`] for `receiver`, then the four errors of a
+/// reference ([`Error::TooFewVertices`], [`Error::NonFinite`],
+/// [`Error::ZeroArea`], [`Error::NonPlanar`]) for `source`, then
+/// [`Error::ZeroArea`] and [`Error::NonPlanar`] for `receiver`.
+pub fn pair_is_culled(receiver: &[Vec3], source: &[Vec3]) -> Result<bool, LocatedError> {
+    let name = |e: LocatedError, polygon, reference| {
+        let argument = if e.argument == Argument::Polygon {
+            polygon
+        } else {
+            reference
+        };
+        LocatedError::whole(e.error, argument)
+    };
+    // Both directions are evaluated, so that an invalid `source` is
+    // reported even when `receiver` is already known to be behind it.
+    let r_behind_s = is_wholly_behind(receiver, source)
+        .map_err(|e| name(e, Argument::Receiver, Argument::Source))?;
+    let s_behind_r = is_wholly_behind(source, receiver)
+        .map_err(|e| name(e, Argument::Source, Argument::Receiver))?;
+    Ok(r_behind_s || s_behind_r)
 }

@@ -117,10 +117,11 @@ impl core::error::Error for Error {}
 /// it concerns: which argument and, for a slice, which element.
 ///
 /// The functions over many polygons or receivers ([`view_factor_matrix`],
-/// [`view_factor_rows`], [`matrix_report`], [`point_to_polygon_many`], and
-/// `view_factor_matrix_par` with the `rayon` feature) return this, so that
-/// a bad polygon in a 58-polygon matrix or a bad receiver in a batch of 100
-/// is named without checking each one by hand:
+/// [`view_factor_rows`], [`matrix_report`], [`point_to_polygon_many`],
+/// [`view_factor_matrix_occluded`], and `view_factor_matrix_par` with the
+/// `rayon` feature) return this, so that a bad polygon in a 58-polygon
+/// matrix or a bad receiver in a batch of 100 is named without checking
+/// each one by hand:
 ///
 /// ```
 /// use formfactor::{view_factor_matrix, Argument, Error, LocatedError, Vec3};
@@ -135,19 +136,53 @@ impl core::error::Error for Error {}
 /// assert_eq!(Error::from(e), Error::ZeroArea);
 /// ```
 ///
-/// The single-input functions, and those over a pair of polygons
-/// ([`polygon_to_polygon`] and its variants, [`pair_is_culled`],
-/// [`is_wholly_behind`]), return the plain [`Error`]: there the argument
-/// is found by calling [`polygon_normal`] on each of the two.
+/// So do the functions over two polygons or a polygon and occluders
+/// ([`polygon_to_polygon`], [`polygon_to_polygon_with`],
+/// [`polygon_to_polygon_in`], [`polygon_to_polygon_occluded`],
+/// [`polygon_to_polygon_occluded_with`], [`point_to_polygon_occluded`],
+/// [`point_to_polygon_occluded_by`], [`pair_is_culled`],
+/// [`is_wholly_behind`], [`OccluderTree::build`]): they name the
+/// `receiver`, the `source`, or the occluder `occluders[k]`:
+///
+/// ```
+/// use formfactor::{polygon_to_polygon, Argument, Error, LocatedError, Vec3};
+/// let v = |x, y, z| Vec3::new(x, y, z);
+/// let floor = [v(0.0, 0.0, 0.0), v(1.0, 0.0, 0.0), v(1.0, 1.0, 0.0), v(0.0, 1.0, 0.0)];
+/// let bad = [v(0.0, 0.0, 1.0), v(f32::NAN, 1.0, 1.0), v(1.0, 1.0, 1.0)];
+/// let e = polygon_to_polygon(&floor, &bad).unwrap_err();
+/// assert_eq!(e, LocatedError { error: Error::NonFinite, argument: Argument::Source, index: None });
+/// assert_eq!(e.to_string(), "source: input is NaN or infinite");
+/// ```
+///
+/// The functions of one polygon ([`point_to_polygon`], [`polygon_normal`],
+/// [`clip_polygon`], [`point_to_polygon_disks`], the [`fast`](crate::fast)
+/// module) and of none ([`point_to_point`], [`point_to_disk`]) return
+/// the plain [`Error`]: each variant there names its input by kind (a
+/// polygon's [`Error::ZeroArea`], a normal's [`Error::ZeroNormal`]); only
+/// [`Error::NonFinite`] may be the point, the normal or the polygon, told
+/// apart by [`Vec3::is_finite`](crate::Vec3::is_finite) on the one of each.
 ///
 /// [`view_factor_matrix`]: crate::view_factor_matrix
 /// [`view_factor_rows`]: crate::view_factor_rows
+/// [`view_factor_matrix_occluded`]: crate::view_factor_matrix_occluded
 /// [`matrix_report`]: crate::matrix_report
 /// [`point_to_polygon_many`]: crate::point_to_polygon_many
 /// [`polygon_to_polygon`]: crate::polygon_to_polygon
+/// [`polygon_to_polygon_with`]: crate::polygon_to_polygon_with
+/// [`polygon_to_polygon_in`]: crate::polygon_to_polygon_in
+/// [`polygon_to_polygon_occluded`]: crate::polygon_to_polygon_occluded
+/// [`polygon_to_polygon_occluded_with`]: crate::polygon_to_polygon_occluded_with
+/// [`point_to_polygon_occluded`]: crate::point_to_polygon_occluded
+/// [`point_to_polygon_occluded_by`]: crate::point_to_polygon_occluded_by
 /// [`pair_is_culled`]: crate::pair_is_culled
 /// [`is_wholly_behind`]: crate::is_wholly_behind
+/// [`OccluderTree::build`]: crate::OccluderTree::build
+/// [`point_to_polygon`]: crate::point_to_polygon
 /// [`polygon_normal`]: crate::polygon_normal
+/// [`clip_polygon`]: crate::clip_polygon
+/// [`point_to_polygon_disks`]: crate::point_to_polygon_disks
+/// [`point_to_point`]: crate::point_to_point
+/// [`point_to_disk`]: crate::point_to_disk
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 #[cfg_attr(feature = "defmt", derive(defmt::Format))]
 pub struct LocatedError {
@@ -156,11 +191,13 @@ pub struct LocatedError {
     /// The argument it is wrong in (named as the function's parameter).
     pub argument: Argument,
     /// The element of that argument, where the fault lies in one element:
-    /// `polygons[i]`, `receivers[i]`, `receiver_normals[i]`, the matrix
-    /// entry `i · N + j` (pair `(i, j)`), or for the visibility hook the
-    /// row `i` being filled. `None` where the fault is the argument as a
-    /// whole (a length, a range, a tolerance, the source polygon of a
-    /// batch).
+    /// `polygons[i]`, `receivers[i]`, `receiver_normals[i]`,
+    /// `occluders[k]`, `extra[k]`, the matrix entry `i · N + j` (pair
+    /// `(i, j)`), or for the visibility hook the row `i` being filled.
+    /// `None` where the fault is the argument as a whole (a length, a
+    /// range, a tolerance, a single polygon such as `receiver` or
+    /// `source`, an occluder of an [`Occluders`](crate::Occluders) set
+    /// that does not tell its index).
     pub index: Option<usize>,
 }
 
@@ -189,6 +226,26 @@ pub enum Argument {
     Vertices,
     /// `out`: the output of a batch (its length).
     Out,
+    /// `receiver`: the receiving polygon of a pair, or the receiving point
+    /// of [`point_to_polygon_occluded`](crate::point_to_polygon_occluded).
+    Receiver,
+    /// `receiver_normal`: the receiving point's normal.
+    ReceiverNormal,
+    /// `source`: the source polygon.
+    Source,
+    /// `occluders`: the occluders (index: the occluder, where the set
+    /// tells it).
+    Occluders,
+    /// `extra`: the extra occluders of a matrix (index: the occluder).
+    Extra,
+    /// `polygon`: the polygon tested by
+    /// [`is_wholly_behind`](crate::is_wholly_behind).
+    Polygon,
+    /// `reference`: the polygon whose plane it is tested against.
+    Reference,
+    /// `nodes`: the node buffer of an [`OccluderTree`](crate::OccluderTree)
+    /// (its length).
+    Nodes,
 }
 
 impl Argument {
@@ -204,6 +261,14 @@ impl Argument {
             Argument::ReceiverNormals => "receiver_normals",
             Argument::Vertices => "vertices",
             Argument::Out => "out",
+            Argument::Receiver => "receiver",
+            Argument::ReceiverNormal => "receiver_normal",
+            Argument::Source => "source",
+            Argument::Occluders => "occluders",
+            Argument::Extra => "extra",
+            Argument::Polygon => "polygon",
+            Argument::Reference => "reference",
+            Argument::Nodes => "nodes",
         }
     }
 }
@@ -224,6 +289,19 @@ impl LocatedError {
             error,
             argument,
             index: Some(index),
+        }
+    }
+
+    /// `error` in element `index` (where known) of `argument`.
+    pub(crate) const fn maybe_at(
+        error: Error,
+        argument: Argument,
+        index: Option<usize>,
+    ) -> LocatedError {
+        LocatedError {
+            error,
+            argument,
+            index,
         }
     }
 }

@@ -6,8 +6,9 @@
 //! instructions on hard-float ARM, the `sqrtss` intrinsic on x86-64 and
 //! `vfmsub` where the `fma` target feature is on): every function
 //! returns a finite value or an [`Error`] (from the functions over many
-//! polygons or receivers, a [`LocatedError`]: the error, the argument and
-//! the index of the input it concerns).
+//! polygons or receivers, over two polygons, or over a polygon and
+//! occluders, a [`LocatedError`]: the error, the argument and the index of
+//! the input it concerns, such as `source` or `occluders[2]`).
 //!
 //! | function | computes |
 //! |---|---|

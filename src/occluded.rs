@@ -3,7 +3,7 @@
 //! polygon booleans in fixed capacity, and Lambert's contour sum over
 //! what remains.
 
-use crate::error::Error;
+use crate::error::{Argument, Error, LocatedError};
 use crate::math::Backend;
 use crate::math::Libm;
 use crate::plane::polygon_normal;
@@ -33,6 +33,16 @@ pub trait Occluders {
         hi: Vec3,
         visit: F,
     ) -> Result<(), Error>;
+
+    /// The index of `occluder` in the set, for the place of an error
+    /// ([`LocatedError::index`]): the first occluder whose vertices are
+    /// that very slice (the same memory: address and length compared, not
+    /// the coordinates). Called only on an error, so a linear search is
+    /// fine. `None` (the default) where the set has no indices.
+    fn index_of(&self, occluder: &[Vec3]) -> Option<usize> {
+        let _ = occluder;
+        None
+    }
 }
 
 impl<P: AsRef<[Vec3]>> Occluders for [P] {
@@ -50,6 +60,11 @@ impl<P: AsRef<[Vec3]>> Occluders for [P] {
         }
         Ok(())
     }
+
+    fn index_of(&self, occluder: &[Vec3]) -> Option<usize> {
+        self.iter()
+            .position(|o| core::ptr::eq(o.as_ref(), occluder))
+    }
 }
 
 impl<P: AsRef<[Vec3]>, const N: usize> Occluders for [P; N] {
@@ -61,6 +76,10 @@ impl<P: AsRef<[Vec3]>, const N: usize> Occluders for [P; N] {
         visit: F,
     ) -> Result<(), Error> {
         self.as_slice().visit_near(lo, hi, visit)
+    }
+
+    fn index_of(&self, occluder: &[Vec3]) -> Option<usize> {
+        self.as_slice().index_of(occluder)
     }
 }
 
@@ -108,19 +127,33 @@ impl<P: AsRef<[Vec3]>, const N: usize> Occluders for [P; N] {
 ///
 /// # Errors
 ///
-/// Those of [`point_to_polygon`] for the receiver and the source, then for
-/// the first invalid occluder: [`Error::TooFewVertices`] (checked for
-/// every occluder), and for an occluder that reaches the box around the
-/// receiver and the source [`Error::NonFinite`], and for one that is not
-/// skipped as out of view [`Error::ZeroArea`] and [`Error::NonPlanar`].
-/// (An occluder that the box test skips is compared on one coordinate
-/// only, so a NaN elsewhere in it goes unnoticed: validate occluders once,
-/// for instance with [`OccluderTree::build`](crate::OccluderTree::build),
-/// which checks every coordinate.) [`Error::ShadowCapacity`] when the visible region
-/// needs more pieces or vertices than the fixed capacity, or an occluder
-/// (or a non-convex source with an occluder in view) has more than 32
-/// vertices; [`Error::SelfIntersecting`] when a non-convex polygon that
-/// must be cut into triangles has no ear (it is not simple).
+/// A [`LocatedError`] naming the argument. Those of [`point_to_polygon`]
+/// for the receiver and the source: [`Error::TooFewVertices`],
+/// [`Error::ZeroArea`] and [`Error::NonPlanar`] name
+/// [`Argument::Source`], [`Error::ZeroNormal`]
+/// [`Argument::ReceiverNormal`], and [`Error::NonFinite`] the first of
+/// `source`, `receiver` ([`Argument::Receiver`]) and `receiver_normal`
+/// that is not finite. Then, for the first invalid occluder, named
+/// [`Argument::Occluders`] with its index ([`Occluders::index_of`]: the
+/// slice's index, or `None` for a set without indices):
+/// [`Error::TooFewVertices`] (checked for every occluder), and for an
+/// occluder that reaches the box around the receiver and the source
+/// [`Error::NonFinite`], and for one that is not skipped as out of view
+/// [`Error::ZeroArea`] and [`Error::NonPlanar`]. (An occluder that the
+/// box test skips is compared on one coordinate only, so a NaN elsewhere
+/// in it goes unnoticed: validate occluders once, for instance with
+/// [`OccluderTree::build`](crate::OccluderTree::build), which checks every
+/// coordinate.) [`Error::ShadowCapacity`] when the visible region needs
+/// more pieces or vertices than the fixed capacity (naming the occluder
+/// being taken when it ran out of room), or an occluder has more than 32
+/// vertices (naming it), or a non-convex source with an occluder in view
+/// has more than 32 vertices (naming the source);
+/// [`Error::SelfIntersecting`] when a non-convex occluder that must be cut
+/// into triangles has no ear (it is not simple; naming it), or the same
+/// for the source (naming the source). Errors of the last step, after
+/// every occluder was taken (putting the source and a lone occluder's
+/// shadow into pieces, the contour sums of the visible pieces), name the
+/// source.
 ///
 /// # Accuracy
 ///
@@ -163,11 +196,29 @@ pub fn point_to_polygon_occluded<P: AsRef<[Vec3]>>(
     receiver_normal: Vec3,
     source: &[Vec3],
     occluders: &[P],
-) -> Result<f32, Error> {
+) -> Result<f32, LocatedError> {
     if occluders.is_empty() {
-        return point_to_polygon(receiver, receiver_normal, source);
+        return point_to_polygon(receiver, receiver_normal, source)
+            .map_err(|e| point_fault(e, receiver, source));
     }
     point_to_polygon_occluded_by(receiver, receiver_normal, source, occluders)
+}
+
+/// The argument of an error of [`point_to_polygon`] for the receiving
+/// point `receiver` with its normal and the polygon `source`.
+pub(crate) fn point_fault(error: Error, receiver: Vec3, source: &[Vec3]) -> LocatedError {
+    let argument = match error {
+        Error::NonFinite if source.iter().all(|v| v.is_finite()) => {
+            if receiver.is_finite() {
+                Argument::ReceiverNormal
+            } else {
+                Argument::Receiver
+            }
+        }
+        Error::ZeroNormal => Argument::ReceiverNormal,
+        _ => Argument::Source,
+    };
+    LocatedError::whole(error, argument)
 }
 
 /// [`point_to_polygon_occluded`] for any [`Occluders`]: a slice, or an
@@ -176,19 +227,35 @@ pub fn point_to_polygon_occluded<P: AsRef<[Vec3]>>(
 ///
 /// # Errors
 ///
-/// Those of [`point_to_polygon_occluded`].
+/// Those of [`point_to_polygon_occluded`]; an occluder is named by
+/// `occluders.index_of` (its index in a slice or in the slice of an
+/// [`OccluderTree`](crate::OccluderTree)).
 pub fn point_to_polygon_occluded_by<O: Occluders + ?Sized>(
     receiver: Vec3,
     receiver_normal: Vec3,
     source: &[Vec3],
     occluders: &O,
-) -> Result<f32, Error> {
-    let f0 = point_to_polygon(receiver, receiver_normal, source)?;
+) -> Result<f32, LocatedError> {
+    let f0 = point_to_polygon(receiver, receiver_normal, source)
+        .map_err(|e| point_fault(e, receiver, source))?;
     let mut view = View::new(receiver, receiver_normal, source, f0);
     let mut region = Region::new(Vec3::Z);
     let (lo, hi) = (view.lo, view.hi);
-    occluders.visit_near(lo, hi, |o| view.add(&mut region, o).map(|()| false))?;
+    let mut culprit = None;
+    let visited = occluders.visit_near(lo, hi, |o| {
+        view.add(&mut region, o)
+            .map(|()| false)
+            .inspect_err(|_| culprit = Some(occluders.index_of(o)))
+    });
+    if let Err(e) = visited {
+        return Err(if view.source_failed {
+            LocatedError::whole(e, Argument::Source)
+        } else {
+            LocatedError::maybe_at(e, Argument::Occluders, culprit.flatten())
+        });
+    }
     view.finish(&mut region)
+        .map_err(|e| LocatedError::whole(e, Argument::Source))
 }
 
 /// Vertex heights within this fraction of the vertex's largest coordinate
@@ -227,6 +294,9 @@ pub(crate) struct View<'a> {
     /// Whether the first occluder in the box was offered to
     /// [`lone_shadow`].
     tried: bool,
+    /// Whether the last error came from the source (put into the region's
+    /// pieces), not from the occluder being taken.
+    source_failed: bool,
 }
 
 /// The shadow of a lone convex occluder, kept out of the region until a
@@ -338,6 +408,7 @@ impl<'a> View<'a> {
             },
             lone: None,
             tried: false,
+            source_failed: false,
         }
     }
 
@@ -451,10 +522,7 @@ impl<'a> View<'a> {
             }
         }
         if !region.started {
-            let mut src: Poly<POLYGON_VERTICES> = Poly::new();
-            for &x in self.source {
-                src.push(self.geom.rel(x))?;
-            }
+            let src = self.source_poly()?;
             self.start(region, src.as_slice())?;
         }
         let g = &self.geom;
@@ -463,12 +531,28 @@ impl<'a> View<'a> {
         })
     }
 
+    /// The source in the receiver-relative frame (an error, more than
+    /// [`POLYGON_VERTICES`] of them, is the source's).
+    fn source_poly(&mut self) -> Result<Poly<POLYGON_VERTICES>, Error> {
+        let mut src: Poly<POLYGON_VERTICES> = Poly::new();
+        for &x in self.source {
+            if let Err(e) = src.push(self.geom.rel(x)) {
+                self.source_failed = true;
+                return Err(e);
+            }
+        }
+        Ok(src)
+    }
+
     /// Puts the source into the region, and the lone occluder's shadow
     /// if there is one.
     fn start(&mut self, region: &mut Region, src: &[Vec3]) -> Result<(), Error> {
         let g = &self.geom;
         region.n = g.n;
-        region.start(src, g.m)?;
+        if let Err(e) = region.start(src, g.m) {
+            self.source_failed = true;
+            return Err(e);
+        }
         if let Some(lone) = self.lone.take()
             && lone.cuts
         {
@@ -488,10 +572,7 @@ impl<'a> View<'a> {
             if lone.covered <= 0.5 * self.f0 {
                 return Ok(unit_interval(self.f0 - lone.covered));
             }
-            let mut src: Poly<POLYGON_VERTICES> = Poly::new();
-            for &x in self.source {
-                src.push(self.geom.rel(x))?;
-            }
+            let src = self.source_poly()?;
             self.start(region, src.as_slice())?;
         }
         if !region.changed {

@@ -2,7 +2,7 @@
 //! of the caller's, so that a query costs in proportion to the occluders
 //! near its box rather than to how many there are.
 
-use crate::error::Error;
+use crate::error::{Argument, Error, LocatedError};
 use crate::occluded::Occluders;
 use crate::vec3::Vec3;
 
@@ -103,19 +103,24 @@ impl<'a, P: AsRef<[Vec3]>> OccluderTree<'a, P> {
     ///
     /// # Errors
     ///
-    /// [`Error::LengthMismatch`] when `nodes` has fewer than
+    /// A [`LocatedError`]: [`Error::LengthMismatch`] ([`Argument::Nodes`])
+    /// when `nodes` has fewer than
     /// [`nodes_for`](Self::nodes_for)`(occluders.len())` entries;
-    /// [`Error::ShadowCapacity`] for more than `2³¹` occluders;
-    /// [`Error::TooFewVertices`] and [`Error::NonFinite`] for the first
-    /// invalid occluder (the others' checks wait for a query in view).
-    pub fn build(occluders: &'a [P], nodes: &'a mut [TreeNode]) -> Result<Self, Error> {
+    /// [`Error::ShadowCapacity`] ([`Argument::Occluders`], no index) for
+    /// more than `2³¹` occluders; [`Error::TooFewVertices`] and
+    /// [`Error::NonFinite`] for the first invalid occluder, with its index
+    /// (the others' checks wait for a query in view).
+    pub fn build(occluders: &'a [P], nodes: &'a mut [TreeNode]) -> Result<Self, LocatedError> {
         let count = occluders.len();
         let needed = Self::nodes_for(count);
         if nodes.len() < needed {
-            return Err(Error::LengthMismatch);
+            return Err(LocatedError::whole(Error::LengthMismatch, Argument::Nodes));
         }
         if count > (1 << 31) {
-            return Err(Error::ShadowCapacity);
+            return Err(LocatedError::whole(
+                Error::ShadowCapacity,
+                Argument::Occluders,
+            ));
         }
         let nodes = nodes.get_mut(..needed).unwrap_or(&mut []);
         let inner = count.saturating_sub(1);
@@ -126,16 +131,17 @@ impl<'a, P: AsRef<[Vec3]>> OccluderTree<'a, P> {
             .enumerate()
         {
             let o = o.as_ref();
+            let bad = |e| LocatedError::at(e, Argument::Occluders, i);
             let Some(&first) = o.first() else {
-                return Err(Error::TooFewVertices);
+                return Err(bad(Error::TooFewVertices));
             };
             if o.len() < 3 {
-                return Err(Error::TooFewVertices);
+                return Err(bad(Error::TooFewVertices));
             }
             let (mut lo, mut hi) = (first, first);
             for &v in o {
                 if !v.is_finite() {
-                    return Err(Error::NonFinite);
+                    return Err(bad(Error::NonFinite));
                 }
                 lo = Vec3::new(lo.x.min(v.x), lo.y.min(v.y), lo.z.min(v.z));
                 hi = Vec3::new(hi.x.max(v.x), hi.y.max(v.y), hi.z.max(v.z));
@@ -281,5 +287,9 @@ impl<P: AsRef<[Vec3]>> Occluders for OccluderTree<'_, P> {
             }
         }
         Ok(())
+    }
+
+    fn index_of(&self, occluder: &[Vec3]) -> Option<usize> {
+        self.occluders.index_of(occluder)
     }
 }

@@ -51,7 +51,7 @@
 use crate::clip::clip_polygon;
 use crate::cull::pair_is_culled;
 use crate::distance::{triangle_boundary_squared, triangle_polygon_squared};
-use crate::error::Error;
+use crate::error::{Argument, Error, LocatedError};
 use crate::math::Libm;
 use crate::plane::polygon_normal;
 use crate::point_to_polygon::point_to_polygon;
@@ -314,9 +314,11 @@ fn conditioning(receiver: &[Vec3], source: &[Vec3], nr: Vec3, ns: Vec3) -> f32 {
 ///
 /// # Errors
 ///
-/// For the receiver, then for the source, those of [`point_to_polygon`]
-/// for a source: [`Error::TooFewVertices`], [`Error::NonFinite`],
-/// [`Error::ZeroArea`], [`Error::NonPlanar`].
+/// A [`LocatedError`] naming the polygon (index `None`): for the receiver
+/// ([`Argument::Receiver`]), then for the source ([`Argument::Source`]),
+/// those of [`point_to_polygon`] for a source: [`Error::TooFewVertices`],
+/// [`Error::NonFinite`], [`Error::ZeroArea`], [`Error::NonPlanar`]. `?`
+/// turns it into the plain [`Error`] where the place is not wanted.
 ///
 /// # Accuracy
 ///
@@ -361,7 +363,7 @@ fn conditioning(receiver: &[Vec3], source: &[Vec3], nr: Vec3, ns: Vec3) -> f32 {
 /// assert!((f - 0.199_824_9).abs() < 1e-6); // Howell C-11
 /// # Ok::<(), formfactor::Error>(())
 /// ```
-pub fn polygon_to_polygon(receiver: &[Vec3], source: &[Vec3]) -> Result<f32, Error> {
+pub fn polygon_to_polygon(receiver: &[Vec3], source: &[Vec3]) -> Result<f32, LocatedError> {
     polygon_to_polygon_with(receiver, source, &Tolerance::DEFAULT).map(|e| e.value)
 }
 
@@ -416,9 +418,11 @@ pub fn polygon_to_polygon(receiver: &[Vec3], source: &[Vec3]) -> Result<f32, Err
 ///
 /// # Errors
 ///
-/// Those of [`polygon_to_polygon`], then [`Error::InvalidTolerance`] for a
-/// relative tolerance that is zero, negative, NaN or infinite, or a budget
-/// of zero evaluations.
+/// Those of [`polygon_to_polygon`], then [`Error::InvalidTolerance`]
+/// ([`Argument::Tolerance`]) for a relative tolerance that is zero,
+/// negative, NaN or infinite, or a budget of zero evaluations. An error of
+/// a point evaluation after the checks (none is known to occur on
+/// validated polygons) names the source.
 ///
 /// # Accuracy
 ///
@@ -465,7 +469,7 @@ pub fn polygon_to_polygon_with(
     receiver: &[Vec3],
     source: &[Vec3],
     tolerance: &Tolerance,
-) -> Result<Estimate, Error> {
+) -> Result<Estimate, LocatedError> {
     polygon_to_polygon_in::<LEAF_CAPACITY>(receiver, source, tolerance)
 }
 
@@ -525,15 +529,19 @@ pub fn polygon_to_polygon_in<const N: usize>(
     receiver: &[Vec3],
     source: &[Vec3],
     tolerance: &Tolerance,
-) -> Result<Estimate, Error> {
-    let receiver_normal = polygon_normal::<Libm>(receiver)?;
-    let source_normal = polygon_normal::<Libm>(source)?;
-    tolerance.check()?;
+) -> Result<Estimate, LocatedError> {
+    let receiver_normal =
+        polygon_normal::<Libm>(receiver).map_err(|e| LocatedError::whole(e, Argument::Receiver))?;
+    let source_normal =
+        polygon_normal::<Libm>(source).map_err(|e| LocatedError::whole(e, Argument::Source))?;
+    tolerance
+        .check()
+        .map_err(|e| LocatedError::whole(e, Argument::Tolerance))?;
     if pair_is_culled(receiver, source)? {
         return Ok(Estimate::ZERO);
     }
     let Some(&source_point) = source.first() else {
-        return Err(Error::TooFewVertices);
+        return Err(LocatedError::whole(Error::TooFewVertices, Argument::Source));
     };
     let Some(fan) = Fan::new(receiver, receiver_normal, source_point, source_normal) else {
         return Ok(Estimate::ZERO);
@@ -555,6 +563,7 @@ pub fn polygon_to_polygon_in<const N: usize>(
         conditioning,
     };
     run.integrate(tolerance)
+        .map_err(|e| LocatedError::whole(e, Argument::Source))
 }
 
 /// Receiver coordinates relative to its first vertex, scaled by a power of

@@ -2,7 +2,7 @@
 //! exact occluded point factor integrated over the receiver by adaptive
 //! triangle quadrature, refined where the shadows' edges cross it.
 
-use crate::error::Error;
+use crate::error::{Argument, Error, LocatedError};
 use crate::math::Libm;
 use crate::occluded::point_to_polygon_occluded;
 use crate::occluded::{Occluders, point_to_polygon_occluded_by};
@@ -335,11 +335,12 @@ fn umbra<O: Occluders + ?Sized>(
     nr: Vec3,
     source: &[Vec3],
     occluders: &O,
-) -> Result<Option<u32>, Error> {
+) -> Result<Option<u32>, LocatedError> {
     let (lo, hi) = bounds(receiver, source);
     let mut found = None;
     let mut evaluations = 0_u32;
-    occluders.visit_near(lo, hi, |o| {
+    let mut located = None;
+    let visited = occluders.visit_near(lo, hi, |o| {
         let Ok(normal) = polygon_normal::<Libm>(o) else {
             return Ok(false);
         };
@@ -348,15 +349,34 @@ fn umbra<O: Occluders + ?Sized>(
         }
         for &x in receiver {
             evaluations = evaluations.saturating_add(2);
-            if !(point_to_polygon(x, nr, source)? > 0.0
-                && point_to_polygon_occluded(x, nr, source, &[o])? == 0.0)
-            {
-                return Ok(false);
+            let open = point_to_polygon(x, nr, source)
+                .map_err(|e| LocatedError::whole(e, Argument::Source));
+            let hidden = || {
+                point_to_polygon_occluded(x, nr, source, &[o]).map_err(|e| match e.argument {
+                    Argument::Occluders => {
+                        LocatedError::maybe_at(e.error, Argument::Occluders, occluders.index_of(o))
+                    }
+                    _ => LocatedError::whole(e.error, Argument::Source),
+                })
+            };
+            let covered = match open {
+                Ok(f) if f > 0.0 => hidden().map(|h| h == 0.0),
+                Ok(_) => Ok(false),
+                Err(e) => Err(e),
+            };
+            match covered {
+                Ok(true) => {}
+                Ok(false) => return Ok(false),
+                Err(e) => {
+                    located = Some(e);
+                    return Err(e.error);
+                }
             }
         }
         found = Some(evaluations);
         Ok(true)
-    })?;
+    });
+    visited.map_err(|e| located.unwrap_or(LocatedError::whole(e, Argument::Occluders)))?;
     Ok(found)
 }
 
@@ -383,7 +403,7 @@ fn feet<O: Occluders + ?Sized>(
     receiver: &[Vec3],
     nr: Vec3,
     occluders: &O,
-) -> Result<heapless::Vec<(Vec3, Vec3), FEET>, Error> {
+) -> Result<heapless::Vec<(Vec3, Vec3), FEET>, LocatedError> {
     let mut out: heapless::Vec<(Vec3, Vec3), FEET> = heapless::Vec::new();
     let Some(&r0) = receiver.first() else {
         return Ok(out);
@@ -396,7 +416,8 @@ fn feet<O: Occluders + ?Sized>(
         scale = scale.max((v - r0).max_abs());
     }
     let tol = scale * (1.0 / 1_048_576.0);
-    occluders.visit_near(lo, hi, |o| {
+    let mut culprit = None;
+    let visited = occluders.visit_near(lo, hi, |o| {
         let (mut below, mut above) = (f32::INFINITY, f32::NEG_INFINITY);
         for &v in o {
             let h = nr.dot(v - r0);
@@ -404,15 +425,20 @@ fn feet<O: Occluders + ?Sized>(
             above = above.max(h);
         }
         if below <= tol && above >= -tol && above - below > tol {
-            let k = polygon_normal::<Libm>(o)?;
-            if let Some(&o0) = o.first()
-                && k.cross(nr).max_abs() > 1.0 / 1024.0
-            {
-                out.push((k, o0)).map_err(|_| Error::ShadowCapacity)?;
+            let foot = polygon_normal::<Libm>(o).and_then(|k| match o.first() {
+                Some(&o0) if k.cross(nr).max_abs() > 1.0 / 1024.0 => {
+                    out.push((k, o0)).map_err(|_| Error::ShadowCapacity)
+                }
+                _ => Ok(()),
+            });
+            if let Err(e) = foot {
+                culprit = Some(occluders.index_of(o));
+                return Err(e);
             }
         }
         Ok(false)
-    })?;
+    });
+    visited.map_err(|e| LocatedError::maybe_at(e, Argument::Occluders, culprit.flatten()))?;
     Ok(out)
 }
 
@@ -445,7 +471,7 @@ pub fn polygon_to_polygon_occluded<P: AsRef<[Vec3]>>(
     receiver: &[Vec3],
     source: &[Vec3],
     occluders: &[P],
-) -> Result<f32, Error> {
+) -> Result<f32, LocatedError> {
     polygon_to_polygon_occluded_with(receiver, source, occluders, &Tolerance::DEFAULT)
         .map(|e| e.value)
 }
@@ -485,12 +511,22 @@ pub fn polygon_to_polygon_occluded<P: AsRef<[Vec3]>>(
 ///
 /// # Errors
 ///
-/// For the receiver, then the source: [`Error::TooFewVertices`],
-/// [`Error::NonFinite`], [`Error::ZeroArea`], [`Error::NonPlanar`];
-/// [`Error::InvalidTolerance`]; [`Error::SelfIntersecting`] for a
-/// non-convex receiver without an ear; [`Error::ShadowCapacity`] for a
-/// receiver of more than 32 vertices or from a point factor; the point
-/// factor's errors for the occluders.
+/// A [`LocatedError`] naming the argument. For the receiver
+/// ([`Argument::Receiver`]), then the source ([`Argument::Source`]):
+/// [`Error::TooFewVertices`], [`Error::NonFinite`], [`Error::ZeroArea`],
+/// [`Error::NonPlanar`]; [`Error::InvalidTolerance`]
+/// ([`Argument::Tolerance`]); then, for the occluders, the errors of
+/// [`point_to_polygon_occluded`](crate::point_to_polygon_occluded) at a
+/// receiver point, with the place it gives (the occluder `occluders[k]`,
+/// [`Argument::Occluders`] with the index from
+/// [`Occluders::index_of`], or the source); an occluder standing on the
+/// receiver with no plane ([`Error::ZeroArea`], [`Error::NonPlanar`]) or
+/// the 17th such (more than 16: [`Error::ShadowCapacity`]) names that
+/// occluder. The receiver's own triangulation names the receiver:
+/// [`Error::SelfIntersecting`] for a non-convex receiver without an ear,
+/// [`Error::ShadowCapacity`] for a receiver of more than 32 vertices or
+/// more root triangles than 128 (after the cuts along the occluders'
+/// feet and shadow lines).
 ///
 /// # Accuracy
 ///
@@ -502,14 +538,18 @@ pub fn polygon_to_polygon_occluded_with<O: Occluders + ?Sized>(
     source: &[Vec3],
     occluders: &O,
     tolerance: &Tolerance,
-) -> Result<Estimate, Error> {
-    let nr = polygon_normal::<Libm>(receiver)?;
-    polygon_normal::<Libm>(source)?;
+) -> Result<Estimate, LocatedError> {
+    let nr =
+        polygon_normal::<Libm>(receiver).map_err(|e| LocatedError::whole(e, Argument::Receiver))?;
+    polygon_normal::<Libm>(source).map_err(|e| LocatedError::whole(e, Argument::Source))?;
     if !(tolerance.relative > 0.0
         && tolerance.relative.is_finite()
         && tolerance.max_evaluations > 0)
     {
-        return Err(Error::InvalidTolerance);
+        return Err(LocatedError::whole(
+            Error::InvalidTolerance,
+            Argument::Tolerance,
+        ));
     }
     if crate::cull::pair_is_culled(receiver, source)? {
         return Ok(Estimate {
@@ -545,7 +585,15 @@ pub fn polygon_to_polygon_occluded_with<O: Occluders + ?Sized>(
             Ok(false)
         })
     };
+    // A point factor's error is located among the source and the
+    // occluders; the quadrature's own (the receiver's triangles) is the
+    // receiver's.
+    let mut located = None;
     integrate(receiver, nr, &cuts, tolerance, events, |x| {
-        point_to_polygon_occluded_by(x, nr, source, occluders)
+        point_to_polygon_occluded_by(x, nr, source, occluders).map_err(|e| {
+            located = Some(e);
+            e.error
+        })
     })
+    .map_err(|e| located.unwrap_or(LocatedError::whole(e, Argument::Receiver)))
 }

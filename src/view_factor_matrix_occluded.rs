@@ -85,9 +85,13 @@ pub fn view_factor_matrix_occluded<P: AsRef<[Vec3]>>(
 /// In this order: [`Error::MatrixSize`] unless `matrix.len() == N²`; the
 /// errors of [`polygon_normal`](crate::polygon_normal) for the first
 /// invalid polygon; [`Error::InvalidTolerance`]; then those of the pairs'
-/// quadratures (an occluder's own error, such as
-/// [`Error::ShadowCapacity`], located at the row). Every error is a
-/// [`LocatedError`] naming the polygon. On any error every entry of
+/// quadratures ([`polygon_to_polygon_occluded_with`] for the pair
+/// `(i, j)`), located at the polygon they name: the receiver
+/// `polygons[i]`, the source `polygons[j]`, the occluder `polygons[k]` or
+/// `extra[k]` ([`Argument::Extra`]: an extra occluder is checked only
+/// where it is in view), and the row `polygons[i]` for an error of the
+/// pair's tolerance or of the receiver's triangulation. Every error is a
+/// [`LocatedError`]. On any error every entry of
 /// `matrix` is set to `0.0`, as [`view_factor_rows`](crate::view_factor_rows)
 /// does: a failed call never leaves part of a result.
 pub fn view_factor_matrix_occluded_with<P: AsRef<[Vec3]>, Q: AsRef<[Vec3]>>(
@@ -142,14 +146,13 @@ fn fill<P: AsRef<[Vec3]>, Q: AsRef<[Vec3]>>(
                 continue;
             };
             let (receiver, source) = (receiver.as_ref(), source.as_ref());
-            if pair_is_culled(receiver, source)
-                .map_err(|e| LocatedError::at(e, Argument::Polygons, j))?
+            if pair_is_culled(receiver, source).map_err(|e| locate(e, n, i, j))?
                 || !has_occluder(polygons, extra, i, j)
             {
                 continue;
             }
             let e = pair(polygons, extra, i, j, receiver, source, tolerance)
-                .map_err(|e| LocatedError::at(e, Argument::Polygons, i))?;
+                .map_err(|e| locate(e, n, i, j))?;
             // F(j → i) = F(i → j) A_i / A_j (exact for the occluded
             // factor too: the same double integral).
             let ((ma, ea), (mb, eb)) = (area(receiver), area(source));
@@ -164,7 +167,7 @@ fn fill<P: AsRef<[Vec3]>, Q: AsRef<[Vec3]>>(
                 reciprocal
             } else {
                 let b = pair(polygons, extra, j, i, source, receiver, tolerance)
-                    .map_err(|e| LocatedError::at(e, Argument::Polygons, j))?;
+                    .map_err(|e| locate(e, n, j, i))?;
                 summary.evaluations = summary.evaluations.saturating_add(u64::from(b.evaluations));
                 b.value
             };
@@ -181,6 +184,19 @@ fn fill<P: AsRef<[Vec3]>, Q: AsRef<[Vec3]>>(
         }
     }
     Ok(summary)
+}
+
+/// An error of the pair `(i, j)` (receiver `i`, source `j`) among `n`
+/// polygons, located in the matrix's arguments: the receiver, the source,
+/// or the occluder (`polygons[k]`, or `extra[k − n]`); the row `i` where
+/// the pair's function named no polygon.
+fn locate(e: LocatedError, n: usize, i: usize, j: usize) -> LocatedError {
+    match (e.argument, e.index) {
+        (Argument::Source, _) => LocatedError::at(e.error, Argument::Polygons, j),
+        (Argument::Occluders, Some(k)) if k < n => LocatedError::at(e.error, Argument::Polygons, k),
+        (Argument::Occluders, Some(k)) => LocatedError::at(e.error, Argument::Extra, k - n),
+        _ => LocatedError::at(e.error, Argument::Polygons, i),
+    }
 }
 
 /// Whether any occluder (a polygon other than `i` and `j`, or an extra
@@ -212,7 +228,7 @@ fn pair<P: AsRef<[Vec3]>, Q: AsRef<[Vec3]>>(
     receiver: &[Vec3],
     source: &[Vec3],
     tolerance: &Tolerance,
-) -> Result<Estimate, Error> {
+) -> Result<Estimate, LocatedError> {
     let mut kept: heapless::Vec<u32, CANDIDATES> = heapless::Vec::new();
     let mut overflow = false;
     let n = polygons.len();
@@ -302,6 +318,13 @@ impl<P: AsRef<[Vec3]>, Q: AsRef<[Vec3]>> Occluders for Picked<'_, P, Q> {
             }
         }
         Ok(())
+    }
+    fn index_of(&self, occluder: &[Vec3]) -> Option<usize> {
+        self.polygons.index_of(occluder).or_else(|| {
+            self.extra
+                .index_of(occluder)
+                .map(|k| k.saturating_add(self.polygons.len()))
+        })
     }
 }
 

@@ -1,7 +1,7 @@
 //! The public API compiles from an outside crate with the signatures the
 //! crate promises (integration tests are outside crates).
 
-use formfactor::{Error, Vec3};
+use formfactor::{Error, LocatedError, Vec3};
 
 /// The clip's output type at capacity 8.
 type Clipped = Result<heapless::Vec<Vec3, 8>, Error>;
@@ -12,8 +12,9 @@ fn signatures_are_as_documented() {
     let _: fn(Vec3, Vec3, Vec3, Vec3, f32) -> Result<f32, Error> = formfactor::point_to_disk;
     let _: fn(Vec3, Vec3, &[Vec3]) -> Result<f32, Error> = formfactor::point_to_polygon;
     let _: fn(&[Vec3], Vec3, Vec3) -> Clipped = formfactor::clip_polygon::<8>;
-    let _: fn(&[Vec3], &[Vec3]) -> Result<bool, Error> = formfactor::is_wholly_behind;
-    let _: fn(&[Vec3], &[Vec3]) -> Result<bool, Error> = formfactor::pair_is_culled;
+    let _: fn(&[Vec3], &[Vec3]) -> Result<bool, LocatedError> = formfactor::is_wholly_behind;
+    let _: fn(&[Vec3], &[Vec3]) -> Result<bool, LocatedError> = formfactor::pair_is_culled;
+    let _: fn(&[Vec3], &[Vec3]) -> Result<f32, LocatedError> = formfactor::polygon_to_polygon;
     let _: fn(f32, f32) -> Result<f32, Error> = formfactor::with_visibility;
     let _: fn(f32) -> f32 = formfactor::projected_solid_angle;
     const V: Vec3 = Vec3::new(1.0, 2.0, 3.0);

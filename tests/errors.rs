@@ -2,9 +2,9 @@
 //! return it, next to the valid input that does not.
 
 use formfactor::{
-    Error, Unoccluded, Vec3, clip_polygon, is_wholly_behind, pair_is_culled, point_to_disk,
-    point_to_disk_visible, point_to_point, point_to_polygon, point_to_polygon_disks,
-    with_visibility,
+    Argument, Error, LocatedError, Unoccluded, Vec3, clip_polygon, is_wholly_behind,
+    pair_is_culled, point_to_disk, point_to_disk_visible, point_to_point, point_to_polygon,
+    point_to_polygon_disks, with_visibility,
 };
 
 const N: f32 = f32::NAN;
@@ -307,31 +307,48 @@ fn culling_errors() {
     let mut other = sq;
     other.reverse();
     assert!(is_wholly_behind(&sq, &other).is_ok());
+    let polygon = |error| Err(whole(error, Argument::Polygon));
+    let reference = |error| Err(whole(error, Argument::Reference));
     assert_eq!(
         is_wholly_behind(&sq[..2], &other),
-        Err(Error::TooFewVertices)
+        polygon(Error::TooFewVertices)
     );
     assert_eq!(
         is_wholly_behind(&sq, &other[..2]),
-        Err(Error::TooFewVertices)
+        reference(Error::TooFewVertices)
     );
     let mut nan = sq;
     nan[1].z = N;
-    assert_eq!(is_wholly_behind(&nan, &other), Err(Error::NonFinite));
-    assert_eq!(is_wholly_behind(&other, &nan), Err(Error::NonFinite));
+    assert_eq!(is_wholly_behind(&nan, &other), polygon(Error::NonFinite));
+    assert_eq!(is_wholly_behind(&other, &nan), reference(Error::NonFinite));
     let line = [
         Vec3::new(0.0, 0.0, 1.0),
         Vec3::new(1.0, 0.0, 1.0),
         Vec3::new(2.0, 0.0, 1.0),
     ];
-    assert_eq!(is_wholly_behind(&sq, &line), Err(Error::ZeroArea));
+    assert_eq!(is_wholly_behind(&sq, &line), reference(Error::ZeroArea));
     // The polygon tested need not be planar or have area; the reference must.
     assert!(is_wholly_behind(&line, &sq).is_ok());
     let mut bent = sq;
     bent[2].z += 0.01;
-    assert_eq!(is_wholly_behind(&other, &bent), Err(Error::NonPlanar));
-    assert_eq!(pair_is_culled(&sq, &line), Err(Error::ZeroArea));
-    assert_eq!(pair_is_culled(&line, &sq), Err(Error::ZeroArea));
+    assert_eq!(is_wholly_behind(&other, &bent), reference(Error::NonPlanar));
+    assert_eq!(
+        pair_is_culled(&sq, &line),
+        Err(whole(Error::ZeroArea, Argument::Source))
+    );
+    assert_eq!(
+        pair_is_culled(&line, &sq),
+        Err(whole(Error::ZeroArea, Argument::Receiver))
+    );
+}
+
+/// `error` in the whole of `argument`.
+fn whole(error: Error, argument: Argument) -> LocatedError {
+    LocatedError {
+        error,
+        argument,
+        index: None,
+    }
 }
 
 #[test]

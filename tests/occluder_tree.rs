@@ -8,8 +8,9 @@ mod common;
 
 use common::Rng;
 use formfactor::{
-    Error, Obstruction, OccluderTree, TreeNode, Vec3, point_to_polygon_disks,
-    point_to_polygon_occluded, point_to_polygon_occluded_by, segment_is_blocked,
+    Argument, Error, LocatedError, Obstruction, OccluderTree, TreeNode, Vec3,
+    point_to_polygon_disks, point_to_polygon_occluded, point_to_polygon_occluded_by,
+    segment_is_blocked,
 };
 
 fn plates(rng: &mut Rng, count: usize) -> Vec<[Vec3; 4]> {
@@ -59,7 +60,7 @@ fn the_tree_gives_the_slices_results() {
                 }
             }
             // The capacity can run out in one order and not in the other.
-            (Err(Error::ShadowCapacity), _) | (_, Err(Error::ShadowCapacity)) => capacity += 1,
+            (Err(e), _) | (_, Err(e)) if e.error == Error::ShadowCapacity => capacity += 1,
             other => panic!("{other:?} for {p:?}"),
         }
         let q = Vec3::new(
@@ -163,22 +164,34 @@ fn the_tree_refuses_bad_buffers_and_occluders() {
     let mut small = [TreeNode::EMPTY; 4];
     assert_eq!(
         OccluderTree::build(&occ, &mut small).err(),
-        Some(Error::LengthMismatch)
+        Some(LocatedError {
+            error: Error::LengthMismatch,
+            argument: Argument::Nodes,
+            index: None
+        })
     );
     let bad = [
-        vec![Vec3::ZERO, Vec3::X],
         vec![Vec3::ZERO, Vec3::X, Vec3::Y],
+        vec![Vec3::ZERO, Vec3::X],
     ];
     let mut nodes = [TreeNode::EMPTY; 3];
     assert_eq!(
         OccluderTree::build(&bad, &mut nodes).err(),
-        Some(Error::TooFewVertices)
+        Some(LocatedError {
+            error: Error::TooFewVertices,
+            argument: Argument::Occluders,
+            index: Some(1)
+        })
     );
     let nan = [vec![Vec3::ZERO, Vec3::new(f32::NAN, 0.0, 0.0), Vec3::Y]];
     let mut nodes = [TreeNode::EMPTY; 1];
     assert_eq!(
         OccluderTree::build(&nan, &mut nodes).err(),
-        Some(Error::NonFinite)
+        Some(LocatedError {
+            error: Error::NonFinite,
+            argument: Argument::Occluders,
+            index: Some(0)
+        })
     );
     let none: [[Vec3; 3]; 0] = [];
     let mut nodes: [TreeNode; 0] = [];

@@ -14,7 +14,9 @@ mod reference;
 
 use common::oracle::howell_corner;
 use common::{Rng, V3, frame, v32, v64};
-use formfactor::{Error, Vec3, point_to_polygon, point_to_polygon_occluded};
+use formfactor::{
+    Argument, Error, LocatedError, Vec3, point_to_polygon, point_to_polygon_occluded,
+};
 
 const SEED: u64 = 0x0CC1_0DED_2026_1224;
 
@@ -120,7 +122,7 @@ fn compare(stats: &mut Stats, p: Vec3, n: Vec3, src: &[Vec3], occ: &[Vec<Vec3>])
     let got = match point_to_polygon_occluded(p, n, src, occ) {
         Ok(f) => f,
         // Out of capacity: a typed error, counted and reported.
-        Err(Error::ShadowCapacity) => {
+        Err(e) if e.error == Error::ShadowCapacity => {
             stats.refused += 1;
             return;
         }
@@ -503,7 +505,7 @@ fn invalid_occluders_are_errors() {
     let two = [Vec3::ZERO, Vec3::X];
     assert_eq!(
         point_to_polygon_occluded(Vec3::ZERO, Vec3::Z, &src, &[&two[..]]),
-        Err(Error::TooFewVertices)
+        Err(occluder(Error::TooFewVertices, 0))
     );
     // A NaN in the box of the view: an error.
     let nan = [
@@ -513,7 +515,7 @@ fn invalid_occluders_are_errors() {
     ];
     assert_eq!(
         point_to_polygon_occluded(Vec3::ZERO, Vec3::Z, &src, &[&nan[..]]),
-        Err(Error::NonFinite)
+        Err(occluder(Error::NonFinite, 0))
     );
     // In view and collinear.
     let flat = [
@@ -523,12 +525,16 @@ fn invalid_occluders_are_errors() {
     ];
     assert_eq!(
         point_to_polygon_occluded(Vec3::ZERO, Vec3::Z, &src, &[&flat[..]]),
-        Err(Error::ZeroArea)
+        Err(occluder(Error::ZeroArea, 0))
     );
     // The source's own errors first.
     assert_eq!(
         point_to_polygon_occluded(Vec3::ZERO, Vec3::ZERO, &src, &[&flat[..]]),
-        Err(Error::ZeroNormal)
+        Err(LocatedError {
+            error: Error::ZeroNormal,
+            argument: Argument::ReceiverNormal,
+            index: None
+        })
     );
     // Too many pieces: a capacity error, never a wrong number.
     let mut combs: Vec<Vec<Vec3>> = Vec::new();
@@ -537,10 +543,20 @@ fn invalid_occluders_are_errors() {
         combs.push(panel(x, x + 0.01, -0.2, 0.2, 1.0));
         combs.push(panel(-0.2, 0.2, x, x + 0.01, 1.1));
     }
-    assert_eq!(
-        point_to_polygon_occluded(Vec3::ZERO, Vec3::Z, &src, &combs),
-        Err(Error::ShadowCapacity)
-    );
+    let e = point_to_polygon_occluded(Vec3::ZERO, Vec3::Z, &src, &combs).unwrap_err();
+    assert_eq!(e.error, Error::ShadowCapacity);
+    // Named at the occluder being taken when the pieces ran out.
+    assert_eq!(e.argument, Argument::Occluders);
+    assert!(e.index.is_some_and(|k| k < combs.len()), "{e:?}");
+}
+
+/// The error `error` at occluder `k`.
+fn occluder(error: Error, k: usize) -> LocatedError {
+    LocatedError {
+        error,
+        argument: Argument::Occluders,
+        index: Some(k),
+    }
 }
 
 #[test]

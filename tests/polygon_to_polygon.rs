@@ -12,7 +12,8 @@ use common::oracle::{V3, area2};
 use common::surface::{self, c11, c14, c41};
 use common::{Rng, frame, poly64, v32};
 use formfactor::{
-    Error, Tolerance, Vec3, polygon_to_polygon, polygon_to_polygon_in, polygon_to_polygon_with,
+    Argument, Error, LocatedError, Tolerance, Vec3, polygon_to_polygon, polygon_to_polygon_in,
+    polygon_to_polygon_with,
 };
 
 fn v(x: f32, y: f32, z: f32) -> Vec3 {
@@ -592,12 +593,27 @@ fn errors() {
         (&line, Error::ZeroArea),
         (&bent, Error::NonPlanar),
     ] {
-        assert_eq!(polygon_to_polygon(bad, &up), Err(want), "receiver {bad:?}");
-        assert_eq!(polygon_to_polygon(&good, bad), Err(want), "source {bad:?}");
+        let at = |argument| {
+            Err(LocatedError {
+                error: want,
+                argument,
+                index: None,
+            })
+        };
+        assert_eq!(
+            polygon_to_polygon(bad, &up),
+            at(Argument::Receiver),
+            "receiver {bad:?}"
+        );
+        assert_eq!(
+            polygon_to_polygon(&good, bad),
+            at(Argument::Source),
+            "source {bad:?}"
+        );
         // The receiver is checked first.
         assert_eq!(
             polygon_to_polygon(bad, &two),
-            Err(want),
+            at(Argument::Receiver),
             "receiver first {bad:?}"
         );
     }
@@ -610,7 +626,11 @@ fn errors() {
     ] {
         assert_eq!(
             polygon_to_polygon_with(&good, &up, &t),
-            Err(Error::InvalidTolerance),
+            Err(LocatedError {
+                error: Error::InvalidTolerance,
+                argument: Argument::Tolerance,
+                index: None
+            }),
             "{t:?}"
         );
     }

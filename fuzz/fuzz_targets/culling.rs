@@ -2,11 +2,13 @@
 //! of planar polygons valid by construction.
 //!
 //! Properties:
-//! - errors only as documented: `TooFewVertices` / `NonFinite` for either
-//!   polygon, `ZeroArea` / `NonPlanar` for the reference only, and then the
+//! - errors only as documented, naming the argument: `TooFewVertices` /
+//!   `NonFinite` for either polygon (`polygon` first), `ZeroArea` /
+//!   `NonPlanar` for the reference only, and then the
 //!   same plane error as `point_to_polygon` gives for that polygon;
 //!   `pair_is_culled` errs exactly when either direction does (its docs:
-//!   "those of `is_wholly_behind`, for both polygons as reference") and is
+//!   "those of `is_wholly_behind`, for both polygons as reference"), with
+//!   the first direction's error and the polygon it names, and is
 //!   otherwise the `or` of the two directions;
 //! - constructed pairs (`build_pose` twice, same scale) are always `Ok`:
 //!   `true` when every vertex of the polygon is behind the reference's
@@ -19,7 +21,9 @@
 //!   (the margin then also covers `A`'s grid non-planarity).
 #![no_main]
 
-use formfactor::{Error, Vec3, is_wholly_behind, pair_is_culled, point_to_polygon};
+use formfactor::{
+    Argument, LocatedError, Vec3, is_wholly_behind, pair_is_culled, point_to_polygon,
+};
 use formfactor_fuzz::{
     GRID, behind_by, build_pose, is_plane_error, newell_normal, pose_exponent, reach,
     some_in_front_by, vertex_list_error,
@@ -28,19 +32,21 @@ use libfuzzer_sys::fuzz_target;
 
 use formfactor_fuzz::inputs::CullingInput as Input;
 
-/// Checks `is_wholly_behind(polygon, reference)` against the docs.
-fn check_one(polygon: &[Vec3], reference: &[Vec3]) -> Result<bool, Error> {
+/// Checks `is_wholly_behind(polygon, reference)` against the docs, the
+/// argument named included.
+fn check_one(polygon: &[Vec3], reference: &[Vec3]) -> Result<bool, LocatedError> {
     let got = is_wholly_behind(polygon, reference);
     let ctx = format!("is_wholly_behind({polygon:?}, {reference:?}) = {got:?}");
-    let list_errors: Vec<Error> = [vertex_list_error(polygon), vertex_list_error(reference)]
-        .into_iter()
-        .flatten()
-        .collect();
-    if !list_errors.is_empty() {
+    // `polygon`'s list is checked first, then `reference`'s.
+    let list_error = vertex_list_error(polygon)
+        .map(|e| (e, Argument::Polygon))
+        .or_else(|| vertex_list_error(reference).map(|e| (e, Argument::Reference)));
+    if let Some((error, argument)) = list_error {
         let e = got.expect_err(&ctx);
-        assert!(
-            list_errors.contains(&e),
-            "{e:?} not in {list_errors:?}: {ctx}"
+        assert_eq!(
+            (e.error, e.argument, e.index),
+            (error, argument, None),
+            "{ctx}"
         );
         return got;
     }
@@ -49,22 +55,36 @@ fn check_one(polygon: &[Vec3], reference: &[Vec3]) -> Result<bool, Error> {
     match got {
         Ok(_) => assert!(plane.is_ok(), "point_to_polygon says {plane:?}: {ctx}"),
         Err(e) => {
-            assert!(is_plane_error(e), "{e:?} not justified: {ctx}");
-            assert_eq!(plane, Err(e), "point_to_polygon disagrees: {ctx}");
+            assert!(is_plane_error(e.error), "{e:?} not justified: {ctx}");
+            assert_eq!(e.argument, Argument::Reference, "{ctx}");
+            assert_eq!(plane, Err(e.error), "point_to_polygon disagrees: {ctx}");
         }
     }
     got
 }
 
-fn check_pair(a: &[Vec3], b: &[Vec3]) -> Result<bool, Error> {
-    let ab = check_one(a, b);
-    let ba = check_one(b, a);
+fn check_pair(a: &[Vec3], b: &[Vec3]) -> Result<bool, LocatedError> {
+    // The direction (a, b) names `a` as the polygon, (b, a) as the
+    // reference; `pair_is_culled(receiver: a, source: b)` names them so.
+    let named = |r: Result<bool, LocatedError>, polygon, reference| {
+        r.map_err(|e| LocatedError {
+            argument: if e.argument == Argument::Polygon {
+                polygon
+            } else {
+                reference
+            },
+            ..e
+        })
+    };
+    let ab = named(check_one(a, b), Argument::Receiver, Argument::Source);
+    let ba = named(check_one(b, a), Argument::Source, Argument::Receiver);
     let pair = pair_is_culled(a, b);
     let ctx = format!("pair_is_culled({a:?}, {b:?}) = {pair:?}, directions {ab:?}, {ba:?}");
     match (ab, ba) {
         (Ok(x), Ok(y)) => assert_eq!(pair, Ok(x || y), "{ctx}"),
         (Err(e), Ok(_)) | (Ok(_), Err(e)) => assert_eq!(pair, Err(e), "{ctx}"),
-        (Err(e1), Err(e2)) => assert!(pair == Err(e1) || pair == Err(e2), "{ctx}"),
+        // The direction (a, b) is evaluated first.
+        (Err(e1), Err(_)) => assert_eq!(pair, Err(e1), "{ctx}"),
     }
     pair
 }

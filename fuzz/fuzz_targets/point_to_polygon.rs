@@ -71,9 +71,11 @@ fn raw_checks(input: &Input) {
     }
     if let Err(e) = got {
         if is_plane_error(e) {
+            // A plane error is the reference's (a polygon without a
+            // plane can still be tested against another's).
             assert_eq!(
-                is_wholly_behind(poly, poly),
-                Err(e),
+                is_wholly_behind(poly, poly).map_err(|l| (l.error, l.argument)),
+                Err((e, formfactor::Argument::Reference)),
                 "culling disagrees: {ctx}"
             );
         }

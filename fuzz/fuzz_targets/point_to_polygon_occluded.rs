@@ -18,7 +18,9 @@
 //!   receiving plane) changes nothing, bit for bit.
 #![no_main]
 
-use formfactor::{Error, Vec3, point_to_polygon, point_to_polygon_occluded};
+use formfactor::{
+    Argument, Error, LocatedError, Vec3, point_to_polygon, point_to_polygon_occluded,
+};
 use formfactor_fuzz::occlusion::OccludedInput as Input;
 use formfactor_fuzz::{convex_occluder, is_form_factor, unit01, vec};
 use libfuzzer_sys::fuzz_target;
@@ -39,10 +41,35 @@ fn raw_checks(input: &Input) {
         assert!(is_form_factor(f), "{ctx}");
     }
     if let Err(e) = open {
-        assert_eq!(got, Err(e), "{ctx}");
+        // The receiver's and the source's own errors come first, named
+        // as one of the three inputs of the point factor.
+        let located = got.err();
+        assert_eq!(located.map(|l| l.error), Some(e), "{ctx}");
+        let argument = located.map(|l| l.argument);
+        assert!(
+            matches!(
+                argument,
+                Some(Argument::Source | Argument::Receiver | Argument::ReceiverNormal)
+            ),
+            "{ctx}"
+        );
+    } else if let Err(l) = got {
+        // With a valid receiver and source, an occluder or the visible
+        // pieces of the source are at fault.
+        assert!(
+            matches!(l.argument, Argument::Occluders | Argument::Source),
+            "{ctx}"
+        );
+        if l.argument == Argument::Occluders {
+            assert!(l.index.is_some_and(|k| k < occ.len()), "{ctx}");
+        }
     }
     if occ.is_empty() {
-        assert_eq!(got.map(f32::to_bits), open.map(f32::to_bits), "{ctx}");
+        assert_eq!(
+            got.map(f32::to_bits).map_err(|l| l.error),
+            open.map(f32::to_bits),
+            "{ctx}"
+        );
     }
 }
 
@@ -59,13 +86,13 @@ fn scene_checks(input: &Input) {
     let n = Vec3::new(fr(2) - 0.5, fr(3) - 0.5, 1.0);
     let o1 = convex_occluder(&s[4..12]);
     let o2 = convex_occluder(&s[12..20]);
-    let ok = |r: Result<f32, Error>| -> Option<f32> {
+    let ok = |r: Result<f32, LocatedError>| -> Option<f32> {
         match r {
             Ok(f) => {
                 assert!(is_form_factor(f), "{r:?}");
                 Some(f)
             }
-            Err(Error::ShadowCapacity) => None,
+            Err(e) if e.error == Error::ShadowCapacity => None,
             Err(e) => panic!("{e:?} for {p:?} {n:?} {o1:?} {o2:?}"),
         }
     };

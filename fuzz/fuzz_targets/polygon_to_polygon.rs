@@ -25,7 +25,7 @@
 #![no_main]
 
 use arbitrary::Arbitrary;
-use formfactor::{Error, Tolerance, Vec3, polygon_to_polygon_with};
+use formfactor::{Argument, Error, Tolerance, Vec3, polygon_to_polygon_with};
 use formfactor_fuzz::{
     V3, direction, finding_12, frame, range, tolerate_known_findings, vec, vertex_list_error,
 };
@@ -62,16 +62,27 @@ fn check_raw(r: &[Vec3], s: &[Vec3], t: &Tolerance) {
             assert!(e.evaluations <= BUDGET.max(35), "{e:?}");
             assert!(e.error <= e.value.max(1.0 - e.value), "{e:?}");
         }
-        Err(e) => {
+        Err(located) => {
+            let e = located.error;
             let allowed = [
                 Error::TooFewVertices,
                 Error::NonFinite,
                 Error::ZeroArea,
                 Error::NonPlanar,
             ];
-            assert!(allowed.contains(&e), "{e:?} for {r:?} {s:?}");
+            assert!(allowed.contains(&e), "{located:?} for {r:?} {s:?}");
             if let Some(list) = vertex_list_error(r) {
                 assert_eq!(e, list, "receiver's list error first");
+                assert_eq!(located.argument, Argument::Receiver);
+            }
+            // The polygon named is the invalid one: paired with itself
+            // (culled when valid) the receiver fails alone exactly when
+            // it was named.
+            let receiver_alone = polygon_to_polygon_with(r, r, t);
+            match located.argument {
+                Argument::Receiver => assert_eq!(receiver_alone.err(), Some(located)),
+                Argument::Source => assert!(receiver_alone.is_ok(), "{located:?} for {r:?}"),
+                _ => panic!("{located:?} names neither polygon"),
             }
         }
     }
@@ -84,7 +95,8 @@ fn convex(c: V3, m: V3, size: f64, k: usize, phase: f64) -> Vec<V3> {
     (0..k)
         .map(|i| {
             let a = phase + core::f64::consts::TAU * i as f64 / k as f64;
-            c.add(u.scale(size * a.cos())).add(w.scale(0.7 * size * a.sin()))
+            c.add(u.scale(size * a.cos()))
+                .add(w.scale(0.7 * size * a.sin()))
         })
         .collect()
 }
@@ -112,7 +124,12 @@ fn close_plates(p: &[u32; 16]) -> (Vec<Vec3>, Vec<Vec3>, f64) {
     let (w2, l2) = (f(p[6], 0.2, 2.0), f(p[7], 0.2, 2.0));
     let g = w1 * 10f32.powf(-f(p[8], 1.0, 6.0));
     let v = |x: f32, y: f32, z: f32| Vec3::new(x, y, z);
-    let r = vec![v(0.0, 0.0, 0.0), v(w1, 0.0, 0.0), v(w1, l1, 0.0), v(0.0, l1, 0.0)];
+    let r = vec![
+        v(0.0, 0.0, 0.0),
+        v(w1, 0.0, 0.0),
+        v(w1, l1, 0.0),
+        v(0.0, l1, 0.0),
+    ];
     let (x1, y1) = (x0 + w2, y0 + l2);
     let s = vec![v(x0, y0, g), v(x0, y1, g), v(x1, y1, g), v(x1, y0, g)];
     let d = |a: f32| f64::from(a);
@@ -212,7 +229,13 @@ fn constructed(input: &Input) -> (Vec<Vec3>, Vec<Vec3>) {
     let nr = direction([p[2], p[3], p[4]]);
     let dir = nr.add(direction([p[5], p[6], p[7]]).scale(0.7)).unit();
     let dist = range(p[8], 0.3, 5.0);
-    let r = convex(V3::default(), nr, range(p[9], 0.2, 2.0), k1, range(p[10], 0.0, 6.3));
+    let r = convex(
+        V3::default(),
+        nr,
+        range(p[9], 0.2, 2.0),
+        k1,
+        range(p[10], 0.0, 6.3),
+    );
     let ns = dir
         .scale(-1.0)
         .add(direction([p[11], p[12], p[13]]).scale(0.7))

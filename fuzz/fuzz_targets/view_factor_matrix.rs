@@ -89,7 +89,10 @@ fuzz_target!(|input: Input| {
     );
 
     // A range of rows, with a hook.
-    let (r0, r1) = (usize::from(input.rows[0]) % (n + 2), usize::from(input.rows[1]) % (n + 2));
+    let (r0, r1) = (
+        usize::from(input.rows[0]) % (n + 2),
+        usize::from(input.rows[1]) % (n + 2),
+    );
     let vis = f32::from_bits(input.hook);
     let mut part = vec![-1.0_f32; n * n];
     let got = view_factor_rows(&polys, r0..r1, &mut part, &t, |_, _| vis);

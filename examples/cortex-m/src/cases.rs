@@ -281,17 +281,17 @@ pub mod call {
         projected_solid_angle, view_factor_rows, with_visibility,
     };
 
-    fn value(r: Result<f32, Error>) -> Outcome {
+    fn value<E: Into<Error>>(r: Result<f32, E>) -> Outcome {
         match r {
             Ok(x) => Outcome::Value(x),
-            Err(e) => Outcome::Err(e),
+            Err(e) => Outcome::Err(e.into()),
         }
     }
 
-    fn boolean(r: Result<bool, Error>) -> Outcome {
+    fn boolean<E: Into<Error>>(r: Result<bool, E>) -> Outcome {
         match r {
             Ok(x) => Outcome::Bool(x),
-            Err(e) => Outcome::Err(e),
+            Err(e) => Outcome::Err(e.into()),
         }
     }
 

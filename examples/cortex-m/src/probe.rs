@@ -255,7 +255,7 @@ pub fn exercise<const EMPTY: bool>() {
                 sink(e.error.to_bits());
                 sink(e.evaluations);
             }
-            Err(e) => sink(crate::cases::error_code(e)),
+            Err(e) => sink(crate::cases::error_code(e.error)),
         }
     }
     if !EMPTY && const { on("view_factor_rows") } {

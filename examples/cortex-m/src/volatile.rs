@@ -22,19 +22,19 @@ pub fn sink(w: u32) {
 
 /// Keeps a numeric result (or its error) alive.
 #[inline(always)]
-pub fn sink_result(r: Result<f32, Error>) {
+pub fn sink_result<E: Into<Error>>(r: Result<f32, E>) {
     match r {
         Ok(x) => sink(x.to_bits()),
-        Err(e) => sink(crate::cases::error_code(e)),
+        Err(e) => sink(crate::cases::error_code(e.into())),
     }
 }
 
 /// Keeps a yes/no result (or its error) alive.
 #[inline(always)]
-pub fn sink_bool(r: Result<bool, Error>) {
+pub fn sink_bool<E: Into<Error>>(r: Result<bool, E>) {
     match r {
         Ok(x) => sink(u32::from(x)),
-        Err(e) => sink(crate::cases::error_code(e)),
+        Err(e) => sink(crate::cases::error_code(e.into())),
     }
 }
 
