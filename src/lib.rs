@@ -214,6 +214,7 @@ mod polygon_to_polygon_occluded;
 mod region;
 mod scale;
 mod segment;
+mod simplicity_sweep;
 #[cfg(all(target_arch = "arm", not(target_abi = "eabihf")))]
 mod soft_sqrt;
 mod triangle_rule;
@@ -239,7 +240,7 @@ pub use point_to_disk_exact::point_to_disk_exact;
 pub use point_to_point::point_to_point;
 pub use point_to_polygon::point_to_polygon;
 pub use point_to_polygon_many::point_to_polygon_many;
-pub use polygon_normal::polygon_normal;
+pub use polygon_normal::{POLYGON_NORMAL_WORDS, polygon_normal, polygon_normal_in};
 pub use polygon_to_polygon::{
     Estimate, LEAF_CAPACITY, Tolerance, polygon_to_polygon, polygon_to_polygon_in,
     polygon_to_polygon_with,

@@ -6,6 +6,7 @@ use crate::error::Error;
 use crate::math::Libm;
 use crate::plane;
 use crate::scale::{exponent_of, mul_pow2, normal_pow2};
+use crate::simplicity_sweep::{Sweep, WORDS_PER_VERTEX, sweep};
 use crate::vec3::Vec3;
 
 /// The unit normal of a polygon's front (its emitting side), after checking
@@ -93,6 +94,80 @@ pub fn polygon_normal(vertices: &[Vec3]) -> Result<Vec3, Error> {
         Err(Error::SelfIntersecting)
     }
 }
+
+/// [`polygon_normal`] with its simplicity test as a plane sweep in
+/// caller memory: `O(n log n)` in the worst case, where
+/// [`polygon_normal`]'s grows to `n²` on spirals and nested strips.
+///
+/// `scratch` holds [`POLYGON_NORMAL_WORDS`] `u32` words per vertex (5 `n`,
+/// 20 bytes a vertex: 2 MB for 10⁵ vertices); its contents on entry do not
+/// matter and on return are unspecified.
+///
+/// # Errors
+///
+/// Those of [`polygon_normal`], in its order, and the same decision:
+/// [`Error::SelfIntersecting`] exactly where [`polygon_normal`] gives it.
+/// [`Error::LengthMismatch`] when `scratch` is shorter than
+/// [`POLYGON_NORMAL_WORDS`]` · vertices.len()` (checked after the vertices,
+/// so an invalid polygon reports its own error first).
+///
+/// # Cost
+///
+/// The validation is linear in the vertex count `n`. The sweep sorts the
+/// `2 n` endpoints (core's unstable sort, `O(n log n)` in the worst case)
+/// and keeps the edges crossing the sweep line in a balanced (AVL) tree in
+/// `scratch`: each of the `2 n` events costs `O(log n)` comparisons, each
+/// one orientation test and at most one `segments_meet` test of two
+/// edges. So the worst case is `O(n log n)`, for every shape; no
+/// allocation, recursion `O(log n)` deep (at most 1.44 log₂ n + 2 frames).
+/// One exception keeps the decision exact: where the order of two edges
+/// that are not neighbours along the sweep line is within the rounding of
+/// the orientation tests without their meeting (a near-contact of about
+/// `1e-7` of the coordinates), the tree's order is not trusted and the
+/// decision is [`polygon_normal`]'s own test (its cost). Measured on 10⁵
+/// vertices, against [`polygon_normal`] in the same run, in
+/// `docs/many_vertices.md` (`cargo test --release --test simplicity
+/// sweep -- --nocapture`).
+///
+/// # Example
+///
+/// ```
+/// use formfactor::{polygon_normal, polygon_normal_in, Vec3, POLYGON_NORMAL_WORDS};
+/// let n = 1000;
+/// let circle: Vec<Vec3> = (0..n)
+///     .map(|k| {
+///         let t = core::f32::consts::TAU * k as f32 / n as f32;
+///         Vec3::new(t.cos(), t.sin(), 0.0)
+///     })
+///     .collect();
+/// let mut scratch = vec![0_u32; POLYGON_NORMAL_WORDS * n];
+/// assert_eq!(polygon_normal_in(&circle, &mut scratch)?, polygon_normal(&circle)?);
+/// # Ok::<(), formfactor::Error>(())
+/// ```
+pub fn polygon_normal_in(vertices: &[Vec3], scratch: &mut [u32]) -> Result<Vec3, Error> {
+    let m = plane::polygon_normal::<Libm>(vertices)?;
+    let n = vertices.len();
+    if n.checked_mul(POLYGON_NORMAL_WORDS)
+        .is_none_or(|words| scratch.len() < words)
+    {
+        return Err(Error::LengthMismatch);
+    }
+    let outline = Outline::new(vertices, m);
+    let simple = match sweep(&outline, n, scratch) {
+        Sweep::Simple => true,
+        Sweep::Meets => false,
+        Sweep::Undecided => is_simple(vertices, m),
+    };
+    if simple {
+        Ok(m)
+    } else {
+        Err(Error::SelfIntersecting)
+    }
+}
+
+/// The `u32` words of scratch per vertex that [`polygon_normal_in`] needs:
+/// 5 (two endpoint events and a tree node of three words per edge).
+pub const POLYGON_NORMAL_WORDS: usize = WORDS_PER_VERTEX;
 
 /// Whether no two edges meet except neighbours at their shared vertex,
 /// in the plane coordinates that drop `m`'s largest component.
@@ -192,7 +267,7 @@ impl Run {
 /// exactly by a power of two where their magnitude calls for it, so that
 /// no product of two differences overflows or underflows at any scale of
 /// the input.
-struct Outline<'a> {
+pub(crate) struct Outline<'a> {
     vertices: &'a [Vec3],
     /// Which coordinate is dropped: 0 (x), 1 (y) or 2 (z).
     drop: u8,
@@ -227,7 +302,7 @@ struct Extent {
 
 impl Outline<'_> {
     /// Drops the largest component of `m`.
-    fn new(vertices: &[Vec3], m: Vec3) -> Outline<'_> {
+    pub(crate) fn new(vertices: &[Vec3], m: Vec3) -> Outline<'_> {
         let (ax, ay, az) = (m.x.abs(), m.y.abs(), m.z.abs());
         let drop = if az >= ax && az >= ay {
             2
@@ -253,7 +328,7 @@ impl Outline<'_> {
     }
 
     /// Vertex `i` (for `i < 2n`: `i − n` from `n` on), projected.
-    fn point(&self, i: usize) -> (f32, f32) {
+    pub(crate) fn point(&self, i: usize) -> (f32, f32) {
         let n = self.vertices.len();
         let i = if i >= n { i - n } else { i };
         let v = self.vertices.get(i).copied().unwrap_or(Vec3::ZERO);
@@ -271,7 +346,7 @@ impl Outline<'_> {
 
     /// Whether edges `i` and `j` (from vertex `i` to `i + 1`) are
     /// neighbours: they share a vertex by construction.
-    fn neighbours(&self, i: usize, j: usize) -> bool {
+    pub(crate) fn neighbours(&self, i: usize, j: usize) -> bool {
         let n = self.vertices.len();
         let (lo, hi) = if i < j { (i, j) } else { (j, i) };
         hi - lo == 1 || (lo == 0 && hi + 1 == n)
@@ -434,7 +509,7 @@ impl Outline<'_> {
 
 /// The sign of the turn `a → b → c`: 1, −1, or 0 when the `f32`
 /// determinant is within its rounding bound.
-fn orientation(a: (f32, f32), b: (f32, f32), c: (f32, f32)) -> i8 {
+pub(crate) fn orientation(a: (f32, f32), b: (f32, f32), c: (f32, f32)) -> i8 {
     let (ux, uy) = (b.0 - a.0, b.1 - a.1);
     let (vx, vy) = (c.0 - a.0, c.1 - a.1);
     let (p, q) = (ux * vy, uy * vx);
@@ -452,7 +527,7 @@ fn orientation(a: (f32, f32), b: (f32, f32), c: (f32, f32)) -> i8 {
 }
 
 /// For collinear `a, b, c`: whether `c` lies back over the edge `a → b`.
-fn folds_back(a: (f32, f32), b: (f32, f32), c: (f32, f32)) -> bool {
+pub(crate) fn folds_back(a: (f32, f32), b: (f32, f32), c: (f32, f32)) -> bool {
     let (ux, uy) = (b.0 - a.0, b.1 - a.1);
     let (wx, wy) = (c.0 - b.0, c.1 - b.1);
     ux * wx + uy * wy < 0.0
@@ -460,7 +535,7 @@ fn folds_back(a: (f32, f32), b: (f32, f32), c: (f32, f32)) -> bool {
 
 /// Whether the closed segments `ab` and `cd` meet (cross, touch, or
 /// overlap), with touching decided within rounding.
-fn segments_meet(a: (f32, f32), b: (f32, f32), c: (f32, f32), d: (f32, f32)) -> bool {
+pub(crate) fn segments_meet(a: (f32, f32), b: (f32, f32), c: (f32, f32), d: (f32, f32)) -> bool {
     let (o1, o2) = (orientation(a, b, c), orientation(a, b, d));
     let (o3, o4) = (orientation(c, d, a), orientation(c, d, b));
     if o1 * o2 < 0 && o3 * o4 < 0 {

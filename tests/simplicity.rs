@@ -10,7 +10,7 @@
 mod common;
 
 use common::Rng;
-use formfactor::{Error, Vec3, polygon_normal};
+use formfactor::{Error, POLYGON_NORMAL_WORDS, Vec3, polygon_normal, polygon_normal_in};
 use std::f64::consts::PI;
 use std::time::Instant;
 
@@ -64,6 +64,16 @@ fn simple_exact(p: &[P]) -> bool {
     true
 }
 
+/// `polygon_normal`, checked against `polygon_normal_in` (the sweep) on
+/// the same polygon: the same result, error or normal.
+fn both(p: &[Vec3]) -> Result<Vec3, Error> {
+    let got = polygon_normal(p);
+    let mut scratch = vec![0_u32; POLYGON_NORMAL_WORDS * p.len()];
+    let swept = polygon_normal_in(p, &mut scratch);
+    assert_eq!(swept, got, "sweep disagrees on {p:?}");
+    got
+}
+
 fn to_vec3(p: &[P]) -> Vec<Vec3> {
     p.iter()
         .map(|&(x, y)| Vec3::new(x as f32, y as f32, 3.0))
@@ -93,7 +103,7 @@ fn agrees_with_the_exact_oracle_on_random_integer_polygons() {
                 )
             })
             .collect();
-        let got = polygon_normal(&to_vec3(&p));
+        let got = both(&to_vec3(&p));
         match got {
             Ok(_) | Err(Error::SelfIntersecting) => {
                 let want = simple_exact(&p);
@@ -138,7 +148,7 @@ fn agrees_with_the_exact_oracle_on_perturbed_simple_polygons() {
                 (rng.range(-1000.0, 1000.0)) as i64,
             );
         }
-        let got = polygon_normal(&to_vec3(&p));
+        let got = both(&to_vec3(&p));
         if matches!(got, Ok(_) | Err(Error::SelfIntersecting)) {
             let want = simple_exact(&p);
             assert_eq!(got.is_ok(), want, "case {case}: {p:?}: {got:?}");
@@ -313,7 +323,7 @@ fn the_decision_does_not_depend_on_where_the_vertex_list_starts() {
                 Vec3::new(ulps(x), ulps(y), 0.25)
             })
             .collect();
-        let first = polygon_normal(&p);
+        let first = both(&p);
         if !matches!(first, Ok(_) | Err(Error::SelfIntersecting)) {
             continue;
         }
@@ -325,7 +335,7 @@ fn the_decision_does_not_depend_on_where_the_vertex_list_starts() {
         for k in 1..n {
             let mut q = p.clone();
             q.rotate_left(k);
-            let got = polygon_normal(&q);
+            let got = both(&q);
             assert_eq!(got.is_ok(), first.is_ok(), "case {case}, start {k}: {p:?}");
         }
     }
@@ -349,11 +359,111 @@ fn extreme_scales_are_decided_as_at_unit_scale() {
                 .map(|v| Vec3::new(v.x * scale, v.y * scale, 0.5))
                 .collect()
         };
-        assert!(polygon_normal(&s(&base)).is_ok(), "scale {scale}");
+        assert!(both(&s(&base)).is_ok(), "scale {scale}");
         assert_eq!(
-            polygon_normal(&s(&crossed)),
+            both(&s(&crossed)),
             Err(Error::SelfIntersecting),
             "scale {scale}"
         );
     }
+}
+
+#[test]
+fn the_sweep_needs_its_scratch() {
+    let square = ngon(4, None);
+    let mut short = vec![0_u32; POLYGON_NORMAL_WORDS * 4 - 1];
+    assert_eq!(
+        polygon_normal_in(&square, &mut short),
+        Err(Error::LengthMismatch)
+    );
+    // The polygon's own error first.
+    assert_eq!(
+        polygon_normal_in(&square[..2], &mut short),
+        Err(Error::TooFewVertices)
+    );
+    let mut enough = vec![7_u32; POLYGON_NORMAL_WORDS * 4];
+    assert_eq!(polygon_normal_in(&square, &mut enough), Ok(Vec3::Z));
+}
+
+/// Both tests on one polygon: their times, and the decision checked.
+fn timed_both(name: &str, poly: &[Vec3], want_simple: bool) -> (f64, f64) {
+    let start = Instant::now();
+    let runs = polygon_normal(poly);
+    let t_runs = start.elapsed().as_secs_f64();
+    let mut scratch = vec![0_u32; POLYGON_NORMAL_WORDS * poly.len()];
+    let start = Instant::now();
+    let swept = polygon_normal_in(poly, &mut scratch);
+    let t_sweep = start.elapsed().as_secs_f64();
+    println!(
+        "{name:>34}, {:>6} vertices: polygon_normal {:>9.2} ms, polygon_normal_in {:>7.2} ms",
+        poly.len(),
+        t_runs * 1e3,
+        t_sweep * 1e3,
+    );
+    assert_eq!(runs.is_ok(), want_simple, "{name}: {runs:?}");
+    assert_eq!(swept, runs, "{name}");
+    (t_runs, t_sweep)
+}
+
+#[test]
+fn the_sweep_is_n_log_n_on_every_shape() {
+    let n = if cfg!(debug_assertions) {
+        2_000
+    } else {
+        100_000
+    };
+    let mut worst_sweep = 0.0_f64;
+    let mut crossed = ngon(n, None);
+    if let Some(last) = crossed.last_mut() {
+        *last = Vec3::new(-1.5, 0.0, 0.5);
+    }
+    let cases: Vec<(String, Vec<Vec3>, bool)> = vec![
+        ("regular polygon".into(), ngon(n, None), true),
+        (
+            "star of 100 spikes".into(),
+            subdivided_star(100, n / 200),
+            true,
+        ),
+        ("gear".into(), gear(n / 50, 50), true),
+        ("zigzag star".into(), ngon(n, Some(0.8)), true),
+        ("spiral strip of 20 turns".into(), spiral(n, 20.0), true),
+        ("spiral strip of 100 turns".into(), spiral(n, 100.0), true),
+        ("spiral strip of 500 turns".into(), spiral(n, 500.0), true),
+        ("regular polygon, one vertex across".into(), crossed, false),
+    ];
+    for (name, poly, want) in &cases {
+        let (_, sweep) = timed_both(name, poly, *want);
+        worst_sweep = worst_sweep.max(sweep);
+    }
+    // Sorting and a balanced tree: no shape is slow (under 0.1 s each on
+    // the shared 2-core host; 1 s allowed).
+    if !cfg!(debug_assertions) {
+        assert!(worst_sweep < 1.0, "worst sweep {worst_sweep} s");
+    }
+}
+
+#[test]
+fn a_near_contact_within_rounding_is_decided_as_by_polygon_normal() {
+    // A notch from the top whose tip comes within 1e-38 of the bottom
+    // edge: not touching for either test (the tip is outside the bottom
+    // edge's closed box), but within the rounding of the orientation
+    // test, where the sweep does not trust its order and hands over to
+    // the pairwise test.
+    let tip = 1e-38_f32;
+    // The notch's two edges both start at the tip in the sweep's order,
+    // so that each is compared with the bottom edge there.
+    let notch = [
+        Vec3::new(0.0, 0.0, 1.0),
+        Vec3::new(1.0, 0.0, 1.0),
+        Vec3::new(1.0, 2.0, 1.0),
+        Vec3::new(0.8, 2.0, 1.0),
+        Vec3::new(0.5, tip, 1.0),
+        Vec3::new(0.6, 2.0, 1.0),
+        Vec3::new(0.0, 2.0, 1.0),
+    ];
+    assert_eq!(both(&notch), Ok(Vec3::Z));
+    // The tip on the edge: touching for both.
+    let mut touching = notch;
+    touching[4].y = 0.0;
+    assert_eq!(both(&touching), Err(Error::SelfIntersecting));
 }
