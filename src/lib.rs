@@ -29,6 +29,7 @@
 //! | [`is_wholly_behind`], [`pair_is_culled`] | whether a pair of one-sided polygons can be skipped |
 //! | [`with_visibility`] | an unoccluded form factor scaled by a coarse visibility estimate |
 //! | [`polygon_normal`] | a polygon's front normal, after every check including simplicity (the checked way in) |
+//! | [`polygon_normal_in`] | the same with its simplicity test in caller scratch, `O(n log n)` for every shape |
 //! | [`reverse_winding`] | turns a set of polygons over in place (a mesh exported with its fronts out of the solid) |
 //!
 //! # Conventions

@@ -43,19 +43,27 @@ use crate::vec3::Vec3;
 /// compares two runs edge by edge only where their vertices' extents
 /// overlap along `x`, `y`, and both runs' chords and chord normals; each
 /// pair of edges is tested at most once, by the same orientation tests as
-/// every pair would be. Where stretches of consecutive edges are thin or
+/// every pair would be. Exactly, in the worst case: `n` fold tests, at
+/// most `n (n − 3) / 2` tests of a pair of edges (four orientation tests
+/// each), and fewer than `n²` vertex projections (onto six axes each) for
+/// the extents of the pairs of runs compared (at most `(n / 8 2ʲ)²` pairs
+/// of runs of `8 · 2ʲ` edges, each projecting its `16 · 2ʲ + 2` vertices,
+/// and as many of mixed levels): `Θ(n²)`, reached where every run lies
+/// beside every other. Where stretches of consecutive edges are thin or
 /// compact (tessellated curves, stars, gears, CAD outlines) each run
-/// overlaps a bounded number of others at every level, and the cost grows
-/// as `n log n`; where stretches lie beside many others it grows with
-/// their number (a spiral strip of `t` turns: about `t n`), up to the
-/// `n (n − 3) / 2` pairs of the worst case. No allocation: a fixed stack
-/// of 48 pairs of runs (768 bytes on 32-bit targets). Measured on 10⁵
+/// overlaps a bounded number of others at every level, and the cost
+/// grows as `n log n`; where stretches lie beside many others it grows
+/// with their number (a spiral strip of `t` turns: about `t n`). No
+/// allocation: a fixed stack of 48 pairs of runs (768 bytes on 32-bit
+/// targets). For a bound of `O(n log n)` on every shape, pass scratch
+/// memory to [`polygon_normal_in`] (20 bytes a vertex). Measured on 10⁵
 /// vertices (`cargo test --release --test simplicity -- --nocapture`, a
-/// shared 2-core x86-64 host): a regular polygon, a 100-spike star with
-/// subdivided sides, a gear of 2000 teeth and a zigzag star of 50 000
-/// spikes each 0.04–0.07 s, a spiral strip of 20 turns 0.3–0.4 s (testing
-/// every pair took 34 s on the regular polygon, 139 s on the same loaded
-/// host).
+/// shared 2-core x86-64 host; `docs/many_vertices.md` has the table): a
+/// regular polygon, a 100-spike star with subdivided sides, a gear of 2000
+/// teeth and a zigzag star of 50 000 spikes each 0.04–0.16 s; spiral
+/// strips of 20, 100 and 500 turns 0.46 s, 2.6 s and 13.5 s (the sweep of
+/// [`polygon_normal_in`]: 0.26, 0.37, 0.40 s); testing every pair took
+/// 34 s on the regular polygon, 139 s on the same loaded host.
 ///
 /// The form factors do not run this check on every call: with the
 /// validation it repeats it costs 1.22 of a
@@ -97,7 +105,8 @@ pub fn polygon_normal(vertices: &[Vec3]) -> Result<Vec3, Error> {
 
 /// [`polygon_normal`] with its simplicity test as a plane sweep in
 /// caller memory: `O(n log n)` in the worst case, where
-/// [`polygon_normal`]'s grows to `n²` on spirals and nested strips.
+/// [`polygon_normal`]'s grows with the stretches of edges that lie side
+/// by side (a spiral strip of `t` turns: about `t n`), up to `n²`.
 ///
 /// `scratch` holds [`POLYGON_NORMAL_WORDS`] `u32` words per vertex (5 `n`,
 /// 20 bytes a vertex: 2 MB for 10⁵ vertices); its contents on entry do not
@@ -105,8 +114,21 @@ pub fn polygon_normal(vertices: &[Vec3]) -> Result<Vec3, Error> {
 ///
 /// # Errors
 ///
-/// Those of [`polygon_normal`], in its order, and the same decision:
-/// [`Error::SelfIntersecting`] exactly where [`polygon_normal`] gives it.
+/// Those of [`polygon_normal`], in its order, with
+/// [`Error::SelfIntersecting`] for the same contacts: the pairs of edges
+/// the sweep compares are tested by the same `f32` orientation tests, and
+/// two edges that are not neighbours and meet (cross, or touch within
+/// rounding) are adjacent along the sweep line at or before their first
+/// common point in the sweep's `(x, y)` order, so the sweep compares them (an edge of zero length, whose
+/// neighbours meet at its point, is refused up front, as by the pairwise
+/// test). Where the order of two edges along the sweep line is within
+/// rounding without their meeting (an endpoint within about `1e-7` of the
+/// coordinates of another edge's line), the order is not trusted and
+/// [`polygon_normal`]'s own test decides. Checked on every polygon of
+/// `tests/simplicity.rs` against [`polygon_normal`] (200 000 random
+/// polygons on small integer grids, where both are exact, 20 000 perturbed
+/// stars, 3 000 polygons with contacts and near-contacts moved by a few
+/// ulp, at every start vertex, at scales from `1e-30` to `3e38`).
 /// [`Error::LengthMismatch`] when `scratch` is shorter than
 /// [`POLYGON_NORMAL_WORDS`]` · vertices.len()` (checked after the vertices,
 /// so an invalid polygon reports its own error first).
@@ -116,18 +138,19 @@ pub fn polygon_normal(vertices: &[Vec3]) -> Result<Vec3, Error> {
 /// The validation is linear in the vertex count `n`. The sweep sorts the
 /// `2 n` endpoints (core's unstable sort, `O(n log n)` in the worst case)
 /// and keeps the edges crossing the sweep line in a balanced (AVL) tree in
-/// `scratch`: each of the `2 n` events costs `O(log n)` comparisons, each
-/// one orientation test and at most one `segments_meet` test of two
-/// edges. So the worst case is `O(n log n)`, for every shape; no
-/// allocation, recursion `O(log n)` deep (at most 1.44 log₂ n + 2 frames).
-/// One exception keeps the decision exact: where the order of two edges
-/// that are not neighbours along the sweep line is within the rounding of
-/// the orientation tests without their meeting (a near-contact of about
-/// `1e-7` of the coordinates), the tree's order is not trusted and the
-/// decision is [`polygon_normal`]'s own test (its cost). Measured on 10⁵
-/// vertices, against [`polygon_normal`] in the same run, in
-/// `docs/many_vertices.md` (`cargo test --release --test simplicity
-/// sweep -- --nocapture`).
+/// `scratch`: each of the `2 n` events costs `O(log n)` comparisons of one
+/// orientation test (two where an endpoint is on the other edge's line)
+/// and at most two tests of a pair of edges, so the worst case is
+/// `O(n log n)` for every shape; no allocation, recursion at most
+/// `1.44 log₂ n + 2` frames deep. The one exception is the near-contact
+/// above, decided at [`polygon_normal`]'s cost. Measured on 10⁵ vertices
+/// against [`polygon_normal`] in the same run (`cargo test --release
+/// --test simplicity the_sweep -- --nocapture`, a shared 2-core x86-64
+/// host): spiral strips of 20, 100 and 500 turns 0.26, 0.37 and 0.40 s
+/// (against 0.46, 2.6 and 13.5 s); a regular polygon, a star, a gear and
+/// a zigzag star 0.10–0.30 s (against 0.04–0.08 s: the sweep's sort and
+/// tree cost more where the runs prune well). `docs/many_vertices.md`
+/// has the table.
 ///
 /// # Example
 ///

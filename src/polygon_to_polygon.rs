@@ -337,7 +337,8 @@ fn conditioning(receiver: &[Vec3], source: &[Vec3], nr: Vec3, ns: Vec3) -> f32 {
 /// examples/surfaces_cost.sh`): about 660 for unit squares 1 apart, 4 770
 /// for perpendicular squares sharing an edge, 6 000 for squares 0.1
 /// apart. In the vertex counts `n_r` and `n_s`: validating both polygons
-/// ([`polygon_normal`](crate::polygon_normal)), `O(n_r + n_s)` of set-up,
+/// (the checks of [`polygon_normal`](crate::polygon_normal) but its
+/// simplicity test, linear), `O(n_r + n_s)` of set-up,
 /// and at most `max(max_evaluations, 35)` evaluations of `O(n_s)` each
 /// (200 000 at the default). Plates nearly touching do not converge at
 /// the default: see [`polygon_to_polygon_with`] for their capacity.

@@ -6,8 +6,9 @@
 //! edges crossing the sweep line are kept in a balanced (AVL) tree by
 //! their order along it. Each edge is compared with the edges it becomes
 //! adjacent to, on insertion and when an edge between is removed, by the
-//! same `segments_meet` as the pairwise test: the first (lowest) meeting
-//! point of two edges makes them adjacent before the sweep passes it, so
+//! same `segments_meet` as the pairwise test: two edges (not neighbours)
+//! that meet are adjacent along the sweep line before it passes their
+//! first common point in `(x, y)` order, or two others that meet are, so
 //! a polygon whose edges meet is found at or before that point.
 
 use crate::polygon_normal::{Outline, folds_back, orientation, segments_meet};

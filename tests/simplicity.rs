@@ -412,6 +412,15 @@ fn the_sweep_is_n_log_n_on_every_shape() {
     } else {
         100_000
     };
+    // Debug builds: 2 000 vertices, fewer turns (at least 100 vertices a
+    // turn).
+    let turns = |t: u32| -> f64 {
+        if cfg!(debug_assertions) {
+            f64::from(t) / 50.0
+        } else {
+            f64::from(t)
+        }
+    };
     let mut worst_sweep = 0.0_f64;
     let mut crossed = ngon(n, None);
     if let Some(last) = crossed.last_mut() {
@@ -426,16 +435,43 @@ fn the_sweep_is_n_log_n_on_every_shape() {
         ),
         ("gear".into(), gear(n / 50, 50), true),
         ("zigzag star".into(), ngon(n, Some(0.8)), true),
-        ("spiral strip of 20 turns".into(), spiral(n, 20.0), true),
-        ("spiral strip of 100 turns".into(), spiral(n, 100.0), true),
-        ("spiral strip of 500 turns".into(), spiral(n, 500.0), true),
+        (
+            format!("spiral strip of {} turns", turns(20)),
+            spiral(n, turns(20)),
+            true,
+        ),
+        (
+            format!("spiral strip of {} turns", turns(100)),
+            spiral(n, turns(100)),
+            true,
+        ),
+        (
+            format!("spiral strip of {} turns", turns(500)),
+            spiral(n, turns(500)),
+            true,
+        ),
         ("regular polygon, one vertex across".into(), crossed, false),
     ];
     for (name, poly, want) in &cases {
         let (_, sweep) = timed_both(name, poly, *want);
         worst_sweep = worst_sweep.max(sweep);
     }
-    // Sorting and a balanced tree: no shape is slow (under 0.1 s each on
+    // The sweep's growth in n: one spiral of 100 turns (2 in debug) at n / 10 and n
+    // vertices (n log n: about 12 times the time for 10 times the
+    // vertices).
+    for m in [n / 10, n] {
+        let poly = spiral(m, turns(100));
+        let mut scratch = vec![0_u32; POLYGON_NORMAL_WORDS * m];
+        let start = Instant::now();
+        let got = polygon_normal_in(&poly, &mut scratch);
+        println!(
+            "polygon_normal_in, spiral strip of {} turns, {m:>6} vertices: {:>7.2} ms",
+            turns(100),
+            start.elapsed().as_secs_f64() * 1e3
+        );
+        assert!(got.is_ok(), "{got:?}");
+    }
+    // Sorting and a balanced tree: no shape is slow (0.1–0.5 s each on
     // the shared 2-core host; 1 s allowed).
     if !cfg!(debug_assertions) {
         assert!(worst_sweep < 1.0, "worst sweep {worst_sweep} s");
