@@ -185,7 +185,7 @@ MEASURE=$OUT/measurements.txt
 : >"$MEASURE"
 
 # ------------------------------------------------ no panic, and sizes --
-FUNCTIONS="point_to_point point_to_disk point_to_disk_exact point_to_disk_visible point_to_polygon point_to_polygon_disks clip_polygon is_wholly_behind pair_is_culled with_visibility projected_solid_angle vec3"
+FUNCTIONS="point_to_point point_to_disk point_to_disk_exact point_to_disk_visible point_to_polygon point_to_polygon_disks clip_polygon is_wholly_behind pair_is_culled with_visibility projected_solid_angle vec3 polygon_normal polygon_normal_in"
 FAST_FUNCTIONS="fast::point_to_point fast::point_to_disk fast::point_to_polygon fast::point_to_polygon_disks"
 declare -A BYTES
 probe_bytes() { # target, features, FORMFACTOR_PROBE_ONLY (empty: all); sets B

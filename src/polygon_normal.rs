@@ -136,7 +136,7 @@ pub fn polygon_normal(vertices: &[Vec3]) -> Result<Vec3, Error> {
 /// # Cost
 ///
 /// The validation is linear in the vertex count `n`. The sweep sorts the
-/// `2 n` endpoints (core's unstable sort, `O(n log n)` in the worst case)
+/// `2 n` endpoints (heapsort in place, `O(n log n)` in the worst case)
 /// and keeps the edges crossing the sweep line in a balanced (AVL) tree in
 /// `scratch`: each of the `2 n` events costs `O(log n)` comparisons of one
 /// orientation test (two where an endpoint is on the other edge's line)
@@ -221,7 +221,14 @@ fn is_simple(vertices: &[Vec3], m: Vec3) -> bool {
     // run, level by level.
     let mut level = 0_u32;
     while let Some(size) = LEAF.checked_shl(level) {
-        let count = n.div_ceil(size);
+        // `size` is never 0 here (the loop ends at one run), but a
+        // division by it must not leave a panic path.
+        let Some(count) = n
+            .checked_add(size.saturating_sub(1))
+            .and_then(|m| m.checked_div(size))
+        else {
+            break;
+        };
         for i in 0..count {
             let run = Run { level, index: i };
             let meets = match run.halves() {

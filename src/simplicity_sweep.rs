@@ -1,8 +1,8 @@
 //! The simplicity test in caller memory: a plane sweep over the edges
 //! (Shamos and Hoey's), `O(n log n)` in the worst case.
 //!
-//! The edges' endpoints are sorted in `(x, y)` order (core's unstable
-//! sort, `O(n log n)` in the worst case, no allocation) and swept; the
+//! The edges' endpoints are sorted in `(x, y)` order (heapsort in place,
+//! `O(n log n)` in the worst case, no allocation) and swept; the
 //! edges crossing the sweep line are kept in a balanced (AVL) tree by
 //! their order along it. Each edge is compared with the edges it becomes
 //! adjacent to, on insertion and when an edge between is removed, by the
@@ -103,14 +103,7 @@ pub(crate) fn sweep(outline: &Outline<'_>, n: usize, scratch: &mut [u32]) -> Swe
     for (k, e) in events.iter_mut().enumerate() {
         *e = k as u32;
     }
-    events.sort_unstable_by(|&x, &y| {
-        let (p, q) = (s.event_point(x), s.event_point(y));
-        p.0.partial_cmp(&q.0)
-            .unwrap_or(core::cmp::Ordering::Equal)
-            .then(p.1.partial_cmp(&q.1).unwrap_or(core::cmp::Ordering::Equal))
-            .then((x & 1).cmp(&(y & 1)))
-            .then(x.cmp(&y))
-    });
+    heap_sort(events, |x, y| s.event_before(x, y));
     for &e in events.iter() {
         let edge = e >> 1;
         let step = if e & 1 == 0 {
@@ -129,7 +122,74 @@ pub(crate) fn sweep(outline: &Outline<'_>, n: usize, scratch: &mut [u32]) -> Swe
     }
 }
 
+/// Sorts `v` by `less` in place: heapsort, `O(n log n)` comparisons in
+/// the worst case, no allocation and no panic path (core's sorts may
+/// panic on an inconsistent order; this one cannot).
+fn heap_sort(v: &mut [u32], mut less: impl FnMut(u32, u32) -> bool) {
+    let n = v.len();
+    // Moves the element at `root` down the heap of the first `end`.
+    let mut sift = |v: &mut [u32], mut root: usize, end: usize| {
+        loop {
+            let mut child = 2 * root + 1;
+            if child >= end {
+                break;
+            }
+            let (Some(&c), Some(&r)) = (v.get(child), v.get(root)) else {
+                break;
+            };
+            let mut c = c;
+            if let Some(&d) = v.get(child + 1)
+                && child + 1 < end
+                && less(c, d)
+            {
+                child += 1;
+                c = d;
+            }
+            if !less(r, c) {
+                break;
+            }
+            swap(v, root, child);
+            root = child;
+        }
+    };
+    for start in (0..n / 2).rev() {
+        sift(v, start, n);
+    }
+    for end in (1..n).rev() {
+        swap(v, 0, end);
+        sift(v, 0, end);
+    }
+}
+
+/// Swaps `v[i]` and `v[j]` where both are in bounds (no panic path).
+fn swap(v: &mut [u32], i: usize, j: usize) {
+    if let (Some(&a), Some(&b)) = (v.get(i), v.get(j)) {
+        if let Some(x) = v.get_mut(i) {
+            *x = b;
+        }
+        if let Some(x) = v.get_mut(j) {
+            *x = a;
+        }
+    }
+}
+
 impl Sweeper<'_, '_> {
+    /// Whether event `x` comes before event `y`: by point, then
+    /// insertions first, then by index.
+    fn event_before(&self, x: u32, y: u32) -> bool {
+        let (p, q) = (self.event_point(x), self.event_point(y));
+        if p.0 != q.0 {
+            return p.0 < q.0;
+        }
+        if p.1 != q.1 {
+            return p.1 < q.1;
+        }
+        if (x & 1) != (y & 1) {
+            return x & 1 == 0;
+        }
+        x < y
+    }
+
     /// Edge `i`'s endpoints, first and last in the sweep's order.
     fn ends(&self, i: u32) -> (Point, Point) {
         let (p, q) = (

@@ -6,8 +6,8 @@
 use formfactor::{
     Tolerance, Unoccluded, Vec3, clip_polygon, is_wholly_behind, pair_is_culled, point_to_disk,
     point_to_disk_exact, point_to_disk_visible, point_to_point, point_to_polygon,
-    point_to_polygon_disks, point_to_polygon_occluded, polygon_to_polygon_with, projected_solid_angle, view_factor_rows,
-    with_visibility,
+    point_to_polygon_disks, point_to_polygon_occluded, polygon_normal, polygon_normal_in, polygon_to_polygon_with,
+    projected_solid_angle, view_factor_rows, with_visibility,
 };
 
 use crate::volatile::{input, polygon, sink, sink_bool, sink_result, sink_vec3};
@@ -42,6 +42,8 @@ pub const FUNCTIONS: &[&str] = &[
     "view_factor_rows",
     "point_to_disk_exact",
     "point_to_polygon_occluded",
+    "polygon_normal",
+    "polygon_normal_in",
 ];
 
 /// The functions the probe calls: `FORMFACTOR_PROBE_ONLY`, a
@@ -203,6 +205,20 @@ pub fn exercise<const EMPTY: bool>() {
             poly,
             all.get(..count).unwrap_or(&all[..]),
         ));
+    }
+    if !EMPTY && const { on("polygon_normal") } {
+        match polygon_normal(poly) {
+            Ok(m) => sink_vec3(m),
+            Err(e) => sink(crate::cases::error_code(e)),
+        }
+    }
+    if !EMPTY && const { on("polygon_normal_in") } {
+        // The sweep in a scratch of eight vertices' words.
+        let mut scratch = [0_u32; 5 * 8];
+        match polygon_normal_in(poly, &mut scratch) {
+            Ok(m) => sink_vec3(m),
+            Err(e) => sink(crate::cases::error_code(e)),
+        }
     }
     if !EMPTY && const { on("point_to_polygon_disks") } {
         sink_result(point_to_polygon_disks(p, n, poly, sub, &mut hook));

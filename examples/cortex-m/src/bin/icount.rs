@@ -26,17 +26,14 @@ static DOWN: Vec3 = Vec3::new(0.0, 0.0, -1.0);
 static DISK_AREA: f32 = core::f32::consts::PI;
 /// A tilted disk wholly in front of the receiver (the exact disk's plain
 /// path): centre, normal, radius.
-static FRONT: (Vec3, Vec3, f32) = (
-    Vec3::new(0.3, 0.2, 1.0),
-    Vec3::new(-0.2, 0.1, -1.0),
-    0.5,
-);
+static FRONT: (Vec3, Vec3, f32) = (Vec3::new(0.3, 0.2, 1.0), Vec3::new(-0.2, 0.1, -1.0), 0.5);
 /// A disk straddling the tangent plane, half visible, its radius half the
 /// distance (Lambert's contour over arc and chord).
 static STRADDLING: (Vec3, Vec3, f32) = (Vec3::new(0.0, 1.0, 0.0), Vec3::new(0.0, -1.0, 0.3), 0.5);
 /// The same, its radius a twentieth of the distance (the Gauss rule on the
 /// smaller segment).
-static STRADDLING_SMALL: (Vec3, Vec3, f32) = (Vec3::new(0.0, 1.0, 0.0), Vec3::new(0.0, -1.0, 0.3), 0.05);
+static STRADDLING_SMALL: (Vec3, Vec3, f32) =
+    (Vec3::new(0.0, 1.0, 0.0), Vec3::new(0.0, -1.0, 0.3), 0.05);
 /// The published centred unit square at height 1 (F = 0.2394564705).
 static QUAD: [Vec3; 4] = [
     Vec3::new(-0.5, -0.5, 1.0),
