@@ -161,6 +161,14 @@ fn heap_sort(v: &mut [u32], mut less: impl FnMut(u32, u32) -> bool) {
     }
 }
 
+/// Whether the orientation `o` of `(a, b, c)` is 0 within rounding rather
+/// than exactly: not on a line parallel to an axis through equal
+/// coordinates (where the differences, products and determinant are
+/// exact).
+fn uncertain(a: Point, b: Point, c: Point, o: i8) -> bool {
+    o == 0 && !((a.0 == b.0 && a.0 == c.0) || (a.1 == b.1 && a.1 == c.1))
+}
+
 /// Swaps `v[i]` and `v[j]` where both are in bounds (no panic path).
 fn swap(v: &mut [u32], i: usize, j: usize) {
     if let (Some(&a), Some(&b)) = (v.get(i), v.get(j)) {
@@ -208,13 +216,58 @@ impl Sweeper<'_, '_> {
         self.outline.neighbours(i as usize, j as usize)
     }
 
-    /// Whether edges `i` and `j`, not neighbours, meet.
+    /// Whether edges `i` and `j`, not neighbours, meet: the pairwise
+    /// test's very call (the lower-numbered edge first, each from its
+    /// vertex to the next), whose rounding depends on the order.
     fn meet(&self, i: u32, j: u32) -> bool {
         if i == NIL || j == NIL || i == j || self.neighbours(i, j) {
             return false;
         }
-        let ((a, b), (c, d)) = (self.ends(i), self.ends(j));
+        let (lo, hi) = if i < j { (i, j) } else { (j, i) };
+        let edge = |k: u32| {
+            (
+                self.outline.point(k as usize),
+                self.outline.point(k as usize + 1),
+            )
+        };
+        let ((a, b), (c, d)) = (edge(lo), edge(hi));
         segments_meet(a, b, c, d)
+    }
+
+    /// [`meet`](Self::meet), noting where "not meeting" may be wrong: the
+    /// exact answer differs from the `f32` test only for a proper crossing
+    /// (an exact touch puts a determinant at exactly 0, which the test's
+    /// rounding bound always counts as 0, and then decides by exact box
+    /// comparisons), and a proper crossing needs each edge's endpoints on
+    /// opposite sides of the other's line; so where no pair of signs is
+    /// clearly alike and one sign was 0 within rounding (not exactly, on
+    /// an axis-parallel line), the sweep cannot trust its order.
+    fn meet_noted(&mut self, i: u32, j: u32) -> bool {
+        if self.meet(i, j) {
+            return true;
+        }
+        if i == NIL || j == NIL || i == j || self.neighbours(i, j) {
+            return false;
+        }
+        let (lo, hi) = if i < j { (i, j) } else { (j, i) };
+        let edge = |k: u32| {
+            (
+                self.outline.point(k as usize),
+                self.outline.point(k as usize + 1),
+            )
+        };
+        let ((a, b), (c, d)) = (edge(lo), edge(hi));
+        let (o1, o2) = (orientation(a, b, c), orientation(a, b, d));
+        let (o3, o4) = (orientation(c, d, a), orientation(c, d, b));
+        let possible = o1 * o2 <= 0 && o3 * o4 <= 0;
+        let rounded = uncertain(a, b, c, o1)
+            || uncertain(a, b, d, o2)
+            || uncertain(c, d, a, o3)
+            || uncertain(c, d, b, o4);
+        if possible && rounded {
+            self.uncertain = true;
+        }
+        false
     }
 
     /// Where edge `s` lies against edge `t` along the sweep line, both
@@ -257,10 +310,16 @@ impl Sweeper<'_, '_> {
         if o != 0 && self.neighbours(s, t) {
             return if o > 0 { Side::Above } else { Side::Below };
         }
-        if !self.neighbours(s, t) {
+        // A fixed order. It is harmless for neighbours of which one ends
+        // where the other starts (they are in the tree together at that
+        // point only), and for neighbours exactly on one axis-parallel
+        // line; anywhere else (two neighbours leaving their vertex within
+        // rounding of one direction, a near-contact) the order may be
+        // wrong for the rest of their extent.
+        let harmless = self.neighbours(s, t) && (t1 == s0 || !uncertain(t0, t1, s1, o));
+        if !harmless {
             self.uncertain = true;
         }
-        // A fixed order (collinear neighbours meet only at their vertex).
         if s < t { Side::Below } else { Side::Above }
     }
 
@@ -422,7 +481,7 @@ impl Sweeper<'_, '_> {
     fn insert(&mut self, s: u32) -> Result<(), Sweep> {
         self.root = self.insert_under(self.root, s)?;
         let (below, above) = self.around(s)?;
-        if self.meet(s, below) || self.meet(s, above) {
+        if self.meet_noted(s, below) || self.meet_noted(s, above) {
             return Err(Sweep::Meets);
         }
         Ok(())
@@ -431,7 +490,7 @@ impl Sweeper<'_, '_> {
     fn remove(&mut self, s: u32) -> Result<(), Sweep> {
         let (below, above) = self.around(s)?;
         self.root = self.remove_under(self.root, s)?;
-        if self.meet(below, above) {
+        if self.meet_noted(below, above) {
             return Err(Sweep::Meets);
         }
         Ok(())

@@ -503,3 +503,38 @@ fn a_near_contact_within_rounding_is_decided_as_by_polygon_normal() {
     touching[4].y = 0.0;
     assert_eq!(both(&touching), Err(Error::SelfIntersecting));
 }
+
+#[test]
+fn the_sweep_tests_a_pair_as_the_pairwise_test_does() {
+    // Found by the simplicity fuzz target: an edge of 2 ulp continuing
+    // the first, then back up. The touch test of two edges rounds
+    // differently with their endpoints swapped; the sweep had called it
+    // with each edge's endpoints in sweep order and found a contact the
+    // pairwise test (vertex order) does not: SelfIntersecting against Ok.
+    let p = [
+        Vec3::new(0.0, 0.0, 0.5),
+        Vec3::new(0.899_999_8, 0.0, 0.5),
+        Vec3::new(0.900_000_04, 0.0, 0.5),
+        Vec3::new(0.6, 1.4, 0.5),
+        Vec3::new(0.0, 2.1, 0.5),
+    ];
+    assert_eq!(both(&p), Ok(Vec3::Z));
+}
+
+#[test]
+fn a_crossing_the_touch_test_rounds_away_hands_over_to_the_pairwise_test() {
+    // Found by the simplicity fuzz target: edge 3 (nearly vertical) crosses
+    // edge 0 by less than the rounding of the orientation test, which
+    // the touch test then calls "not meeting"; the sweep, which had taken
+    // that pair for its first crossing, kept an order that hid edge 3's
+    // clear crossing of edge 1 (Ok against SelfIntersecting). A pair not
+    // meeting within rounding now hands the decision over.
+    let p = [
+        Vec3::new(0.0, 0.0, 1.577_721_8e-30),
+        Vec3::new(2.839_899_7e-30, 6.626_43e-30, 1.577_721_8e-30),
+        Vec3::new(9.466_329e-31, 6.626_43e-30, 1.577_721_8e-30),
+        Vec3::new(2.839_899e-30, 6.626_430_6e-30, 1.577_721_8e-30),
+        Vec3::new(2.839_898_6e-30, 0.0, 1.577_721_8e-30),
+    ];
+    assert_eq!(both(&p), Err(Error::SelfIntersecting));
+}

@@ -16,7 +16,7 @@ use arbitrary::{Arbitrary, Unstructured};
 use formfactor::Vec3;
 use formfactor_fuzz::inputs::{
     ClipInput, CullingInput, DifferentialInput, DiskInput, DiskSamplingInput, PointInput,
-    PolygonInput,
+    PolygonInput, SimplicityInput,
 };
 use formfactor_fuzz::occlusion::OccludedInput;
 use formfactor_fuzz::{DISK_CASES, Encode, POLYGON_CASES, RawPolygon, bits, default_pose};
@@ -310,4 +310,43 @@ fn main() {
         };
         write(&d, &format!("scene_{k}"), &input);
     }
+
+    // Simplicity: the published polygons raw, and on the grid a square, a
+    // bow-tie and a square with a repeated vertex (the sweep's up-front
+    // case); one raw polygon with a NaN.
+    let d = dir("simplicity");
+    let grid = |cells: &[[u8; 2]]| {
+        let mut c = [[0_u8; 2]; 64];
+        for (o, x) in c.iter_mut().zip(cells) {
+            *o = *x;
+        }
+        c
+    };
+    let shapes: [&[[u8; 2]]; 3] = [
+        &[[0, 0], [3, 0], [3, 3], [0, 3]],
+        &[[0, 0], [3, 3], [3, 0], [0, 3]],
+        &[[0, 0], [3, 0], [3, 0], [3, 3], [0, 3]],
+    ];
+    for (i, shape) in shapes.iter().enumerate() {
+        let input = SimplicityInput {
+            raw: raw(i % POLYGON_CASES.len()),
+            count: shape.len() as u8,
+            grid: 2,
+            cells: grid(shape),
+            ulps: [[2, 2]; 64],
+            scale: 100,
+            shift: i as u8,
+        };
+        write(&d, &format!("case_{i}"), &input);
+    }
+    let input = SimplicityInput {
+        raw: nan_poly.clone(),
+        count: 0,
+        grid: 0,
+        cells: [[0, 0]; 64],
+        ulps: [[2, 2]; 64],
+        scale: 100,
+        shift: 0,
+    };
+    write(&d, "nan", &input);
 }

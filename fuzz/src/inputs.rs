@@ -222,3 +222,32 @@ crate::encode_fields!(DifferentialInput {
     translate,
     scale
 });
+
+/// The input of the `simplicity` target.
+#[derive(Arbitrary, Clone, Debug, PartialEq)]
+pub struct SimplicityInput {
+    /// Any polygon, raw bits.
+    pub raw: RawPolygon,
+    /// The grid polygon's vertex count, taken modulo 65.
+    pub count: u8,
+    /// Its grid size, `2 + grid % 14` cells a side.
+    pub grid: u8,
+    /// Its vertices' cells.
+    pub cells: [[u8; 2]; 64],
+    /// Moves of its coordinates by `(u % 5) − 2` ulp.
+    pub ulps: [[u8; 2]; 64],
+    /// Its scale, `2^(scale % 201 − 100)`.
+    pub scale: u8,
+    /// The cyclic shift of both polygons; its low bit puts the grid
+    /// polygon in a plane `z` constant (0) or `y` constant (1).
+    pub shift: u8,
+}
+crate::encode_fields!(SimplicityInput {
+    raw,
+    count,
+    grid,
+    cells,
+    ulps,
+    scale,
+    shift
+});
