@@ -61,9 +61,10 @@ use crate::vec3::Vec3;
 /// shared 2-core x86-64 host; `docs/many_vertices.md` has the table): a
 /// regular polygon, a 100-spike star with subdivided sides, a gear of 2000
 /// teeth and a zigzag star of 50 000 spikes each 0.04–0.16 s; spiral
-/// strips of 20, 100 and 500 turns 0.46 s, 2.6 s and 13.5 s (the sweep of
-/// [`polygon_normal_in`]: 0.26, 0.37, 0.40 s); testing every pair took
-/// 34 s on the regular polygon, 139 s on the same loaded host.
+/// strips of 20, 100 and 500 turns 0.38–0.46 s, 2.0–2.6 s and 10.5–13.6 s
+/// (the sweep of [`polygon_normal_in`]: 0.24–0.35, 0.30–0.41,
+/// 0.35–0.48 s); testing every pair took 34 s on the regular polygon, 139 s
+/// on the same loaded host.
 ///
 /// The form factors do not run this check on every call: with the
 /// validation it repeats it costs 1.22 of a
@@ -114,24 +115,27 @@ pub fn polygon_normal(vertices: &[Vec3]) -> Result<Vec3, Error> {
 ///
 /// # Errors
 ///
-/// Those of [`polygon_normal`], in its order, with
-/// [`Error::SelfIntersecting`] for the same contacts: the pairs of edges
-/// the sweep compares are tested by the same `f32` orientation tests, and
-/// two edges that are not neighbours and meet (cross, or touch within
-/// rounding) are adjacent along the sweep line at or before their first
-/// common point in the sweep's `(x, y)` order, so the sweep compares them (an edge of zero length, whose
-/// neighbours meet at its point, is refused up front, as by the pairwise
-/// test). Where the order of two edges along the sweep line is within
-/// rounding without their meeting (an endpoint within about `1e-7` of the
-/// coordinates of another edge's line), the order is not trusted and
-/// [`polygon_normal`]'s own test decides. Checked on every polygon of
-/// `tests/simplicity.rs` against [`polygon_normal`] (200 000 random
-/// polygons on small integer grids, where both are exact, 20 000 perturbed
-/// stars, 3 000 polygons with contacts and near-contacts moved by a few
-/// ulp, at every start vertex, at scales from `1e-30` to `3e38`).
+/// Those of [`polygon_normal`], in its order, then
 /// [`Error::LengthMismatch`] when `scratch` is shorter than
 /// [`POLYGON_NORMAL_WORDS`]` · vertices.len()` (checked after the vertices,
-/// so an invalid polygon reports its own error first).
+/// so an invalid polygon reports its own error first), then
+/// [`Error::SelfIntersecting`]. The sweep tests a pair of edges by the
+/// very call [`polygon_normal`] makes for it, so a polygon it refuses,
+/// [`polygon_normal`] refuses too. It accepts a polygon by itself only
+/// where every order and every "not meeting" it relied on was decided
+/// outside the rounding of the `f32` orientation tests, where those are
+/// exact: then no two edges that are not neighbours share a point in the
+/// exact geometry of the (projected) `f32` coordinates. Where one was
+/// within rounding it hands the decision to [`polygon_normal`]'s test.
+/// So the two differ only where [`polygon_normal`] refuses a polygon that
+/// is exactly simple for a contact within rounding (a vertex within about
+/// `1e-7` of the coordinates of another edge, not on it) that the sweep
+/// never examines: the `simplicity` fuzz target checks this against an
+/// exact integer test (its grid polygons moved by a few ulp), and every
+/// polygon of `tests/simplicity.rs` (200 000 random polygons on small
+/// integer grids, 20 000 perturbed stars, 3 000 polygons with contacts and
+/// near-contacts moved by a few ulp at every start vertex, scales from
+/// `1e-30` to `3e38`) gets the same result from both.
 ///
 /// # Cost
 ///
@@ -141,16 +145,16 @@ pub fn polygon_normal(vertices: &[Vec3]) -> Result<Vec3, Error> {
 /// `scratch`: each of the `2 n` events costs `O(log n)` comparisons of one
 /// orientation test (two where an endpoint is on the other edge's line)
 /// and at most two tests of a pair of edges, so the worst case is
-/// `O(n log n)` for every shape; no allocation, recursion at most
-/// `1.44 log₂ n + 2` frames deep. The one exception is the near-contact
-/// above, decided at [`polygon_normal`]'s cost. Measured on 10⁵ vertices
-/// against [`polygon_normal`] in the same run (`cargo test --release
-/// --test simplicity the_sweep -- --nocapture`, a shared 2-core x86-64
-/// host): spiral strips of 20, 100 and 500 turns 0.26, 0.37 and 0.40 s
-/// (against 0.46, 2.6 and 13.5 s); a regular polygon, a star, a gear and
-/// a zigzag star 0.10–0.30 s (against 0.04–0.08 s: the sweep's sort and
-/// tree cost more where the runs prune well). `docs/many_vertices.md`
-/// has the table.
+/// `O(n log n)` for every shape; no allocation, no panic path, recursion
+/// at most `1.44 log₂ n + 2` frames deep. The exception is the handover
+/// above, at [`polygon_normal`]'s cost. Measured on 10⁵ vertices against
+/// [`polygon_normal`] in the same run (`cargo test --release --test
+/// simplicity the_sweep -- --nocapture`, a shared 2-core x86-64 host):
+/// spiral strips of 20, 100 and 500 turns 0.24–0.32, 0.30–0.39 and
+/// 0.35–0.37 s (against 0.38–0.45, 2.0–2.5 and 10.5 s); a regular polygon,
+/// a star, a gear and a zigzag star 0.13–0.34 s (against 0.04–0.11 s: the
+/// sort and the tree cost more where the runs prune well).
+/// `docs/many_vertices.md` has the table.
 ///
 /// # Example
 ///
