@@ -520,8 +520,9 @@ pub fn polygon_to_polygon_occluded<P: AsRef<[Vec3]>>(
 /// receiver point, with the place it gives (the occluder `occluders[k]`,
 /// [`Argument::Occluders`] with the index from
 /// [`Occluders::index_of`], or the source); an occluder standing on the
-/// receiver with no plane ([`Error::ZeroArea`], [`Error::NonPlanar`]) or
-/// the 17th such (more than 16: [`Error::ShadowCapacity`]) names that
+/// receiver that fails the checks of a polygon (those of
+/// [`point_to_polygon`](crate::point_to_polygon) for a source), or the
+/// 17th such (more than 16: [`Error::ShadowCapacity`]), names that
 /// occluder. The receiver's own triangulation names the receiver:
 /// [`Error::SelfIntersecting`] for a non-convex receiver without an ear,
 /// [`Error::ShadowCapacity`] for a receiver of more than 32 vertices or
