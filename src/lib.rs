@@ -6,8 +6,9 @@
 //! instructions on hard-float ARM, the `sqrtss` intrinsic on x86-64 and
 //! `vfmsub` where the `fma` target feature is on): every function
 //! returns a finite value or an [`Error`] (from the functions over many
-//! polygons or receivers, a [`LocatedError`]: the error, the argument and
-//! the index of the input it concerns).
+//! polygons or receivers, over two polygons, or over a polygon and
+//! occluders, a [`LocatedError`]: the error, the argument and the index of
+//! the input it concerns, such as `source` or `occluders[2]`).
 //!
 //! | function | computes |
 //! |---|---|
@@ -28,6 +29,7 @@
 //! | [`is_wholly_behind`], [`pair_is_culled`] | whether a pair of one-sided polygons can be skipped |
 //! | [`with_visibility`] | an unoccluded form factor scaled by a coarse visibility estimate |
 //! | [`polygon_normal`] | a polygon's front normal, after every check including simplicity (the checked way in) |
+//! | [`polygon_normal_in`] | the same with its simplicity test in caller scratch, `O(n log n)` for every shape |
 //! | [`reverse_winding`] | turns a set of polygons over in place (a mesh exported with its fronts out of the solid) |
 //!
 //! # Conventions
@@ -213,6 +215,7 @@ mod polygon_to_polygon_occluded;
 mod region;
 mod scale;
 mod segment;
+mod simplicity_sweep;
 #[cfg(all(target_arch = "arm", not(target_abi = "eabihf")))]
 mod soft_sqrt;
 mod triangle_rule;
@@ -238,7 +241,7 @@ pub use point_to_disk_exact::point_to_disk_exact;
 pub use point_to_point::point_to_point;
 pub use point_to_polygon::point_to_polygon;
 pub use point_to_polygon_many::point_to_polygon_many;
-pub use polygon_normal::polygon_normal;
+pub use polygon_normal::{POLYGON_NORMAL_WORDS, polygon_normal, polygon_normal_in};
 pub use polygon_to_polygon::{
     Estimate, LEAF_CAPACITY, Tolerance, polygon_to_polygon, polygon_to_polygon_in,
     polygon_to_polygon_with,

@@ -6,6 +6,7 @@ use crate::error::Error;
 use crate::math::Libm;
 use crate::plane;
 use crate::scale::{exponent_of, mul_pow2, normal_pow2};
+use crate::simplicity_sweep::{Sweep, WORDS_PER_VERTEX, sweep};
 use crate::vec3::Vec3;
 
 /// The unit normal of a polygon's front (its emitting side), after checking
@@ -42,19 +43,28 @@ use crate::vec3::Vec3;
 /// compares two runs edge by edge only where their vertices' extents
 /// overlap along `x`, `y`, and both runs' chords and chord normals; each
 /// pair of edges is tested at most once, by the same orientation tests as
-/// every pair would be. Where stretches of consecutive edges are thin or
+/// every pair would be. Exactly, in the worst case: `n` fold tests, at
+/// most `n (n − 3) / 2` tests of a pair of edges (four orientation tests
+/// each), and fewer than `n²` vertex projections (onto six axes each) for
+/// the extents of the pairs of runs compared (at most `(n / 8 2ʲ)²` pairs
+/// of runs of `8 · 2ʲ` edges, each projecting its `16 · 2ʲ + 2` vertices,
+/// and as many of mixed levels): `Θ(n²)`, reached where every run lies
+/// beside every other. Where stretches of consecutive edges are thin or
 /// compact (tessellated curves, stars, gears, CAD outlines) each run
-/// overlaps a bounded number of others at every level, and the cost grows
-/// as `n log n`; where stretches lie beside many others it grows with
-/// their number (a spiral strip of `t` turns: about `t n`), up to the
-/// `n (n − 3) / 2` pairs of the worst case. No allocation: a fixed stack
-/// of 48 pairs of runs (768 bytes on 32-bit targets). Measured on 10⁵
+/// overlaps a bounded number of others at every level, and the cost
+/// grows as `n log n`; where stretches lie beside many others it grows
+/// with their number (a spiral strip of `t` turns: about `t n`). No
+/// allocation: a fixed stack of 48 pairs of runs (768 bytes on 32-bit
+/// targets). For a bound of `O(n log n)` on every shape, pass scratch
+/// memory to [`polygon_normal_in`] (20 bytes a vertex). Measured on 10⁵
 /// vertices (`cargo test --release --test simplicity -- --nocapture`, a
-/// shared 2-core x86-64 host): a regular polygon, a 100-spike star with
-/// subdivided sides, a gear of 2000 teeth and a zigzag star of 50 000
-/// spikes each 0.04–0.07 s, a spiral strip of 20 turns 0.3–0.4 s (testing
-/// every pair took 34 s on the regular polygon, 139 s on the same loaded
-/// host).
+/// shared 2-core x86-64 host; `docs/many_vertices.md` has the table): a
+/// regular polygon, a 100-spike star with subdivided sides, a gear of 2000
+/// teeth and a zigzag star of 50 000 spikes each 0.04–0.16 s; spiral
+/// strips of 20, 100 and 500 turns 0.38–0.46 s, 2.0–2.6 s and 10.5–13.6 s
+/// (the sweep of [`polygon_normal_in`]: 0.24–0.35, 0.30–0.41,
+/// 0.35–0.48 s); testing every pair took 34 s on the regular polygon, 139 s
+/// on the same loaded host.
 ///
 /// The form factors do not run this check on every call: with the
 /// validation it repeats it costs 1.22 of a
@@ -94,6 +104,98 @@ pub fn polygon_normal(vertices: &[Vec3]) -> Result<Vec3, Error> {
     }
 }
 
+/// [`polygon_normal`] with its simplicity test as a plane sweep in
+/// caller memory: `O(n log n)` in the worst case, where
+/// [`polygon_normal`]'s grows with the stretches of edges that lie side
+/// by side (a spiral strip of `t` turns: about `t n`), up to `n²`.
+///
+/// `scratch` holds [`POLYGON_NORMAL_WORDS`] `u32` words per vertex (5 `n`,
+/// 20 bytes a vertex: 2 MB for 10⁵ vertices); its contents on entry do not
+/// matter and on return are unspecified.
+///
+/// # Errors
+///
+/// Those of [`polygon_normal`], in its order, then
+/// [`Error::LengthMismatch`] when `scratch` is shorter than
+/// [`POLYGON_NORMAL_WORDS`]` · vertices.len()` (checked after the vertices,
+/// so an invalid polygon reports its own error first), then
+/// [`Error::SelfIntersecting`]. The sweep tests a pair of edges by the
+/// very call [`polygon_normal`] makes for it, so a polygon it refuses,
+/// [`polygon_normal`] refuses too. It accepts a polygon by itself only
+/// where every order and every "not meeting" it relied on was decided
+/// outside the rounding of the `f32` orientation tests, where those are
+/// exact: then no two edges that are not neighbours share a point in the
+/// exact geometry of the (projected) `f32` coordinates. Where one was
+/// within rounding it hands the decision to [`polygon_normal`]'s test.
+/// So the two differ only where [`polygon_normal`] refuses a polygon that
+/// is exactly simple for a contact within rounding (a vertex within about
+/// `1e-7` of the coordinates of another edge, not on it) that the sweep
+/// never examines: the `simplicity` fuzz target checks this against an
+/// exact integer test (its grid polygons moved by a few ulp), and every
+/// polygon of `tests/simplicity.rs` (200 000 random polygons on small
+/// integer grids, 20 000 perturbed stars, 3 000 polygons with contacts and
+/// near-contacts moved by a few ulp at every start vertex, scales from
+/// `1e-30` to `3e38`) gets the same result from both.
+///
+/// # Cost
+///
+/// The validation is linear in the vertex count `n`. The sweep sorts the
+/// `2 n` endpoints (heapsort in place, `O(n log n)` in the worst case)
+/// and keeps the edges crossing the sweep line in a balanced (AVL) tree in
+/// `scratch`: each of the `2 n` events costs `O(log n)` comparisons of one
+/// orientation test (two where an endpoint is on the other edge's line)
+/// and at most two tests of a pair of edges, so the worst case is
+/// `O(n log n)` for every shape; no allocation, no panic path, recursion
+/// at most `1.44 log₂ n + 2` frames deep. The exception is the handover
+/// above, at [`polygon_normal`]'s cost. Measured on 10⁵ vertices against
+/// [`polygon_normal`] in the same run (`cargo test --release --test
+/// simplicity the_sweep -- --nocapture`, a shared 2-core x86-64 host):
+/// spiral strips of 20, 100 and 500 turns 0.24–0.32, 0.30–0.39 and
+/// 0.35–0.37 s (against 0.38–0.45, 2.0–2.5 and 10.5 s); a regular polygon,
+/// a star, a gear and a zigzag star 0.13–0.34 s (against 0.04–0.11 s: the
+/// sort and the tree cost more where the runs prune well).
+/// `docs/many_vertices.md` has the table.
+///
+/// # Example
+///
+/// ```
+/// use formfactor::{polygon_normal, polygon_normal_in, Vec3, POLYGON_NORMAL_WORDS};
+/// let n = 1000;
+/// let circle: Vec<Vec3> = (0..n)
+///     .map(|k| {
+///         let t = core::f32::consts::TAU * k as f32 / n as f32;
+///         Vec3::new(t.cos(), t.sin(), 0.0)
+///     })
+///     .collect();
+/// let mut scratch = vec![0_u32; POLYGON_NORMAL_WORDS * n];
+/// assert_eq!(polygon_normal_in(&circle, &mut scratch)?, polygon_normal(&circle)?);
+/// # Ok::<(), formfactor::Error>(())
+/// ```
+pub fn polygon_normal_in(vertices: &[Vec3], scratch: &mut [u32]) -> Result<Vec3, Error> {
+    let m = plane::polygon_normal::<Libm>(vertices)?;
+    let n = vertices.len();
+    if n.checked_mul(POLYGON_NORMAL_WORDS)
+        .is_none_or(|words| scratch.len() < words)
+    {
+        return Err(Error::LengthMismatch);
+    }
+    let outline = Outline::new(vertices, m);
+    let simple = match sweep(&outline, n, scratch) {
+        Sweep::Simple => true,
+        Sweep::Meets => false,
+        Sweep::Undecided => is_simple(vertices, m),
+    };
+    if simple {
+        Ok(m)
+    } else {
+        Err(Error::SelfIntersecting)
+    }
+}
+
+/// The `u32` words of scratch per vertex that [`polygon_normal_in`] needs:
+/// 5 (two endpoint events and a tree node of three words per edge).
+pub const POLYGON_NORMAL_WORDS: usize = WORDS_PER_VERTEX;
+
 /// Whether no two edges meet except neighbours at their shared vertex,
 /// in the plane coordinates that drop `m`'s largest component.
 ///
@@ -123,7 +225,14 @@ fn is_simple(vertices: &[Vec3], m: Vec3) -> bool {
     // run, level by level.
     let mut level = 0_u32;
     while let Some(size) = LEAF.checked_shl(level) {
-        let count = n.div_ceil(size);
+        // `size` is never 0 here (the loop ends at one run), but a
+        // division by it must not leave a panic path.
+        let Some(count) = n
+            .checked_add(size.saturating_sub(1))
+            .and_then(|m| m.checked_div(size))
+        else {
+            break;
+        };
         for i in 0..count {
             let run = Run { level, index: i };
             let meets = match run.halves() {
@@ -192,7 +301,7 @@ impl Run {
 /// exactly by a power of two where their magnitude calls for it, so that
 /// no product of two differences overflows or underflows at any scale of
 /// the input.
-struct Outline<'a> {
+pub(crate) struct Outline<'a> {
     vertices: &'a [Vec3],
     /// Which coordinate is dropped: 0 (x), 1 (y) or 2 (z).
     drop: u8,
@@ -227,7 +336,7 @@ struct Extent {
 
 impl Outline<'_> {
     /// Drops the largest component of `m`.
-    fn new(vertices: &[Vec3], m: Vec3) -> Outline<'_> {
+    pub(crate) fn new(vertices: &[Vec3], m: Vec3) -> Outline<'_> {
         let (ax, ay, az) = (m.x.abs(), m.y.abs(), m.z.abs());
         let drop = if az >= ax && az >= ay {
             2
@@ -253,7 +362,7 @@ impl Outline<'_> {
     }
 
     /// Vertex `i` (for `i < 2n`: `i − n` from `n` on), projected.
-    fn point(&self, i: usize) -> (f32, f32) {
+    pub(crate) fn point(&self, i: usize) -> (f32, f32) {
         let n = self.vertices.len();
         let i = if i >= n { i - n } else { i };
         let v = self.vertices.get(i).copied().unwrap_or(Vec3::ZERO);
@@ -271,7 +380,7 @@ impl Outline<'_> {
 
     /// Whether edges `i` and `j` (from vertex `i` to `i + 1`) are
     /// neighbours: they share a vertex by construction.
-    fn neighbours(&self, i: usize, j: usize) -> bool {
+    pub(crate) fn neighbours(&self, i: usize, j: usize) -> bool {
         let n = self.vertices.len();
         let (lo, hi) = if i < j { (i, j) } else { (j, i) };
         hi - lo == 1 || (lo == 0 && hi + 1 == n)
@@ -434,7 +543,7 @@ impl Outline<'_> {
 
 /// The sign of the turn `a → b → c`: 1, −1, or 0 when the `f32`
 /// determinant is within its rounding bound.
-fn orientation(a: (f32, f32), b: (f32, f32), c: (f32, f32)) -> i8 {
+pub(crate) fn orientation(a: (f32, f32), b: (f32, f32), c: (f32, f32)) -> i8 {
     let (ux, uy) = (b.0 - a.0, b.1 - a.1);
     let (vx, vy) = (c.0 - a.0, c.1 - a.1);
     let (p, q) = (ux * vy, uy * vx);
@@ -452,7 +561,7 @@ fn orientation(a: (f32, f32), b: (f32, f32), c: (f32, f32)) -> i8 {
 }
 
 /// For collinear `a, b, c`: whether `c` lies back over the edge `a → b`.
-fn folds_back(a: (f32, f32), b: (f32, f32), c: (f32, f32)) -> bool {
+pub(crate) fn folds_back(a: (f32, f32), b: (f32, f32), c: (f32, f32)) -> bool {
     let (ux, uy) = (b.0 - a.0, b.1 - a.1);
     let (wx, wy) = (c.0 - b.0, c.1 - b.1);
     ux * wx + uy * wy < 0.0
@@ -460,7 +569,7 @@ fn folds_back(a: (f32, f32), b: (f32, f32), c: (f32, f32)) -> bool {
 
 /// Whether the closed segments `ab` and `cd` meet (cross, touch, or
 /// overlap), with touching decided within rounding.
-fn segments_meet(a: (f32, f32), b: (f32, f32), c: (f32, f32), d: (f32, f32)) -> bool {
+pub(crate) fn segments_meet(a: (f32, f32), b: (f32, f32), c: (f32, f32), d: (f32, f32)) -> bool {
     let (o1, o2) = (orientation(a, b, c), orientation(a, b, d));
     let (o3, o4) = (orientation(c, d, a), orientation(c, d, b));
     if o1 * o2 < 0 && o3 * o4 < 0 {

@@ -57,7 +57,7 @@
 use crate::clip::clip_polygon;
 use crate::cull::pair_is_culled;
 use crate::distance::{triangle_boundary_squared, triangle_polygon_squared};
-use crate::error::Error;
+use crate::error::{Argument, Error, LocatedError};
 use crate::math::Libm;
 use crate::plane::polygon_normal;
 use crate::point_to_polygon::point_to_polygon;
@@ -320,9 +320,11 @@ fn conditioning(receiver: &[Vec3], source: &[Vec3], nr: Vec3, ns: Vec3) -> f32 {
 ///
 /// # Errors
 ///
-/// For the receiver, then for the source, those of [`point_to_polygon`]
-/// for a source: [`Error::TooFewVertices`], [`Error::NonFinite`],
-/// [`Error::ZeroArea`], [`Error::NonPlanar`].
+/// A [`LocatedError`] naming the polygon (index `None`): for the receiver
+/// ([`Argument::Receiver`]), then for the source ([`Argument::Source`]),
+/// those of [`point_to_polygon`] for a source: [`Error::TooFewVertices`],
+/// [`Error::NonFinite`], [`Error::ZeroArea`], [`Error::NonPlanar`]. `?`
+/// turns it into the plain [`Error`] where the place is not wanted.
 ///
 /// # Accuracy
 ///
@@ -341,7 +343,8 @@ fn conditioning(receiver: &[Vec3], source: &[Vec3], nr: Vec3, ns: Vec3) -> f32 {
 /// examples/surfaces_cost.sh`): about 660 for unit squares 1 apart, 4 770
 /// for perpendicular squares sharing an edge, 6 000 for squares 0.1
 /// apart. In the vertex counts `n_r` and `n_s`: validating both polygons
-/// ([`polygon_normal`](crate::polygon_normal)), `O(n_r + n_s)` of set-up,
+/// (the checks of [`polygon_normal`](crate::polygon_normal) but its
+/// simplicity test, linear), `O(n_r + n_s)` of set-up,
 /// and at most `max(max_evaluations, 35)` evaluations of `O(n_s)` each
 /// (200 000 at the default). Plates nearly touching do not converge at
 /// the default: see [`polygon_to_polygon_with`] for their capacity.
@@ -367,7 +370,7 @@ fn conditioning(receiver: &[Vec3], source: &[Vec3], nr: Vec3, ns: Vec3) -> f32 {
 /// assert!((f - 0.199_824_9).abs() < 1e-6); // Howell C-11
 /// # Ok::<(), formfactor::Error>(())
 /// ```
-pub fn polygon_to_polygon(receiver: &[Vec3], source: &[Vec3]) -> Result<f32, Error> {
+pub fn polygon_to_polygon(receiver: &[Vec3], source: &[Vec3]) -> Result<f32, LocatedError> {
     polygon_to_polygon_with(receiver, source, &Tolerance::DEFAULT).map(|e| e.value)
 }
 
@@ -422,9 +425,11 @@ pub fn polygon_to_polygon(receiver: &[Vec3], source: &[Vec3]) -> Result<f32, Err
 ///
 /// # Errors
 ///
-/// Those of [`polygon_to_polygon`], then [`Error::InvalidTolerance`] for a
-/// relative tolerance that is zero, negative, NaN or infinite, or a budget
-/// of zero evaluations.
+/// Those of [`polygon_to_polygon`], then [`Error::InvalidTolerance`]
+/// ([`Argument::Tolerance`]) for a relative tolerance that is zero,
+/// negative, NaN or infinite, or a budget of zero evaluations. An error of
+/// a point evaluation after the checks (none is known to occur on
+/// validated polygons) names the source.
 ///
 /// # Accuracy
 ///
@@ -471,7 +476,7 @@ pub fn polygon_to_polygon_with(
     receiver: &[Vec3],
     source: &[Vec3],
     tolerance: &Tolerance,
-) -> Result<Estimate, Error> {
+) -> Result<Estimate, LocatedError> {
     polygon_to_polygon_in::<LEAF_CAPACITY>(receiver, source, tolerance)
 }
 
@@ -531,15 +536,19 @@ pub fn polygon_to_polygon_in<const N: usize>(
     receiver: &[Vec3],
     source: &[Vec3],
     tolerance: &Tolerance,
-) -> Result<Estimate, Error> {
-    let receiver_normal = polygon_normal::<Libm>(receiver)?;
-    let source_normal = polygon_normal::<Libm>(source)?;
-    tolerance.check()?;
+) -> Result<Estimate, LocatedError> {
+    let receiver_normal =
+        polygon_normal::<Libm>(receiver).map_err(|e| LocatedError::whole(e, Argument::Receiver))?;
+    let source_normal =
+        polygon_normal::<Libm>(source).map_err(|e| LocatedError::whole(e, Argument::Source))?;
+    tolerance
+        .check()
+        .map_err(|e| LocatedError::whole(e, Argument::Tolerance))?;
     if pair_is_culled(receiver, source)? {
         return Ok(Estimate::ZERO);
     }
     let Some(&source_point) = source.first() else {
-        return Err(Error::TooFewVertices);
+        return Err(LocatedError::whole(Error::TooFewVertices, Argument::Source));
     };
     let Some(fan) = Fan::new(receiver, receiver_normal, source_point, source_normal) else {
         return Ok(Estimate::ZERO);
@@ -561,6 +570,7 @@ pub fn polygon_to_polygon_in<const N: usize>(
         conditioning,
     };
     run.integrate(tolerance)
+        .map_err(|e| LocatedError::whole(e, Argument::Source))
 }
 
 /// Receiver coordinates relative to its first vertex, scaled by a power of
