@@ -713,6 +713,9 @@ impl<'a> Fan<'a> {
 /// `(u, v)`, `(u + s, v)`, `(u, v + s)` (`s < 0`: the inverted centre
 /// child), with its refined value `fine` (the sum of its four children's
 /// rules), its estimate `|coarse − fine|`, and its children's rules.
+/// 44 bytes: what a split needs, nothing it can recompute (the proximity
+/// factor and the unresolved bound are used once, when the leaf is made;
+/// [`Refinement::split`]).
 #[derive(Clone, Copy)]
 struct Leaf {
     root: u32,
@@ -723,13 +726,10 @@ struct Leaf {
     /// `|coarse − fine|`.
     raw: f32,
     /// The estimate: `raw` times the leaf's trust factor (see
-    /// [`Refinement::split`]) and its proximity factor, at least `bound`.
+    /// [`Refinement::split`]) and its proximity factor
+    /// ([`Refinement::proximity`]), at least the bound of an unresolved
+    /// leaf ([`Refinement::unresolved`]).
     error: f32,
-    /// The proximity factor ([`Refinement::proximity`]), at least 1.
-    near: f32,
-    /// The bound of an unresolved leaf ([`Refinement::unresolved`]), 0
-    /// for a resolved one.
-    bound: f32,
     children: [f32; 4],
 }
 
@@ -742,10 +742,33 @@ impl Leaf {
         fine: 0.0,
         raw: 0.0,
         error: 0.0,
-        near: 1.0,
-        bound: 0.0,
         children: [0.0; 4],
     };
+
+    /// Makes this leaf a copy of `from`, field by field: on ARM a plain
+    /// assignment between two leaves of one array becomes a call of the
+    /// compiler's `memmove` (1.5 KB of flash, linked for it alone).
+    #[inline]
+    fn copy_from(&mut self, from: &Leaf) {
+        self.root = from.root;
+        self.u = from.u;
+        self.v = from.v;
+        self.s = from.s;
+        self.fine = from.fine;
+        self.raw = from.raw;
+        self.error = from.error;
+        let [a, b, c, d] = from.children;
+        self.children = [a, b, c, d];
+    }
+}
+
+/// What a new leaf's estimate is made of besides `raw`: its proximity
+/// factor ([`Refinement::proximity`], at least 1) and its unresolved bound
+/// ([`Refinement::unresolved`], 0 for a resolved leaf).
+#[derive(Clone, Copy)]
+struct Marks {
+    near: f32,
+    bound: f32,
 }
 
 /// The four midpoint children of the sub-triangle `(u, v, s)`.
@@ -810,8 +833,9 @@ impl<const N: usize> Refinement<'_, N> {
                     continue;
                 }
                 let coarse = self.rule(&root, 0.0, 0.0, 1.0)?;
-                let leaf = self.leaf(index, &root, (0.0, 0.0, 1.0), coarse)?;
-                self.push(leaf)?;
+                let mut leaf = Leaf::EMPTY;
+                self.leaf(&mut leaf, index, &root, (0.0, 0.0, 1.0), coarse)?;
+                self.push(&leaf)?;
             }
         }
         loop {
@@ -836,7 +860,9 @@ impl<const N: usize> Refinement<'_, N> {
                 self.retired_error += leaf.error;
                 continue;
             };
-            for next in self.split(&leaf, &root)? {
+            let mut kids = [Leaf::EMPTY; 4];
+            self.split(&leaf, &root, &mut kids)?;
+            for next in &kids {
                 self.push(next)?;
             }
         }
@@ -887,36 +913,34 @@ impl<const N: usize> Refinement<'_, N> {
         Ok(sum * (root.weight * (s * s)))
     }
 
-    /// A leaf for sub-triangle `t` whose own rule gave `coarse`: its four
-    /// children's rules, their sum and the difference.
+    /// Makes `out` the leaf for sub-triangle `t` whose own rule gave
+    /// `coarse`: its four children's rules, their sum and the difference,
+    /// the estimate of an unverified leaf; returns what the estimate is
+    /// made of ([`Marks`]).
     fn leaf(
         &mut self,
+        out: &mut Leaf,
         index: u32,
         root: &Root,
         (u, v, s): (f32, f32, f32),
         coarse: f32,
-    ) -> Result<Leaf, Error> {
-        let mut kids = [0.0_f32; 4];
-        for (k, &(cu, cv, cs)) in kids.iter_mut().zip(children(u, v, s).iter()) {
+    ) -> Result<Marks, Error> {
+        for (k, &(cu, cv, cs)) in out.children.iter_mut().zip(children(u, v, s).iter()) {
             *k = self.rule(root, cu, cv, cs)?;
         }
-        let [k0, k1, k2, k3] = kids;
+        let [k0, k1, k2, k3] = out.children;
         let fine = (k0 + k1) + (k2 + k3);
         let raw = (coarse - fine).abs();
         let near = self.proximity(root, (u, v, s));
         let bound = self.unresolved(root, (u, v, s), fine);
-        Ok(Leaf {
-            root: index,
-            u,
-            v,
-            s,
-            fine,
-            raw,
-            error: (raw * UNVERIFIED * near).max(bound),
-            near,
-            bound,
-            children: kids,
-        })
+        out.root = index;
+        out.u = u;
+        out.v = v;
+        out.s = s;
+        out.fine = fine;
+        out.raw = raw;
+        out.error = (raw * UNVERIFIED * near).max(bound);
+        Ok(Marks { near, bound })
     }
 
     /// The proximity factor of a sub-triangle: `(h / (RESOLVED_RATIO ·
@@ -1048,16 +1072,20 @@ impl<const N: usize> Refinement<'_, N> {
     /// Root triangles, whose estimates nothing has checked yet, count
     /// [`UNVERIFIED`] times theirs.
     #[inline(never)]
-    fn split(&mut self, leaf: &Leaf, root: &Root) -> Result<[Leaf; 4], Error> {
-        let mut out = [Leaf::EMPTY; 4];
-        for ((slot, &child), &coarse) in out
+    fn split(&mut self, leaf: &Leaf, root: &Root, out: &mut [Leaf; 4]) -> Result<(), Error> {
+        let mut marks = [Marks {
+            near: 1.0,
+            bound: 0.0,
+        }; 4];
+        for (((slot, mark), &child), &coarse) in out
             .iter_mut()
+            .zip(marks.iter_mut())
             .zip(children(leaf.u, leaf.v, leaf.s).iter())
             .zip(leaf.children.iter())
         {
-            *slot = self.leaf(leaf.root, root, child, coarse)?;
+            *mark = self.leaf(slot, leaf.root, root, child, coarse)?;
         }
-        let [a, b, c, d] = out.map(|l| l.fine);
+        let [a, b, c, d] = [&out[0], &out[1], &out[2], &out[3]].map(|l| l.fine);
         let moved = ((a + b) + (c + d) - leaf.fine).abs();
         let trust = if moved <= leaf.raw {
             1.0
@@ -1066,15 +1094,15 @@ impl<const N: usize> Refinement<'_, N> {
         } else {
             MAX_TRUST
         };
-        for l in out.iter_mut() {
-            l.error = (l.raw * trust * l.near).max(l.bound);
+        for (l, m) in out.iter_mut().zip(marks.iter()) {
+            l.error = (l.raw * trust * m.near).max(m.bound);
         }
-        Ok(out)
+        Ok(())
     }
 
     /// Stores a leaf, first retiring the one with the smallest estimate
     /// when the array is full.
-    fn push(&mut self, leaf: Leaf) -> Result<(), Error> {
+    fn push(&mut self, leaf: &Leaf) -> Result<(), Error> {
         if self.len >= N {
             let best = self.best();
             match best.and_then(|i| self.leaves.get(i).copied()) {
@@ -1084,15 +1112,15 @@ impl<const N: usize> Refinement<'_, N> {
                     }
                     self.retire(&b)?;
                 }
-                _ => return self.retire(&leaf),
+                _ => return self.retire(leaf),
             }
         }
         if let Some(slot) = self.leaves.get_mut(self.len) {
-            *slot = leaf;
+            *slot = *leaf;
             self.len = self.len.saturating_add(1);
             Ok(())
         } else {
-            self.retire(&leaf)
+            self.retire(leaf)
         }
     }
 
@@ -1103,47 +1131,41 @@ impl<const N: usize> Refinement<'_, N> {
     #[inline(never)]
     fn retire(&mut self, leaf: &Leaf) -> Result<(), Error> {
         let share = self.relative * (self.totals().0 + leaf.fine).abs() / (4.0 * N.max(1) as f32);
-        let mut stack = [Leaf::EMPTY; 3 * LOCAL_DEPTH + 1];
-        let mut top = 0_usize;
         let floor = leaf.s.abs() * LOCAL_MIN;
-        let mut pending = Some(*leaf);
-        loop {
-            let current = match pending.take() {
-                Some(l) => l,
-                None => {
-                    let Some(t) = top.checked_sub(1) else {
-                        return Ok(());
-                    };
-                    top = t;
-                    match stack.get(t) {
-                        Some(&l) => l,
-                        None => return Ok(()),
-                    }
-                }
+        // The parts still to look at: `stack[..top]`, the last first; a
+        // split puts its four children where their parent was.
+        let mut stack = [Leaf::EMPTY; 3 * LOCAL_DEPTH + 1];
+        let mut top = 1_usize;
+        if let Some(first) = stack.first_mut() {
+            *first = *leaf;
+        }
+        while let Some(t) = top.checked_sub(1) {
+            top = t;
+            let Some(&current) = stack.get(t) else {
+                return Ok(());
             };
             let target = (0.5 * self.relative * current.fine.abs()).max(share);
             let split = current.error > target
                 && current.s.abs() > floor
                 && current.s.abs() > MIN_SIDE
-                && self.evaluations.saturating_add(SPLIT_COST) <= self.budget
-                && top.saturating_add(4) <= stack.len();
+                && self.evaluations.saturating_add(SPLIT_COST) <= self.budget;
             let root = if split {
                 self.fan.root(current.root)
             } else {
                 None
             };
-            let Some(root) = root else {
+            let slots = stack
+                .get_mut(t..t.saturating_add(4))
+                .and_then(|s| <&mut [Leaf; 4]>::try_from(s).ok());
+            let (Some(root), Some(slots)) = (root, slots) else {
                 self.retired.add(current.fine);
                 self.retired_error += current.error;
                 continue;
             };
-            for next in self.split(&current, &root)? {
-                if let Some(slot) = stack.get_mut(top) {
-                    *slot = next;
-                    top = top.saturating_add(1);
-                }
-            }
+            self.split(&current, &root, slots)?;
+            top = t.saturating_add(4);
         }
+        Ok(())
     }
 
     /// Removes leaf `i` (the last one takes its place).
@@ -1151,10 +1173,13 @@ impl<const N: usize> Refinement<'_, N> {
         let Some(last) = self.len.checked_sub(1) else {
             return;
         };
-        if let Some(&l) = self.leaves.get(last)
-            && let Some(slot) = self.leaves.get_mut(i)
+        if let Some((l, rest)) = self
+            .leaves
+            .get_mut(i..=last)
+            .and_then(|s| s.split_last_mut())
+            && let Some(slot) = rest.first_mut()
         {
-            *slot = l;
+            slot.copy_from(l);
         }
         self.len = last;
     }
