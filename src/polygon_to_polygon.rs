@@ -532,12 +532,37 @@ pub fn polygon_to_polygon_in<const N: usize>(
     source: &[Vec3],
     tolerance: &Tolerance,
 ) -> Result<Estimate, Error> {
-    let receiver_normal = polygon_normal::<Libm>(receiver)?;
-    let source_normal = polygon_normal::<Libm>(source)?;
+    // `match`, not `?`: on ARM the `?` moved each normal through an
+    // unaligned temporary and linked the compiler's `memcpy` (730 B).
+    #[allow(clippy::question_mark)]
+    let receiver_normal = match polygon_normal::<Libm>(receiver) {
+        Ok(n) => n,
+        Err(e) => return Err(e),
+    };
+    #[allow(clippy::question_mark)]
+    let source_normal = match polygon_normal::<Libm>(source) {
+        Ok(n) => n,
+        Err(e) => return Err(e),
+    };
     tolerance.check()?;
     if pair_is_culled(receiver, source)? {
         return Ok(Estimate::ZERO);
     }
+    refine::<N>(receiver, source, receiver_normal, source_normal, tolerance)
+}
+
+/// The quadrature of [`polygon_to_polygon_in`] on a validated pair that
+/// is not culled. Out of line: the set-up's copies stay plain moves of
+/// registers (inlined into a caller, moving the normals and the fan linked
+/// the compiler's `memcpy` on ARM).
+#[inline(never)]
+fn refine<const N: usize>(
+    receiver: &[Vec3],
+    source: &[Vec3],
+    receiver_normal: Vec3,
+    source_normal: Vec3,
+    tolerance: &Tolerance,
+) -> Result<Estimate, Error> {
     let Some(&source_point) = source.first() else {
         return Err(Error::TooFewVertices);
     };
@@ -549,7 +574,7 @@ pub fn polygon_to_polygon_in<const N: usize>(
     let conditioning =
         CONDITIONING * conditioning(receiver, source, receiver_normal, source_normal);
     let mut run = Refinement {
-        fan,
+        fan: &fan,
         source,
         leaves: &mut leaves,
         len: 0,
@@ -806,7 +831,7 @@ impl Sum {
 }
 
 struct Refinement<'a, const N: usize> {
-    fan: Fan<'a>,
+    fan: &'a Fan<'a>,
     source: &'a [Vec3],
     leaves: &'a mut [Leaf; N],
     len: usize,
