@@ -796,6 +796,20 @@ struct Marks {
     bound: f32,
 }
 
+/// The corners of the sub-triangle `(u, v, s)` of `root`, and its longest
+/// side squared.
+#[inline(never)]
+fn corners(root: &Root, (u, v, s): (f32, f32, f32)) -> ([Vec3; 3], f32) {
+    let p0 = root.a + root.e1 * u + root.e2 * v;
+    let t = [p0, p0 + root.e1 * s, p0 + root.e2 * s];
+    let [a, b, c] = t;
+    let h2 = (b - a)
+        .length_squared()
+        .max((c - b).length_squared())
+        .max((a - c).length_squared());
+    (t, h2)
+}
+
 /// The four midpoint children of the sub-triangle `(u, v, s)`.
 #[inline]
 fn children(u: f32, v: f32, s: f32) -> [(f32, f32, f32); 4] {
@@ -956,8 +970,12 @@ impl<const N: usize> Refinement<'_, N> {
         let [k0, k1, k2, k3] = out.children;
         let fine = (k0 + k1) + (k2 + k3);
         let raw = (coarse - fine).abs();
-        let near = self.proximity(root, (u, v, s));
-        let bound = self.unresolved(root, (u, v, s), fine);
+        let (t, h2) = corners(root, (u, v, s));
+        // The distance to the source's boundary, found once for both.
+        let mut contact = None;
+        let near = self.proximity(&t, h2, &mut contact);
+        let share = (root.weight * (s * s)).abs();
+        let bound = self.unresolved(&t, h2, share, fine, &mut contact);
         out.root = index;
         out.u = u;
         out.v = v;
@@ -978,14 +996,7 @@ impl<const N: usize> Refinement<'_, N> {
     /// the triangle's boundary, and the estimate follows it as the
     /// triangles shrink towards it; so is `d` below `2⁻¹⁰ h`, where what
     /// varies covers at most `2⁻²⁰` of the triangle.
-    fn proximity(&self, root: &Root, (u, v, s): (f32, f32, f32)) -> f32 {
-        let p0 = root.a + root.e1 * u + root.e2 * v;
-        let t = [p0, p0 + root.e1 * s, p0 + root.e2 * s];
-        let [a, b, c] = t;
-        let h2 = (b - a)
-            .length_squared()
-            .max((c - b).length_squared())
-            .max((a - c).length_squared());
+    fn proximity(&self, t: &[Vec3; 3], h2: f32, contact: &mut Option<(f32, bool)>) -> f32 {
         // The triangle's least height above the source's plane bounds its
         // distance from below: enough, most of the time.
         let low = t.iter().fold(f32::INFINITY, |m, &p| {
@@ -996,11 +1007,11 @@ impl<const N: usize> Refinement<'_, N> {
             return 1.0;
         }
         let mut d2 =
-            triangle_polygon_squared(&t, self.fan.normal, self.source, self.fan.plane_normal);
+            triangle_polygon_squared(t, self.fan.normal, self.source, self.fan.plane_normal);
         if d2 <= h2 * (1.0 / 1_048_576.0) {
             // Touching (or nearly): what the rule must resolve is the
             // boundary beyond the contact.
-            d2 = self.boundary(&t).0;
+            d2 = contact.get_or_insert_with(|| self.boundary(t)).0;
         }
         if h2 > ratio2 * d2 {
             (h2 / (ratio2 * d2)).min(MAX_TRUST)
@@ -1065,19 +1076,18 @@ impl<const N: usize> Refinement<'_, N> {
     /// receiver's edge, 65 times). The bound shrinks by 4 per level along
     /// the chain of triangles holding the point, so it costs a few splits
     /// per contact (measured in `docs/surfaces-estimates.md`).
-    fn unresolved(&self, root: &Root, (u, v, s): (f32, f32, f32), fine: f32) -> f32 {
-        let p0 = root.a + root.e1 * u + root.e2 * v;
-        let t = [p0, p0 + root.e1 * s, p0 + root.e2 * s];
-        let [a, b, c] = t;
-        let h2 = (b - a)
-            .length_squared()
-            .max((c - b).length_squared())
-            .max((a - c).length_squared());
-        let share = (root.weight * (s * s)).abs();
+    fn unresolved(
+        &self,
+        t: &[Vec3; 3],
+        h2: f32,
+        share: f32,
+        fine: f32,
+        contact: &mut Option<(f32, bool)>,
+    ) -> f32 {
         if !h2.is_finite() || share == 0.0 {
             return 0.0;
         }
-        let (d2, point) = self.boundary(&t);
+        let (d2, point) = *contact.get_or_insert_with(|| self.boundary(t));
         if point || h2 > UNRESOLVED_RATIO * UNRESOLVED_RATIO * d2 {
             let m = (fine.abs() / share).clamp(0.0, 1.0);
             share * m.max(1.0 - m)
