@@ -200,16 +200,12 @@ impl Estimate {
 /// estimates are retired.
 pub const LEAF_CAPACITY: usize = 48;
 
-/// Leaves are not split below `2⁻¹⁶` of their root triangle's side: below
-/// that the `f32` nodes no longer resolve the triangle.
-const MIN_SIDE: f32 = 1.0 / 65_536.0;
-
 /// A retired leaf is refined locally at most this many levels.
 const LOCAL_DEPTH: usize = 4;
 
-/// `2⁻⁶`: the side below which local refinement stops, relative to the
-/// retired leaf's.
-const LOCAL_MIN: f32 = 1.0 / 64.0;
+/// Local refinement stops 6 levels below the retired leaf (sides `2⁻⁶` of
+/// its own).
+const LOCAL_LEVELS: u32 = 6;
 
 /// A triangle's estimate is taken as it is when its longest side is at
 /// most this times its distance to the source (see
@@ -734,19 +730,16 @@ impl<'a> Fan<'a> {
     }
 }
 
-/// A sub-triangle of root `root`, in the root's coordinates: corners
-/// `(u, v)`, `(u + s, v)`, `(u, v + s)` (`s < 0`: the inverted centre
-/// child), with its refined value `fine` (the sum of its four children's
-/// rules), its estimate `|coarse − fine|`, and its children's rules.
-/// 44 bytes: what a split needs, nothing it can recompute (the proximity
-/// factor and the unresolved bound are used once, when the leaf is made;
+/// A sub-triangle of root `root`, by its [`Path`] from the root, with its
+/// refined value `fine` (the sum of its four children's rules), its
+/// estimate `|coarse − fine|`, and its children's rules. 36 bytes: what a
+/// split needs, nothing it can recompute (the proximity factor and the
+/// unresolved bound are used once, when the leaf is made;
 /// [`Refinement::split`]).
 #[derive(Clone, Copy)]
 struct Leaf {
     root: u32,
-    u: f32,
-    v: f32,
-    s: f32,
+    path: Path,
     fine: f32,
     /// `|coarse − fine|`.
     raw: f32,
@@ -761,9 +754,7 @@ struct Leaf {
 impl Leaf {
     const EMPTY: Leaf = Leaf {
         root: 0,
-        u: 0.0,
-        v: 0.0,
-        s: 0.0,
+        path: Path::FINEST,
         fine: 0.0,
         raw: 0.0,
         error: 0.0,
@@ -776,9 +767,7 @@ impl Leaf {
     #[inline]
     fn copy_from(&mut self, from: &Leaf) {
         self.root = from.root;
-        self.u = from.u;
-        self.v = from.v;
-        self.s = from.s;
+        self.path = from.path;
         self.fine = from.fine;
         self.raw = from.raw;
         self.error = from.error;
@@ -810,7 +799,58 @@ fn corners(root: &Root, (u, v, s): (f32, f32, f32)) -> ([Vec3; 3], f32) {
     (t, h2)
 }
 
-/// The four midpoint children of the sub-triangle `(u, v, s)`.
+/// Where a sub-triangle lies in its root triangle: the midpoint children
+/// taken from the root down (index `k` of [`children`]), two bits each
+/// below a leading 1 (the root is `1`), levels 0 to 15; `0` stands for
+/// any triangle of level 16: leaves are not split below `2⁻¹⁶` of their
+/// root triangle's side (below that the `f32` nodes no longer resolve the
+/// triangle), so where it lies is not needed. The side of a triangle of
+/// level `l` is `±2⁻ˡ`, so its coordinates are exactly those the splits
+/// computed, decoded again by the same operations ([`Path::triangle`]).
+#[derive(Clone, Copy, PartialEq)]
+struct Path(u32);
+
+impl Path {
+    const ROOT: Path = Path(1);
+    const FINEST: Path = Path(0);
+
+    /// The level (0 for the root), 16 for [`Path::FINEST`].
+    fn level(self) -> u32 {
+        match self.0.checked_ilog2() {
+            Some(b) => b / 2,
+            None => 16,
+        }
+    }
+
+    /// Child `k` of this triangle.
+    fn child(self, k: u32) -> Path {
+        if self.level() < 15 {
+            Path((self.0 << 2) | (k & 3))
+        } else {
+            Path::FINEST
+        }
+    }
+
+    /// The triangle `(u, v, s)` (see [`children`]), `None` for
+    /// [`Path::FINEST`].
+    #[inline(never)]
+    fn triangle(self) -> Option<(f32, f32, f32)> {
+        if self == Path::FINEST {
+            return None;
+        }
+        let mut t = (0.0, 0.0, 1.0);
+        for i in (0..self.level()).rev() {
+            let k = (self.0 >> (2 * i)) & 3;
+            let (u, v, s) = t;
+            t = *children(u, v, s).get(k as usize)?;
+        }
+        Some(t)
+    }
+}
+
+/// The four midpoint children of the sub-triangle `(u, v, s)`: corners
+/// `(u, v)`, `(u + s, v)`, `(u, v + s)` in the root's coordinates (`s <
+/// 0`: the inverted centre child).
 #[inline]
 fn children(u: f32, v: f32, s: f32) -> [(f32, f32, f32); 4] {
     let h = 0.5 * s;
@@ -873,7 +913,7 @@ impl<const N: usize> Refinement<'_, N> {
                 }
                 let coarse = self.rule(&root, 0.0, 0.0, 1.0)?;
                 let mut leaf = Leaf::EMPTY;
-                self.leaf(&mut leaf, index, &root, (0.0, 0.0, 1.0), coarse)?;
+                self.leaf(&mut leaf, index, Path::ROOT, &root, (0.0, 0.0, 1.0), coarse)?;
                 self.push(&leaf)?;
             }
         }
@@ -894,7 +934,11 @@ impl<const N: usize> Refinement<'_, N> {
                 return Ok(self.estimate(value, error, false));
             };
             self.remove(worst);
-            let Some(root) = self.fan.root(leaf.root).filter(|_| leaf.s.abs() > MIN_SIDE) else {
+            let Some(root) = self
+                .fan
+                .root(leaf.root)
+                .filter(|_| leaf.path != Path::FINEST)
+            else {
                 self.retired.add(leaf.fine);
                 self.retired_error += leaf.error;
                 continue;
@@ -960,6 +1004,7 @@ impl<const N: usize> Refinement<'_, N> {
         &mut self,
         out: &mut Leaf,
         index: u32,
+        path: Path,
         root: &Root,
         (u, v, s): (f32, f32, f32),
         coarse: f32,
@@ -977,9 +1022,7 @@ impl<const N: usize> Refinement<'_, N> {
         let share = (root.weight * (s * s)).abs();
         let bound = self.unresolved(&t, h2, share, fine, &mut contact);
         out.root = index;
-        out.u = u;
-        out.v = v;
-        out.s = s;
+        out.path = path;
         out.fine = fine;
         out.raw = raw;
         out.error = (raw * UNVERIFIED * near).max(bound);
@@ -1108,17 +1151,22 @@ impl<const N: usize> Refinement<'_, N> {
     /// [`UNVERIFIED`] times theirs.
     #[inline(never)]
     fn split(&mut self, leaf: &Leaf, root: &Root, out: &mut [Leaf; 4]) -> Result<(), Error> {
+        // Never called for the finest leaves.
+        let Some((u, v, s)) = leaf.path.triangle() else {
+            return Ok(());
+        };
         let mut marks = [Marks {
             near: 1.0,
             bound: 0.0,
         }; 4];
-        for (((slot, mark), &child), &coarse) in out
+        for ((((slot, mark), &child), &coarse), k) in out
             .iter_mut()
             .zip(marks.iter_mut())
-            .zip(children(leaf.u, leaf.v, leaf.s).iter())
+            .zip(children(u, v, s).iter())
             .zip(leaf.children.iter())
+            .zip(0_u32..)
         {
-            *mark = self.leaf(slot, leaf.root, root, child, coarse)?;
+            *mark = self.leaf(slot, leaf.root, leaf.path.child(k), root, child, coarse)?;
         }
         let [a, b, c, d] = [&out[0], &out[1], &out[2], &out[3]].map(|l| l.fine);
         let moved = ((a + b) + (c + d) - leaf.fine).abs();
@@ -1166,7 +1214,9 @@ impl<const N: usize> Refinement<'_, N> {
     #[inline(never)]
     fn retire(&mut self, leaf: &Leaf) -> Result<(), Error> {
         let share = self.relative * (self.totals().0 + leaf.fine).abs() / (4.0 * N.max(1) as f32);
-        let floor = leaf.s.abs() * LOCAL_MIN;
+        // At most `LOCAL_LEVELS` levels below the leaf (sides above
+        // `LOCAL_MIN` of its own).
+        let floor = leaf.path.level().saturating_add(LOCAL_LEVELS);
         // The parts still to look at: `stack[..top]`, the last first; a
         // split puts its four children where their parent was.
         let mut stack = [Leaf::EMPTY; 3 * LOCAL_DEPTH + 1];
@@ -1181,8 +1231,8 @@ impl<const N: usize> Refinement<'_, N> {
             };
             let target = (0.5 * self.relative * current.fine.abs()).max(share);
             let split = current.error > target
-                && current.s.abs() > floor
-                && current.s.abs() > MIN_SIDE
+                && current.path.level() < floor
+                && current.path != Path::FINEST
                 && self.evaluations.saturating_add(SPLIT_COST) <= self.budget;
             let root = if split {
                 self.fan.root(current.root)
