@@ -47,7 +47,7 @@
 //! where only a sliver of one polygon is in front of the other.
 //!
 //! Memory: the leaves live in a fixed array on the stack
-//! ([`LEAF_CAPACITY`] of 52 bytes each; [`polygon_to_polygon_in`] takes
+//! ([`LEAF_CAPACITY`] of 36 bytes each; [`polygon_to_polygon_in`] takes
 //! another count). When it is full, the leaves with the smallest estimates
 //! are retired (their values and estimates summed, no longer refinable)
 //! to make room; what was retired stays counted in the returned estimate,
@@ -195,8 +195,8 @@ impl Estimate {
     };
 }
 
-/// How many leaves [`polygon_to_polygon_with`] keeps on the stack (52
-/// bytes each, 2.4 KiB); beyond it the leaves with the smallest error
+/// How many leaves [`polygon_to_polygon_with`] keeps on the stack (36
+/// bytes each, 1.7 KiB); beyond it the leaves with the smallest error
 /// estimates are retired.
 pub const LEAF_CAPACITY: usize = 48;
 
@@ -435,11 +435,10 @@ pub fn polygon_to_polygon(receiver: &[Vec3], source: &[Vec3]) -> Result<f32, Err
 /// error; the nearly touching pairs of `tests/honest_estimates.rs` (close
 /// plates, an edge near a face, plates at 11°, seen edge-on) too.
 ///
-/// Stack: [`LEAF_CAPACITY`] leaves of 52 bytes and the frames: 5.0 KiB on
-/// a Cortex-M4F and 5.3 KiB on a Cortex-M0 when the leaves were 48 bytes
-/// (painted under QEMU by `examples/cortex-m`'s `vectors`, with its
-/// `stack::WINDOW` raised to 16 KiB; the 4 bytes more per leaf add 192 B,
-/// not painted again); [`polygon_to_polygon_in`] trades leaves for stack.
+/// Stack: [`LEAF_CAPACITY`] leaves of 36 bytes and the frames: at most
+/// 4 624 B on a Cortex-M4F and 4 884 B on a Cortex-M0 (the static bound of
+/// the call graph, `bash .ci/cortex-m.sh` in the source repository);
+/// [`polygon_to_polygon_in`] trades leaves for stack.
 ///
 /// # Example
 ///
@@ -471,11 +470,11 @@ pub fn polygon_to_polygon_with(
     polygon_to_polygon_in::<LEAF_CAPACITY>(receiver, source, tolerance)
 }
 
-/// [`polygon_to_polygon_with`] with a leaf array of `N` leaves (52 bytes
+/// [`polygon_to_polygon_with`] with a leaf array of `N` leaves (36 bytes
 /// each) on the stack instead of [`LEAF_CAPACITY`].
 ///
 /// ```text
-/// stack ≈ 52 N bytes + 2.8 KiB on a Cortex-M4F (3.1 KiB on a Cortex-M0)
+/// stack ≤ 36 N bytes + 2.9 KiB on a Cortex-M4F (3.1 KiB on a Cortex-M0)
 /// ```
 ///
 /// Fewer leaves save stack (firmware); more let a pair whose integrand
@@ -518,7 +517,7 @@ pub fn polygon_to_polygon_with(
 ///     Vec3::new(1.0, 1.0, 1.0),
 ///     Vec3::new(1.0, 0.0, 1.0),
 /// ];
-/// // 16 leaves: about 3.6 KiB of stack on a Cortex-M4F.
+/// // 16 leaves: about 3.4 KiB of stack on a Cortex-M4F.
 /// let e = polygon_to_polygon_in::<16>(&floor, &ceiling, &Tolerance::DEFAULT)?;
 /// assert!(e.converged && (e.value - 0.199_824_9).abs() < 1e-6);
 /// # Ok::<(), formfactor::Error>(())
@@ -838,13 +837,20 @@ impl Path {
         if self == Path::FINEST {
             return None;
         }
-        let mut t = (0.0, 0.0, 1.0);
+        // Child k of [`children`], one step at a time.
+        let (mut u, mut v, mut s) = (0.0_f32, 0.0_f32, 1.0_f32);
         for i in (0..self.level()).rev() {
             let k = (self.0 >> (2 * i)) & 3;
-            let (u, v, s) = t;
-            t = *children(u, v, s).get(k as usize)?;
+            let h = 0.5 * s;
+            if k & 1 != 0 {
+                u += h;
+            }
+            if k & 2 != 0 {
+                v += h;
+            }
+            s = if k == 3 { -h } else { h };
         }
-        Some(t)
+        Some((u, v, s))
     }
 }
 
