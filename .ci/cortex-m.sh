@@ -122,6 +122,10 @@ polygon_to_polygon (on top of point_to_polygon)|point_to_polygon,polygon_to_poly
 # After merging both: polygon_to_polygon's static stack bound with issue
 # 16's 52-byte leaves (48 before) is 6824~ / 7068~ B (this script on the
 # merged main); its ceilings are those + 2 %.
+# Issue 17 (branch p2pfirm): polygon_to_polygon's rows lowered to its
+# figures + 2 % after 36-byte leaves built in place and no memcpy/memmove
+# linked: flash 12392 / 14772 B, stack painted 3852 / 4092 B, bound
+# 4624~ / 4884~ B (M4F / M0; docs/firmware.md, "polygon_to_polygon budget").
 CEILINGS='
 point_to_point flash M4F=2289
 point_to_point flash M0=4766
@@ -146,8 +150,8 @@ point_to_polygon instructions clipped quad M4F=2776
 point_to_polygon instructions quad M0=54240
 kernel + disk + polygon + clip_polygon flash M4F=16451
 kernel + disk + polygon + clip_polygon flash M0=23159
-polygon_to_polygon (on top of point_to_polygon) flash M4F=15276
-polygon_to_polygon (on top of point_to_polygon) flash M0=16386
+polygon_to_polygon (on top of point_to_polygon) flash M4F=12640
+polygon_to_polygon (on top of point_to_polygon) flash M0=15068
 point_to_disk_exact flash M4F=9115
 point_to_disk_exact flash M0=11963
 point_to_disk_exact stack painted M4F=943
@@ -157,10 +161,10 @@ point_to_disk_exact stack bound M0=1196
 point_to_disk_exact instructions exact straddling M4F=9002
 point_to_disk_exact instructions exact straddling small M4F=4673
 point_to_disk_exact instructions exact front M0=13983
-polygon_to_polygon (on top of point_to_polygon) stack painted M4F=4178
-polygon_to_polygon (on top of point_to_polygon) stack bound M4F=6961
-polygon_to_polygon (on top of point_to_polygon) stack painted M0=4178
-polygon_to_polygon (on top of point_to_polygon) stack bound M0=7210
+polygon_to_polygon (on top of point_to_polygon) stack painted M4F=3930
+polygon_to_polygon (on top of point_to_polygon) stack bound M4F=4717
+polygon_to_polygon (on top of point_to_polygon) stack painted M0=4174
+polygon_to_polygon (on top of point_to_polygon) stack bound M0=4982
 '
 # A row stands here before its function does: the flash loop below skips a
 # row whose probe functions are not in src/probe.rs (FUNCTIONS) yet, and the
