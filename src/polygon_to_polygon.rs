@@ -47,7 +47,7 @@
 //! where only a sliver of one polygon is in front of the other.
 //!
 //! Memory: the leaves live in a fixed array on the stack
-//! ([`LEAF_CAPACITY`] of 52 bytes each; [`polygon_to_polygon_in`] takes
+//! ([`LEAF_CAPACITY`] of 36 bytes each; [`polygon_to_polygon_in`] takes
 //! another count). When it is full, the leaves with the smallest estimates
 //! are retired (their values and estimates summed, no longer refinable)
 //! to make room; what was retired stays counted in the returned estimate,
@@ -195,21 +195,17 @@ impl Estimate {
     };
 }
 
-/// How many leaves [`polygon_to_polygon_with`] keeps on the stack (52
-/// bytes each, 2.4 KiB); beyond it the leaves with the smallest error
+/// How many leaves [`polygon_to_polygon_with`] keeps on the stack (36
+/// bytes each, 1.7 KiB); beyond it the leaves with the smallest error
 /// estimates are retired.
 pub const LEAF_CAPACITY: usize = 48;
-
-/// Leaves are not split below `2⁻¹⁶` of their root triangle's side: below
-/// that the `f32` nodes no longer resolve the triangle.
-const MIN_SIDE: f32 = 1.0 / 65_536.0;
 
 /// A retired leaf is refined locally at most this many levels.
 const LOCAL_DEPTH: usize = 4;
 
-/// `2⁻⁶`: the side below which local refinement stops, relative to the
-/// retired leaf's.
-const LOCAL_MIN: f32 = 1.0 / 64.0;
+/// Local refinement stops 6 levels below the retired leaf (sides `2⁻⁶` of
+/// its own).
+const LOCAL_LEVELS: u32 = 6;
 
 /// A triangle's estimate is taken as it is when its longest side is at
 /// most this times its distance to the source (see
@@ -444,11 +440,10 @@ pub fn polygon_to_polygon(receiver: &[Vec3], source: &[Vec3]) -> Result<f32, Loc
 /// error; the nearly touching pairs of `tests/honest_estimates.rs` (close
 /// plates, an edge near a face, plates at 11°, seen edge-on) too.
 ///
-/// Stack: [`LEAF_CAPACITY`] leaves of 52 bytes and the frames: 5.0 KiB on
-/// a Cortex-M4F and 5.3 KiB on a Cortex-M0 when the leaves were 48 bytes
-/// (painted under QEMU by `examples/cortex-m`'s `vectors`, with its
-/// `stack::WINDOW` raised to 16 KiB; the 4 bytes more per leaf add 192 B,
-/// not painted again); [`polygon_to_polygon_in`] trades leaves for stack.
+/// Stack: [`LEAF_CAPACITY`] leaves of 36 bytes and the frames: at most
+/// 4 624 B on a Cortex-M4F and 4 884 B on a Cortex-M0 (the static bound of
+/// the call graph, `bash .ci/cortex-m.sh` in the source repository);
+/// [`polygon_to_polygon_in`] trades leaves for stack.
 ///
 /// # Example
 ///
@@ -480,11 +475,11 @@ pub fn polygon_to_polygon_with(
     polygon_to_polygon_in::<LEAF_CAPACITY>(receiver, source, tolerance)
 }
 
-/// [`polygon_to_polygon_with`] with a leaf array of `N` leaves (52 bytes
+/// [`polygon_to_polygon_with`] with a leaf array of `N` leaves (36 bytes
 /// each) on the stack instead of [`LEAF_CAPACITY`].
 ///
 /// ```text
-/// stack ≈ 52 N bytes + 2.8 KiB on a Cortex-M4F (3.1 KiB on a Cortex-M0)
+/// stack ≤ 36 N bytes + 2.9 KiB on a Cortex-M4F (3.1 KiB on a Cortex-M0)
 /// ```
 ///
 /// Fewer leaves save stack (firmware); more let a pair whose integrand
@@ -527,7 +522,7 @@ pub fn polygon_to_polygon_with(
 ///     Vec3::new(1.0, 1.0, 1.0),
 ///     Vec3::new(1.0, 0.0, 1.0),
 /// ];
-/// // 16 leaves: about 3.6 KiB of stack on a Cortex-M4F.
+/// // 16 leaves: about 3.4 KiB of stack on a Cortex-M4F.
 /// let e = polygon_to_polygon_in::<16>(&floor, &ceiling, &Tolerance::DEFAULT)?;
 /// assert!(e.converged && (e.value - 0.199_824_9).abs() < 1e-6);
 /// # Ok::<(), formfactor::Error>(())
@@ -537,16 +532,37 @@ pub fn polygon_to_polygon_in<const N: usize>(
     source: &[Vec3],
     tolerance: &Tolerance,
 ) -> Result<Estimate, LocatedError> {
-    let receiver_normal =
-        polygon_normal::<Libm>(receiver).map_err(|e| LocatedError::whole(e, Argument::Receiver))?;
-    let source_normal =
-        polygon_normal::<Libm>(source).map_err(|e| LocatedError::whole(e, Argument::Source))?;
+    // `match`, not `?`: on ARM the `?` moved each normal through an
+    // unaligned temporary and linked the compiler's `memcpy` (730 B).
+    let receiver_normal = match polygon_normal::<Libm>(receiver) {
+        Ok(n) => n,
+        Err(e) => return Err(LocatedError::whole(e, Argument::Receiver)),
+    };
+    let source_normal = match polygon_normal::<Libm>(source) {
+        Ok(n) => n,
+        Err(e) => return Err(LocatedError::whole(e, Argument::Source)),
+    };
     tolerance
         .check()
         .map_err(|e| LocatedError::whole(e, Argument::Tolerance))?;
     if pair_is_culled(receiver, source)? {
         return Ok(Estimate::ZERO);
     }
+    refine::<N>(receiver, source, receiver_normal, source_normal, tolerance)
+}
+
+/// The quadrature of [`polygon_to_polygon_in`] on a validated pair that
+/// is not culled. Out of line: the set-up's copies stay plain moves of
+/// registers (inlined into a caller, moving the normals and the fan linked
+/// the compiler's `memcpy` on ARM).
+#[inline(never)]
+fn refine<const N: usize>(
+    receiver: &[Vec3],
+    source: &[Vec3],
+    receiver_normal: Vec3,
+    source_normal: Vec3,
+    tolerance: &Tolerance,
+) -> Result<Estimate, LocatedError> {
     let Some(&source_point) = source.first() else {
         return Err(LocatedError::whole(Error::TooFewVertices, Argument::Source));
     };
@@ -558,7 +574,7 @@ pub fn polygon_to_polygon_in<const N: usize>(
     let conditioning =
         CONDITIONING * conditioning(receiver, source, receiver_normal, source_normal);
     let mut run = Refinement {
-        fan,
+        fan: &fan,
         source,
         leaves: &mut leaves,
         len: 0,
@@ -719,46 +735,134 @@ impl<'a> Fan<'a> {
     }
 }
 
-/// A sub-triangle of root `root`, in the root's coordinates: corners
-/// `(u, v)`, `(u + s, v)`, `(u, v + s)` (`s < 0`: the inverted centre
-/// child), with its refined value `fine` (the sum of its four children's
-/// rules), its estimate `|coarse − fine|`, and its children's rules.
+/// A sub-triangle of root `root`, by its [`Path`] from the root, with its
+/// refined value `fine` (the sum of its four children's rules), its
+/// estimate `|coarse − fine|`, and its children's rules. 36 bytes: what a
+/// split needs, nothing it can recompute (the proximity factor and the
+/// unresolved bound are used once, when the leaf is made;
+/// [`Refinement::split`]).
 #[derive(Clone, Copy)]
 struct Leaf {
     root: u32,
-    u: f32,
-    v: f32,
-    s: f32,
+    path: Path,
     fine: f32,
     /// `|coarse − fine|`.
     raw: f32,
     /// The estimate: `raw` times the leaf's trust factor (see
-    /// [`Refinement::split`]) and its proximity factor, at least `bound`.
+    /// [`Refinement::split`]) and its proximity factor
+    /// ([`Refinement::proximity`]), at least the bound of an unresolved
+    /// leaf ([`Refinement::unresolved`]).
     error: f32,
-    /// The proximity factor ([`Refinement::proximity`]), at least 1.
-    near: f32,
-    /// The bound of an unresolved leaf ([`Refinement::unresolved`]), 0
-    /// for a resolved one.
-    bound: f32,
     children: [f32; 4],
 }
 
 impl Leaf {
     const EMPTY: Leaf = Leaf {
         root: 0,
-        u: 0.0,
-        v: 0.0,
-        s: 0.0,
+        path: Path::FINEST,
         fine: 0.0,
         raw: 0.0,
         error: 0.0,
-        near: 1.0,
-        bound: 0.0,
         children: [0.0; 4],
     };
+
+    /// Makes this leaf a copy of `from`, field by field: on ARM a plain
+    /// assignment between two leaves of one array becomes a call of the
+    /// compiler's `memmove` (1.5 KB of flash, linked for it alone).
+    #[inline]
+    fn copy_from(&mut self, from: &Leaf) {
+        self.root = from.root;
+        self.path = from.path;
+        self.fine = from.fine;
+        self.raw = from.raw;
+        self.error = from.error;
+        let [a, b, c, d] = from.children;
+        self.children = [a, b, c, d];
+    }
 }
 
-/// The four midpoint children of the sub-triangle `(u, v, s)`.
+/// What a new leaf's estimate is made of besides `raw`: its proximity
+/// factor ([`Refinement::proximity`], at least 1) and its unresolved bound
+/// ([`Refinement::unresolved`], 0 for a resolved leaf).
+#[derive(Clone, Copy)]
+struct Marks {
+    near: f32,
+    bound: f32,
+}
+
+/// The corners of the sub-triangle `(u, v, s)` of `root`, and its longest
+/// side squared.
+#[inline(never)]
+fn corners(root: &Root, (u, v, s): (f32, f32, f32)) -> ([Vec3; 3], f32) {
+    let p0 = root.a + root.e1 * u + root.e2 * v;
+    let t = [p0, p0 + root.e1 * s, p0 + root.e2 * s];
+    let [a, b, c] = t;
+    let h2 = (b - a)
+        .length_squared()
+        .max((c - b).length_squared())
+        .max((a - c).length_squared());
+    (t, h2)
+}
+
+/// Where a sub-triangle lies in its root triangle: the midpoint children
+/// taken from the root down (index `k` of [`children`]), two bits each
+/// below a leading 1 (the root is `1`), levels 0 to 15; `0` stands for
+/// any triangle of level 16: leaves are not split below `2⁻¹⁶` of their
+/// root triangle's side (below that the `f32` nodes no longer resolve the
+/// triangle), so where it lies is not needed. The side of a triangle of
+/// level `l` is `±2⁻ˡ`, so its coordinates are exactly those the splits
+/// computed, decoded again by the same operations ([`Path::triangle`]).
+#[derive(Clone, Copy, PartialEq)]
+struct Path(u32);
+
+impl Path {
+    const ROOT: Path = Path(1);
+    const FINEST: Path = Path(0);
+
+    /// The level (0 for the root), 16 for [`Path::FINEST`].
+    fn level(self) -> u32 {
+        match self.0.checked_ilog2() {
+            Some(b) => b / 2,
+            None => 16,
+        }
+    }
+
+    /// Child `k` of this triangle.
+    fn child(self, k: u32) -> Path {
+        if self.level() < 15 {
+            Path((self.0 << 2) | (k & 3))
+        } else {
+            Path::FINEST
+        }
+    }
+
+    /// The triangle `(u, v, s)` (see [`children`]), `None` for
+    /// [`Path::FINEST`].
+    #[inline(never)]
+    fn triangle(self) -> Option<(f32, f32, f32)> {
+        if self == Path::FINEST {
+            return None;
+        }
+        // Child k of [`children`], one step at a time.
+        let (mut u, mut v, mut s) = (0.0_f32, 0.0_f32, 1.0_f32);
+        for i in (0..self.level()).rev() {
+            let k = (self.0 >> (2 * i)) & 3;
+            let h = 0.5 * s;
+            if k & 1 != 0 {
+                u += h;
+            }
+            if k & 2 != 0 {
+                v += h;
+            }
+            s = if k == 3 { -h } else { h };
+        }
+        Some((u, v, s))
+    }
+}
+
+/// The four midpoint children of the sub-triangle `(u, v, s)`: corners
+/// `(u, v)`, `(u + s, v)`, `(u, v + s)` in the root's coordinates (`s <
+/// 0`: the inverted centre child).
 #[inline]
 fn children(u: f32, v: f32, s: f32) -> [(f32, f32, f32); 4] {
     let h = 0.5 * s;
@@ -793,7 +897,7 @@ impl Sum {
 }
 
 struct Refinement<'a, const N: usize> {
-    fan: Fan<'a>,
+    fan: &'a Fan<'a>,
     source: &'a [Vec3],
     leaves: &'a mut [Leaf; N],
     len: usize,
@@ -820,8 +924,9 @@ impl<const N: usize> Refinement<'_, N> {
                     continue;
                 }
                 let coarse = self.rule(&root, 0.0, 0.0, 1.0)?;
-                let leaf = self.leaf(index, &root, (0.0, 0.0, 1.0), coarse)?;
-                self.push(leaf)?;
+                let mut leaf = Leaf::EMPTY;
+                self.leaf(&mut leaf, index, Path::ROOT, &root, (0.0, 0.0, 1.0), coarse)?;
+                self.push(&leaf)?;
             }
         }
         loop {
@@ -841,12 +946,18 @@ impl<const N: usize> Refinement<'_, N> {
                 return Ok(self.estimate(value, error, false));
             };
             self.remove(worst);
-            let Some(root) = self.fan.root(leaf.root).filter(|_| leaf.s.abs() > MIN_SIDE) else {
+            let Some(root) = self
+                .fan
+                .root(leaf.root)
+                .filter(|_| leaf.path != Path::FINEST)
+            else {
                 self.retired.add(leaf.fine);
                 self.retired_error += leaf.error;
                 continue;
             };
-            for next in self.split(&leaf, &root)? {
+            let mut kids = [Leaf::EMPTY; 4];
+            self.split(&leaf, &root, &mut kids)?;
+            for next in &kids {
                 self.push(next)?;
             }
         }
@@ -897,36 +1008,37 @@ impl<const N: usize> Refinement<'_, N> {
         Ok(sum * (root.weight * (s * s)))
     }
 
-    /// A leaf for sub-triangle `t` whose own rule gave `coarse`: its four
-    /// children's rules, their sum and the difference.
+    /// Makes `out` the leaf for sub-triangle `t` whose own rule gave
+    /// `coarse`: its four children's rules, their sum and the difference,
+    /// the estimate of an unverified leaf; returns what the estimate is
+    /// made of ([`Marks`]).
     fn leaf(
         &mut self,
+        out: &mut Leaf,
         index: u32,
+        path: Path,
         root: &Root,
         (u, v, s): (f32, f32, f32),
         coarse: f32,
-    ) -> Result<Leaf, Error> {
-        let mut kids = [0.0_f32; 4];
-        for (k, &(cu, cv, cs)) in kids.iter_mut().zip(children(u, v, s).iter()) {
+    ) -> Result<Marks, Error> {
+        for (k, &(cu, cv, cs)) in out.children.iter_mut().zip(children(u, v, s).iter()) {
             *k = self.rule(root, cu, cv, cs)?;
         }
-        let [k0, k1, k2, k3] = kids;
+        let [k0, k1, k2, k3] = out.children;
         let fine = (k0 + k1) + (k2 + k3);
         let raw = (coarse - fine).abs();
-        let near = self.proximity(root, (u, v, s));
-        let bound = self.unresolved(root, (u, v, s), fine);
-        Ok(Leaf {
-            root: index,
-            u,
-            v,
-            s,
-            fine,
-            raw,
-            error: (raw * UNVERIFIED * near).max(bound),
-            near,
-            bound,
-            children: kids,
-        })
+        let (t, h2) = corners(root, (u, v, s));
+        // The distance to the source's boundary, found once for both.
+        let mut contact = None;
+        let near = self.proximity(&t, h2, &mut contact);
+        let share = (root.weight * (s * s)).abs();
+        let bound = self.unresolved(&t, h2, share, fine, &mut contact);
+        out.root = index;
+        out.path = path;
+        out.fine = fine;
+        out.raw = raw;
+        out.error = (raw * UNVERIFIED * near).max(bound);
+        Ok(Marks { near, bound })
     }
 
     /// The proximity factor of a sub-triangle: `(h / (RESOLVED_RATIO ·
@@ -939,14 +1051,7 @@ impl<const N: usize> Refinement<'_, N> {
     /// the triangle's boundary, and the estimate follows it as the
     /// triangles shrink towards it; so is `d` below `2⁻¹⁰ h`, where what
     /// varies covers at most `2⁻²⁰` of the triangle.
-    fn proximity(&self, root: &Root, (u, v, s): (f32, f32, f32)) -> f32 {
-        let p0 = root.a + root.e1 * u + root.e2 * v;
-        let t = [p0, p0 + root.e1 * s, p0 + root.e2 * s];
-        let [a, b, c] = t;
-        let h2 = (b - a)
-            .length_squared()
-            .max((c - b).length_squared())
-            .max((a - c).length_squared());
+    fn proximity(&self, t: &[Vec3; 3], h2: f32, contact: &mut Option<(f32, bool)>) -> f32 {
         // The triangle's least height above the source's plane bounds its
         // distance from below: enough, most of the time.
         let low = t.iter().fold(f32::INFINITY, |m, &p| {
@@ -957,11 +1062,11 @@ impl<const N: usize> Refinement<'_, N> {
             return 1.0;
         }
         let mut d2 =
-            triangle_polygon_squared(&t, self.fan.normal, self.source, self.fan.plane_normal);
+            triangle_polygon_squared(t, self.fan.normal, self.source, self.fan.plane_normal);
         if d2 <= h2 * (1.0 / 1_048_576.0) {
             // Touching (or nearly): what the rule must resolve is the
             // boundary beyond the contact.
-            d2 = self.boundary(&t).0;
+            d2 = contact.get_or_insert_with(|| self.boundary(t)).0;
         }
         if h2 > ratio2 * d2 {
             (h2 / (ratio2 * d2)).min(MAX_TRUST)
@@ -1026,19 +1131,18 @@ impl<const N: usize> Refinement<'_, N> {
     /// receiver's edge, 65 times). The bound shrinks by 4 per level along
     /// the chain of triangles holding the point, so it costs a few splits
     /// per contact (measured in `docs/surfaces-estimates.md`).
-    fn unresolved(&self, root: &Root, (u, v, s): (f32, f32, f32), fine: f32) -> f32 {
-        let p0 = root.a + root.e1 * u + root.e2 * v;
-        let t = [p0, p0 + root.e1 * s, p0 + root.e2 * s];
-        let [a, b, c] = t;
-        let h2 = (b - a)
-            .length_squared()
-            .max((c - b).length_squared())
-            .max((a - c).length_squared());
-        let share = (root.weight * (s * s)).abs();
+    fn unresolved(
+        &self,
+        t: &[Vec3; 3],
+        h2: f32,
+        share: f32,
+        fine: f32,
+        contact: &mut Option<(f32, bool)>,
+    ) -> f32 {
         if !h2.is_finite() || share == 0.0 {
             return 0.0;
         }
-        let (d2, point) = self.boundary(&t);
+        let (d2, point) = *contact.get_or_insert_with(|| self.boundary(t));
         if point || h2 > UNRESOLVED_RATIO * UNRESOLVED_RATIO * d2 {
             let m = (fine.abs() / share).clamp(0.0, 1.0);
             share * m.max(1.0 - m)
@@ -1058,16 +1162,25 @@ impl<const N: usize> Refinement<'_, N> {
     /// Root triangles, whose estimates nothing has checked yet, count
     /// [`UNVERIFIED`] times theirs.
     #[inline(never)]
-    fn split(&mut self, leaf: &Leaf, root: &Root) -> Result<[Leaf; 4], Error> {
-        let mut out = [Leaf::EMPTY; 4];
-        for ((slot, &child), &coarse) in out
+    fn split(&mut self, leaf: &Leaf, root: &Root, out: &mut [Leaf; 4]) -> Result<(), Error> {
+        // Never called for the finest leaves.
+        let Some((u, v, s)) = leaf.path.triangle() else {
+            return Ok(());
+        };
+        let mut marks = [Marks {
+            near: 1.0,
+            bound: 0.0,
+        }; 4];
+        for ((((slot, mark), &child), &coarse), k) in out
             .iter_mut()
-            .zip(children(leaf.u, leaf.v, leaf.s).iter())
+            .zip(marks.iter_mut())
+            .zip(children(u, v, s).iter())
             .zip(leaf.children.iter())
+            .zip(0_u32..)
         {
-            *slot = self.leaf(leaf.root, root, child, coarse)?;
+            *mark = self.leaf(slot, leaf.root, leaf.path.child(k), root, child, coarse)?;
         }
-        let [a, b, c, d] = out.map(|l| l.fine);
+        let [a, b, c, d] = [&out[0], &out[1], &out[2], &out[3]].map(|l| l.fine);
         let moved = ((a + b) + (c + d) - leaf.fine).abs();
         let trust = if moved <= leaf.raw {
             1.0
@@ -1076,15 +1189,15 @@ impl<const N: usize> Refinement<'_, N> {
         } else {
             MAX_TRUST
         };
-        for l in out.iter_mut() {
-            l.error = (l.raw * trust * l.near).max(l.bound);
+        for (l, m) in out.iter_mut().zip(marks.iter()) {
+            l.error = (l.raw * trust * m.near).max(m.bound);
         }
-        Ok(out)
+        Ok(())
     }
 
     /// Stores a leaf, first retiring the one with the smallest estimate
     /// when the array is full.
-    fn push(&mut self, leaf: Leaf) -> Result<(), Error> {
+    fn push(&mut self, leaf: &Leaf) -> Result<(), Error> {
         if self.len >= N {
             let best = self.best();
             match best.and_then(|i| self.leaves.get(i).copied()) {
@@ -1094,15 +1207,15 @@ impl<const N: usize> Refinement<'_, N> {
                     }
                     self.retire(&b)?;
                 }
-                _ => return self.retire(&leaf),
+                _ => return self.retire(leaf),
             }
         }
         if let Some(slot) = self.leaves.get_mut(self.len) {
-            *slot = leaf;
+            *slot = *leaf;
             self.len = self.len.saturating_add(1);
             Ok(())
         } else {
-            self.retire(&leaf)
+            self.retire(leaf)
         }
     }
 
@@ -1113,47 +1226,43 @@ impl<const N: usize> Refinement<'_, N> {
     #[inline(never)]
     fn retire(&mut self, leaf: &Leaf) -> Result<(), Error> {
         let share = self.relative * (self.totals().0 + leaf.fine).abs() / (4.0 * N.max(1) as f32);
+        // At most `LOCAL_LEVELS` levels below the leaf (sides above
+        // `LOCAL_MIN` of its own).
+        let floor = leaf.path.level().saturating_add(LOCAL_LEVELS);
+        // The parts still to look at: `stack[..top]`, the last first; a
+        // split puts its four children where their parent was.
         let mut stack = [Leaf::EMPTY; 3 * LOCAL_DEPTH + 1];
-        let mut top = 0_usize;
-        let floor = leaf.s.abs() * LOCAL_MIN;
-        let mut pending = Some(*leaf);
-        loop {
-            let current = match pending.take() {
-                Some(l) => l,
-                None => {
-                    let Some(t) = top.checked_sub(1) else {
-                        return Ok(());
-                    };
-                    top = t;
-                    match stack.get(t) {
-                        Some(&l) => l,
-                        None => return Ok(()),
-                    }
-                }
+        let mut top = 1_usize;
+        if let Some(first) = stack.first_mut() {
+            *first = *leaf;
+        }
+        while let Some(t) = top.checked_sub(1) {
+            top = t;
+            let Some(&current) = stack.get(t) else {
+                return Ok(());
             };
             let target = (0.5 * self.relative * current.fine.abs()).max(share);
             let split = current.error > target
-                && current.s.abs() > floor
-                && current.s.abs() > MIN_SIDE
-                && self.evaluations.saturating_add(SPLIT_COST) <= self.budget
-                && top.saturating_add(4) <= stack.len();
+                && current.path.level() < floor
+                && current.path != Path::FINEST
+                && self.evaluations.saturating_add(SPLIT_COST) <= self.budget;
             let root = if split {
                 self.fan.root(current.root)
             } else {
                 None
             };
-            let Some(root) = root else {
+            let slots = stack
+                .get_mut(t..t.saturating_add(4))
+                .and_then(|s| <&mut [Leaf; 4]>::try_from(s).ok());
+            let (Some(root), Some(slots)) = (root, slots) else {
                 self.retired.add(current.fine);
                 self.retired_error += current.error;
                 continue;
             };
-            for next in self.split(&current, &root)? {
-                if let Some(slot) = stack.get_mut(top) {
-                    *slot = next;
-                    top = top.saturating_add(1);
-                }
-            }
+            self.split(&current, &root, slots)?;
+            top = t.saturating_add(4);
         }
+        Ok(())
     }
 
     /// Removes leaf `i` (the last one takes its place).
@@ -1161,10 +1270,13 @@ impl<const N: usize> Refinement<'_, N> {
         let Some(last) = self.len.checked_sub(1) else {
             return;
         };
-        if let Some(&l) = self.leaves.get(last)
-            && let Some(slot) = self.leaves.get_mut(i)
+        if let Some((l, rest)) = self
+            .leaves
+            .get_mut(i..=last)
+            .and_then(|s| s.split_last_mut())
+            && let Some(slot) = rest.first_mut()
         {
-            *slot = l;
+            slot.copy_from(l);
         }
         self.len = last;
     }
