@@ -17,23 +17,28 @@
 //! product rule converges geometrically in `n`, the faster the farther
 //! apart they are relative to their sizes.
 //!
-//! A-priori bound first: where `ENVELOPE_SAFETY` (16) times the largest
-//! relative error of `Q(n)` seen at the pair's separation or farther on
-//! the calibration pairs (`ENVELOPE`) is within `relative` for some
-//! `n ≤ 6` (for pairs at least 2 apart: nearer, fresh calibration pairs
-//! exceeded the envelope), the lowest such `Q(n)` alone is returned with that
-//! bound (plus the rounding allowance): one order's kernel sums instead
-//! of two or three.
+//! A-priori bound first: where `ENVELOPE_SAFETY` (8) times the largest
+//! relative error of `Q(n)` seen at the pair's *clearance* or more on the
+//! calibration pairs (`ENVELOPE`) is within `relative` for some `n ≤ 6`,
+//! the lowest such `Q(n)` alone is returned with that bound (plus the
+//! rounding allowance): one order's kernel sums instead of two or three.
+//! The clearance is the gap between the bounding spheres over the longest
+//! side of the pieces (`q = (|c_b − c_a| − r_a − r_b) / max(ℓ_a, ℓ_b)`,
+//! from 1 up): every parameter line of a piece is a straight segment no
+//! longer than `ℓ`, and the kernel's poles along it lie at least the gap
+//! away from it, which sets the rule's geometric rate.
 //!
-//! Otherwise: `Q(n)` and `Q(n + 1)` are computed from `n = n₀` up; the
-//! first `n` with `SAFETY · |Q(n + 1) − Q(n)| ≤ relative · Q(n + 1)`
-//! returns `Q(n + 1)` with that bound (plus a rounding allowance). Where
+//! Otherwise: `Q(n)` is computed from `n = n₀` up; the first `n ≥ n₀ + 2`
+//! with `SAFETY · max(|Q(n) − Q(n − 1)|, |Q(n) − Q(n − 2)|) ≤ relative ·
+//! Q(n)` returns `Q(n)` with that bound (plus a rounding allowance). Where
 //! the error falls by at least `SAFETY` per order (geometric convergence
 //! with ratio `1 / SAFETY` or better), the difference bounds the error of
-//! the better rule; the starting order is chosen from the separation so
+//! the better rule; two lower orders, not one, because Gauss rules of
+//! successive orders can agree by chance where their errors come in pairs
+//! (symmetric pairs). The starting order is chosen from the separation so
 //! that the first comparison is already in that range. Pairs that do not
 //! meet the tolerance by [`MAX_ORDER`] return `None` and are left to the
-//! adaptive quadrature.
+//! next method.
 //!
 //! The coordinates are taken relative to the receiver's centre and scaled
 //! by a power of two so that the centres' distance lies in `[1, 2)`:
@@ -132,6 +137,14 @@ const SAFETY: f32 = 2.0;
 
 /// The factor for nearer pairs.
 const NEAR_SAFETY: f32 = 8.0;
+
+/// The factor on `|Q(n) − Q(n − 2)|` in the estimate (where the errors of
+/// `Q(n − 1)` and `Q(n)` agree by chance, the difference of the two lower
+/// orders bounds them: on 40 000 calibration pairs at separations from 1,
+/// where `SAFETY |Q(n) − Q(n − 1)|` fell short of the error, a factor of
+/// at most 0.17 was needed: `cargo run --release --example
+/// pair_rule_envelope 20000`).
+const TWO_STEP: f32 = 0.5;
 
 /// The rounding allowance of the estimate, relative to the value (`2⁻¹⁹`:
 /// the kernel's few operations, the lane sums and the compensated total).
@@ -579,14 +592,9 @@ pub(crate) fn separated(
         f.is_finite().then_some(f)
     };
     let n0 = start_order(separation, relative);
-    // One order alone where the envelope already bounds its error, for
-    // pairs at least `ENVELOPE_FROM` apart (the nearest fresh calibration
-    // pairs exceeded the envelope the most often).
-    let envelope = if separation >= ENVELOPE_FROM {
-        envelope_order(separation, relative, MAX_ORDER)
-    } else {
-        None
-    };
+    // One order alone where the envelope already bounds its error (pairs
+    // of clearance at least `EDGES[0]`).
+    let envelope = envelope_order(clearance(a, b, dist), relative, MAX_ORDER);
     if let Some((n, bound)) = envelope {
         let value = q(n, &mut kernels)?;
         return Some(Rule {
@@ -601,10 +609,15 @@ pub(crate) fn separated(
     } else {
         NEAR_SAFETY
     };
-    let mut previous = q(n0, &mut kernels)?;
-    for n in n0.saturating_add(1)..=MAX_ORDER {
+    // Gauss rules of successive orders can agree by chance where their
+    // errors come in pairs (a symmetric pair: Q(3) and Q(4) within 1e-8 of
+    // each other, both 1.1e-5 off), so the value of order `n` is compared
+    // with both lower ones.
+    let mut older = q(n0, &mut kernels)?;
+    let mut previous = q(n0.saturating_add(1), &mut kernels)?;
+    for n in n0.saturating_add(2)..=MAX_ORDER {
         let value = q(n, &mut kernels)?;
-        let bound = safety * (value - previous).abs();
+        let bound = (safety * (value - previous).abs()).max(TWO_STEP * (value - older).abs());
         if bound <= relative * value {
             return Some(Rule {
                 value: value.clamp(0.0, 1.0),
@@ -612,55 +625,61 @@ pub(crate) fn separated(
                 kernels,
             });
         }
-        previous = value;
+        (older, previous) = (previous, value);
     }
     None
 }
 
-/// The separations (centre distance over the sum of the bounding radii)
-/// at which the rows of [`ENVELOPE`] begin.
-const EDGES: [f32; 13] = [
-    1.0, 1.1, 1.25, 1.5, 2.0, 2.5, 3.0, 4.0, 5.0, 7.0, 10.0, 15.0, 20.0,
-];
+/// The clearances (the gap between the bounding spheres over the longest
+/// side of the two patches' pieces, [`clearance`]) at which the rows of
+/// [`ENVELOPE`] begin.
+const EDGES: [f32; 10] = [1.0, 1.5, 2.0, 3.0, 4.0, 6.0, 8.0, 12.0, 16.0, 24.0];
 
 /// `ENVELOPE[k][n − 1]`: the largest relative error `|Q(n) − F| / F` of
-/// the `n`-point product rule seen on 791 pairs of convex polygons of 3
-/// to 6 vertices (aspect down to 1 : 20, sizes up to 10 : 1 apart, tilted
-/// up to grazing, each wholly in front of the other) at separations from
-/// `EDGES[k]` up, against the `f64` rule of 12 points (itself within
-/// `1e-10` of 11 points), rounded up to two digits: `python3
-/// examples/pair_rule_envelope.py`. The
-/// rule's error falls geometrically with the order at a rate set by the
-/// separation (the kernel is analytic on the pair).
+/// the `n`-point product rule seen on 40 000 pairs (random convex polygons
+/// of 3 to 6 vertices, aspect down to 1 : 20, sizes up to 10 : 1 apart,
+/// tilted up to grazing, each wholly in front of the other; and patches
+/// of split boxes, parallel and perpendicular; all at separations from 1)
+/// at clearances from `EDGES[k]` up, against the `f64` rule of 16 points
+/// (itself within `1e-12` of 15 points), rounded up to two digits: `cargo
+/// run --release --example pair_rule_envelope 40000`. The rule's error
+/// falls geometrically with the order at a rate set by the clearance:
+/// each parameter line of a piece is a segment no longer than the longest
+/// side `ℓ`, and the kernel's poles along it lie at least the gap `g`
+/// away, so the rule converges as `(ℓ / 4 g)^(2n)` or faster.
 #[allow(clippy::excessive_precision)]
-const ENVELOPE: [[f32; 6]; 13] = [
-    [4.2e-01, 5.2e-02, 5.5e-03, 5.1e-04, 5.8e-05, 6.8e-06],
-    [3.8e-01, 5.2e-02, 5.5e-03, 5.1e-04, 5.8e-05, 6.8e-06],
-    [3.2e-01, 3.5e-02, 2.5e-03, 4.5e-04, 5.8e-05, 3.9e-06],
-    [2.9e-01, 3.5e-02, 1.6e-03, 4.5e-04, 5.8e-05, 3.9e-06],
-    [2.9e-01, 1.2e-02, 2.6e-04, 1.1e-05, 2.6e-07, 6.2e-09],
-    [2.0e-01, 5.5e-03, 1.4e-04, 2.6e-06, 4.3e-08, 1.4e-09],
-    [1.7e-01, 4.7e-03, 3.6e-05, 5.3e-07, 1.5e-08, 9.3e-11],
-    [1.6e-01, 6.4e-04, 3.2e-06, 2.4e-08, 8.4e-11, 2.1e-12],
-    [1.6e-01, 6.4e-04, 3.0e-06, 1.5e-08, 5.4e-11, 1.4e-13],
-    [1.6e-01, 2.4e-04, 6.0e-07, 8.9e-10, 3.3e-12, 2.1e-14],
-    [1.6e-01, 2.4e-04, 2.7e-07, 2.6e-10, 2.5e-13, 2.1e-14],
-    [3.3e-02, 1.7e-05, 5.8e-09, 4.0e-12, 2.3e-14, 2.1e-14],
-    [3.3e-02, 8.6e-06, 8.0e-10, 6.9e-13, 1.4e-14, 1.6e-14],
+const ENVELOPE: [[f32; 6]; 10] = [
+    [4.9e-1, 1.8e-2, 2.8e-4, 5.4e-6, 9.0e-8, 1.5e-9],
+    [4.2e-1, 1.8e-2, 1.9e-4, 1.9e-6, 3.4e-8, 3.7e-10],
+    [2.9e-1, 3.3e-3, 2.8e-5, 1.5e-7, 1.3e-9, 1.4e-11],
+    [2.3e-1, 1.2e-3, 5.1e-6, 3.8e-8, 1.3e-10, 6.1e-13],
+    [2.3e-1, 8.9e-4, 1.3e-6, 7.2e-9, 9.0e-12, 6.0e-14],
+    [2.3e-1, 3.3e-4, 4.6e-7, 5.7e-10, 6.6e-13, 5.2e-14],
+    [2.3e-1, 2.8e-4, 1.7e-7, 8.3e-11, 5.7e-14, 5.2e-14],
+    [1.8e-1, 5.0e-5, 3.2e-8, 9.3e-12, 5.1e-14, 5.1e-14],
+    [1.8e-1, 5.0e-5, 8.1e-9, 1.4e-12, 4.9e-14, 4.8e-14],
+    [3.6e-2, 4.5e-6, 1.5e-9, 9.1e-14, 4.9e-14, 4.8e-14],
 ];
 
-/// The least separation at which the a-priori bound is used.
-const ENVELOPE_FROM: f32 = 2.0;
+/// The factor on [`ENVELOPE`] in the a-priori bound (40 000 fresh pairs,
+/// another seed of the same generator, reached at most 2.89 times the
+/// envelope at clearances from 1: `cargo run --release --example
+/// pair_rule_envelope 40000`).
+const ENVELOPE_SAFETY: f32 = 8.0;
 
-/// The factor on [`ENVELOPE`] in the a-priori bound (fresh calibration
-/// pairs at separations from 2 reached up to 3.48 times the envelope).
-const ENVELOPE_SAFETY: f32 = 16.0;
+/// The clearance of a pair: the gap between the patches' bounding spheres
+/// over the longer of their pieces' longest sides (the variable of
+/// [`ENVELOPE`]); the centres are `dist` apart.
+fn clearance(a: &Patch, b: &Patch, dist: f32) -> f32 {
+    (dist - (a.radius + b.radius)) / a.longest.max(b.longest)
+}
 
 /// The lowest order `n ≤ highest` whose a-priori bound `ENVELOPE_SAFETY ·
 /// ENVELOPE[k][n − 1]` (`k` the last row beginning at or below
-/// `separation`) is within `relative`, with that bound.
-fn envelope_order(separation: f32, relative: f32, highest: usize) -> Option<(usize, f32)> {
-    let k = EDGES.iter().rposition(|&e| separation >= e)?;
+/// `clearance`) is within `relative`, with that bound; `None` below the
+/// first row.
+fn envelope_order(clearance: f32, relative: f32, highest: usize) -> Option<(usize, f32)> {
+    let k = EDGES.iter().rposition(|&e| clearance >= e)?;
     let row = ENVELOPE.get(k)?;
     row.iter()
         .take(highest)

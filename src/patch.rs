@@ -44,6 +44,9 @@ pub(crate) struct Patch<'a> {
     /// square under a bilinear map; `None` for a polygon the rule does not
     /// take.
     pub(crate) pieces: Option<([Piece; MAX_PIECES], usize)>,
+    /// The longest side of the pieces (every parameter line of a piece is
+    /// a segment no longer than this); 0 without pieces.
+    pub(crate) longest: f32,
 }
 
 /// A convex quadrilateral `(p₀, p₁, p₂, p₃)` (a triangle repeats its last
@@ -93,6 +96,7 @@ impl<'a> Patch<'a> {
         let radius = vertices
             .iter()
             .fold(0.0_f32, |m, &v| m.max((v - centre).length()));
+        let pieces = pieces(vertices, normal, centre);
         Ok(Patch {
             vertices,
             normal,
@@ -100,7 +104,8 @@ impl<'a> Patch<'a> {
             centre,
             radius,
             area: area(vertices),
-            pieces: pieces(vertices, normal, centre),
+            pieces,
+            longest: pieces.map_or(0.0, |(p, count)| longest(&p, count)),
         })
     }
 
@@ -187,6 +192,17 @@ fn pieces(v: &[Vec3], normal: Vec3, centre: Vec3) -> Option<([Piece; MAX_PIECES]
     }
     let second = Piece::new([at(0)?, at(3)?, at(4)?, at(5)?], normal);
     Some(([first, second], 2))
+}
+
+/// The longest side of the first `count` pieces.
+fn longest(pieces: &[Piece], count: usize) -> f32 {
+    pieces.iter().take(count).fold(0.0_f32, |m, p| {
+        // Sides p₀p₁ = e₁, p₀p₃ = e₂, p₃p₂ = e₁ + g, p₁p₂ = e₂ + g.
+        m.max(p.e1.length())
+            .max(p.e2.length())
+            .max((p.e1 + p.g).length())
+            .max((p.e2 + p.g).length())
+    })
 }
 
 /// A validated polygon's area as `m · 2^e` (`m` of order 1).

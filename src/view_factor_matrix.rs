@@ -187,10 +187,10 @@ pub fn view_factor_matrix<P: AsRef<[Vec3]>>(
 ///
 /// Each unordered pair once; culled and coplanar pairs two plane tests.
 /// A separated pair costs `n⁴` kernel evaluations for quadrilaterals
-/// where the a-priori bound from its separation suffices, `n⁴ + (n+1)⁴`
-/// for each pair of orders compared otherwise, `n` from 1 to 8 as the
-/// tolerance and the separation need (about 16 at `1e-2`, 80 at `1e-4`,
-/// 256 at `1e-6` for the floor–ceiling pairs of an 8 × 8-patch cube:
+/// where the a-priori bound from its clearance suffices, else the sum of
+/// `n⁴` over the orders compared (at least three), `n` from 1 to 8 as the
+/// tolerance and the clearance need (16 at `1e-2`, 81 at `1e-3` to
+/// `1e-5`, 256 at `1e-6` for the floor–ceiling pairs of an 8 × 8-patch cube:
 /// `cargo run --release --example matrix_cost`); a near pair 4 logarithms and 4 arctangents per
 /// pair of parallel edges (none for perpendicular ones), 72 of each per
 /// pair of skew ones. The

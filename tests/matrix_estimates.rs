@@ -362,3 +362,28 @@ fn subdivided_cube_closes() {
 fn subdivided_box_closes() {
     enclosure([1.0, 2.0, 3.0], if cfg!(debug_assertions) { 2 } else { 3 });
 }
+
+/// Two parallel rectangles facing each other, 0.81 apart and offset,
+/// nearer than the a-priori bound takes: the product rule's orders 3 and 4
+/// agree within 1e-8 and are both 1.1e-5 off (Gauss errors in pairs), so
+/// the comparison of two successive orders alone reported 1.9e-6 (the
+/// rounding allowance) for an error of 1.1e-5 at every tolerance (found by
+/// `MATRIX_SCAN=400` in the near-parallel family); the value is now
+/// compared with the two orders below it.
+#[test]
+fn successive_orders_agreeing_by_chance() {
+    let v = Vec3::new;
+    let r = vec![
+        v(1.307_225_8, 0.901_118_16, -1.714_117_6),
+        v(1.978_672_7, 0.901_118_16, -1.714_117_6),
+        v(1.978_672_7, 1.719_030_7, -1.714_117_6),
+        v(1.307_225_8, 1.719_030_7, -1.714_117_6),
+    ];
+    let s = vec![
+        v(1.558_826, 0.438_316_02, -0.901_035_4),
+        v(1.558_826, 0.825_845_2, -0.901_035_4),
+        v(2.324_731_3, 0.825_845_2, -0.901_035_4),
+        v(2.324_731_3, 0.438_316_02, -0.901_035_4),
+    ];
+    assert!(check_pair(&r, &s, Family::NearParallel).is_some());
+}
