@@ -66,8 +66,12 @@ const G12: [(f32, f32); 12] = [
 /// The factor on `|Q₁₂ − Q₆|` in the estimate of the 12-point value: the
 /// graded rules' error falls as `n⁻¹²` at an end where the integrand has
 /// its logarithmic kink (`s ln s` becomes `τ⁵ ln τ`), so `Q₁₂`'s is about
-/// `2⁻¹²` of `Q₆`'s; `1/16` keeps a margin of 256 over that.
-const SAFETY: f32 = 1.0 / 16.0;
+/// `2⁻¹²` of `Q₆`'s; `1/8` keeps a margin of 512 over that. Where an edge
+/// of one polygon passes close to an edge of the other in space (not only
+/// at the grading's nearest point) the ratio is far from `2⁻¹²`: a
+/// triangle and a tilted quadrilateral 0.04 apart there needed more than
+/// `1/16` (test `contour_sum_beside_a_near_crossing_edge`).
+const SAFETY: f32 = 1.0 / 8.0;
 
 /// The rounding allowance per unit of the terms' magnitude (`2⁻²¹`, 8
 /// units in the last place of each term: a logarithm or an arctangent, a

@@ -7,7 +7,7 @@ use crate::cull::behind_plane;
 use crate::error::Error;
 use crate::math::Libm;
 use crate::plane::polygon_normal;
-use crate::scale::exponent_of;
+use crate::scale::{exponent_of, normal_pow2};
 use crate::vec3::Vec3;
 
 /// The most vertices of a patch that the product rule of
@@ -214,12 +214,21 @@ pub(crate) fn area(p: &[Vec3]) -> (f32, i32) {
         .iter()
         .fold(0.0_f32, |m, &v| m.max((v * 0.25 - first * 0.25).max_abs()));
     let k = exponent_of(extent).saturating_neg();
-    let q = |v: Vec3| (v * 0.25 - first * 0.25).scaled_by_pow2(k);
-    let next = p.iter().skip(1).chain(p.iter().take(1));
-    let a2 = p
-        .iter()
-        .zip(next)
-        .fold(Vec3::ZERO, |s, (&a, &b)| s + q(a).cross(q(b)));
+    // One multiplication by `2^k` where it is a normal number (the same
+    // product as `scaled_by_pow2`), each vertex scaled once.
+    let scale = normal_pow2(k);
+    let q = |v: Vec3| {
+        let d = v * 0.25 - first * 0.25;
+        scale.map_or_else(|| d.scaled_by_pow2(k), |s| d * s)
+    };
+    let mut a2 = Vec3::ZERO;
+    let mut previous = q(first);
+    for &v in p.iter().skip(1) {
+        let here = q(v);
+        a2 += previous.cross(here);
+        previous = here;
+    }
+    a2 += previous.cross(q(first));
     // (v/4 − v₀/4) · 2^k has squared area 2^(2k − 4) times the true one.
     let e = (k.saturating_mul(2).saturating_sub(4)).saturating_neg();
     (0.5 * a2.length(), e)

@@ -387,3 +387,27 @@ fn successive_orders_agreeing_by_chance() {
     ];
     assert!(check_pair(&r, &s, Family::NearParallel).is_some());
 }
+
+/// A triangle and a slightly tilted quadrilateral 0.04 to 0.07 above it,
+/// an edge of each passing within about 0.04 of the other's in space
+/// (nearer than the product rule takes: the contour sum): the 12-point
+/// rule along the edges was not 2⁻¹² of the 6-point one's error there, and
+/// the estimate `|Q₁₂ − Q₆| / 16` was 7.5e-5 for an error of 8.4e-5 at
+/// `1e-2` (found by `MATRIX_SCAN=1000` in the near-and-tilted family); the
+/// factor is now 1/8.
+#[test]
+fn contour_sum_beside_a_near_crossing_edge() {
+    let v = Vec3::new;
+    let r = vec![
+        v(-0.914_762, 2.109_124_2, 0.340_839_9),
+        v(-0.279_436_23, 1.229_720_8, 0.340_839_9),
+        v(-0.149_229_54, 2.141_145_2, 0.340_839_9),
+    ];
+    let s = vec![
+        v(-0.463_120_52, 1.767_343_9, 0.409_569),
+        v(-0.180_129_36, 1.656_190_8, 0.390_475_54),
+        v(-0.250_372_1, 1.312_848_9, 0.378_005_62),
+        v(-0.589_458_94, 1.383_889, 0.398_000_63),
+    ];
+    assert!(check_pair(&r, &s, Family::NearTilted).is_some());
+}
