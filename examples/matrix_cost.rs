@@ -6,7 +6,8 @@
 //! `1e-6` to that at `1e-2`.
 //!
 //! ```text
-//! cargo run --release --example matrix_cost [k]     (k = 8 by default)
+//! cargo run --release --example matrix_cost [k] [relative]
+//!     (k = 8 by default; one tolerance only where `relative` is given)
 //! ```
 
 use formfactor::{Tolerance, Vec3, view_factor_rows};
@@ -67,7 +68,10 @@ fn main() {
     println!("| relative | ns per pair | kernel evaluations per pair |");
     println!("|---|---|---|");
     let mut last = 0.0;
-    for relative in [1e-2_f32, 1e-3, 1e-4, 1e-5, 1e-6] {
+    // One tolerance where given (for profiling), else the five.
+    let only: Option<f32> = std::env::args().nth(2).and_then(|s| s.parse().ok());
+    let all = [1e-2_f32, 1e-3, 1e-4, 1e-5, 1e-6];
+    for relative in all.into_iter().filter(|&r| only.is_none_or(|o| o == r)) {
         let tol = Tolerance {
             relative,
             ..Tolerance::DEFAULT

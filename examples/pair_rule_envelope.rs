@@ -23,7 +23,13 @@
 //! the envelope at its clearance, per order.
 //!
 //! ```text
-//! cargo run --release --example pair_rule_envelope [pairs]   (20000 by default)
+//! cargo run --release --example pair_rule_envelope [pairs] [boxes]
+//! ```
+//!
+//! (20 000 pairs by default; `boxes`: the split boxes' patch pairs alone,
+//! for comparison, not the calibration.)
+//!
+//! ```text
 //! ```
 
 /// Gauss–Legendre on `[0, 1]`: `(node, weight)` by Newton on `P_n`.
@@ -331,11 +337,16 @@ const EDGES: [f64; 14] = [
 
 /// `(separation, clearance, relative errors of orders 1..=6)` of `count`
 /// pairs from seed `seed`.
-fn sample(seed: u64, count: usize, rules: &[Vec<(f64, f64)>]) -> Vec<(f64, f64, [f64; COMPARED])> {
+fn sample(
+    seed: u64,
+    count: usize,
+    rules: &[Vec<(f64, f64)>],
+    boxes_only: bool,
+) -> Vec<(f64, f64, [f64; COMPARED])> {
     let mut r = Rng(seed);
     let mut rows = Vec::new();
     while rows.len() < count {
-        let p = if r.next() < 0.8 {
+        let p = if !boxes_only && r.next() < 0.8 {
             random_pair(&mut r)
         } else {
             box_pair(&mut r)
@@ -377,8 +388,9 @@ fn main() {
         .map(|n| if n == 0 { vec![] } else { gauss(n) })
         .collect();
     {
-        let cal = sample(1, count, &rules);
-        let fresh = sample(2, count, &rules);
+        let boxes_only = std::env::args().nth(2).as_deref() == Some("boxes");
+        let cal = sample(1, count, &rules, boxes_only);
+        let fresh = sample(2, count, &rules, boxes_only);
         let envelope: Vec<[f64; ORDERS]> = EDGES
             .iter()
             .map(|&e| {

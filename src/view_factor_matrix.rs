@@ -425,7 +425,12 @@ fn fill_tile<P: AsRef<[Vec3]>>(
         if columns.end <= tile.start && columns.start >= rows.start {
             continue;
         }
-        prepare(polygons, columns.clone(), &mut theirs)?;
+        if columns == tile {
+            // The tile's own columns: its rows' patches, already prepared.
+            theirs = mine;
+        } else {
+            prepare(polygons, columns.clone(), &mut theirs)?;
+        }
         for s in sources.iter_mut() {
             s.clear();
         }
