@@ -18,9 +18,11 @@
 //! `ℓ`, and the kernel's poles in that parameter lie at least the gap over
 //! `ℓ` off the segment, which sets the rule's geometric rate). Prints, for
 //! each clearance edge, the largest relative error seen at that clearance
-//! or more on the calibration pairs (seeds 1..=`CAL`), rounded up to two
-//! digits; then the largest ratio of a fresh pair's error (other seeds) to
-//! the envelope at its clearance, per order.
+//! or more on the calibration pairs (seed 1), rounded up to two digits;
+//! then the largest ratio of a fresh pair's error (seed 2) to the envelope
+//! at its clearance, per order; then the same for Radon's 7-point rule of
+//! degree 5 (for comparison: the crate does not use it); then the factor
+//! the order comparison needs on `|Q(n) − Q(n − 2)|`.
 //!
 //! ```text
 //! cargo run --release --example pair_rule_envelope [pairs] [boxes]
@@ -108,19 +110,55 @@ fn pieces(v: &[V]) -> Vec<[V; 4]> {
     p
 }
 
+/// A rule on the unit square: `(s, t, weight)`, weights summing to 1.
+type Nodes = Vec<(f64, f64, f64)>;
+
+/// The `n × n` Gauss–Legendre product rule.
+fn product(n: usize) -> Nodes {
+    let g = gauss(n);
+    let mut out = Vec::new();
+    for &(s, ws) in &g {
+        for &(t, wt) in &g {
+            out.push((s, t, ws * wt));
+        }
+    }
+    out
+}
+
+/// Radon's 7-point rule of degree 5 on the square (Stroud, C2 5-1):
+/// the centre, `(0, ±√(14/15))` and `(±√(3/5), ±√(1/3))` on `[−1, 1]²`
+/// with weights 2/7, 5/63 and 5/36 of the area.
+fn radon() -> Nodes {
+    let (a, b, c) = (
+        (14.0f64 / 15.0).sqrt(),
+        (0.6f64).sqrt(),
+        (1.0f64 / 3.0).sqrt(),
+    );
+    let m = |x: f64| 0.5 * (1.0 + x);
+    let mut out = vec![
+        (0.5, 0.5, 2.0 / 7.0),
+        (0.5, m(-a), 5.0 / 63.0),
+        (0.5, m(a), 5.0 / 63.0),
+    ];
+    for x in [-b, b] {
+        for y in [-c, c] {
+            out.push((m(x), m(y), 5.0 / 36.0));
+        }
+    }
+    out
+}
+
 /// The rule's points and weights on a polygon.
-fn points(v: &[V], n: V, rule: &[(f64, f64)]) -> Vec<(V, f64)> {
+fn points(v: &[V], n: V, rule: &Nodes) -> Vec<(V, f64)> {
     let mut out = Vec::new();
     for [p0, p1, p2, p3] in pieces(v) {
         let (e1, e2) = (sub(p1, p0), sub(p3, p0));
         let g = sub(sub(p2, p3), e1);
-        for &(s, ws) in rule {
-            for &(t, wt) in rule {
-                let p = add(add(p0, sc(e1, s)), add(sc(e2, t), sc(g, s * t)));
-                let ds = add(e1, sc(g, t));
-                let dt = add(e2, sc(g, s));
-                out.push((p, ws * wt * dot(n, cross(ds, dt))));
-            }
+        for &(s, t, w) in rule {
+            let p = add(add(p0, sc(e1, s)), add(sc(e2, t), sc(g, s * t)));
+            let ds = add(e1, sc(g, t));
+            let dt = add(e2, sc(g, s));
+            out.push((p, w * dot(n, cross(ds, dt))));
         }
     }
     out
@@ -133,7 +171,7 @@ struct Pair {
     nb: V,
 }
 
-fn q(p: &Pair, rule: &[(f64, f64)]) -> f64 {
+fn q(p: &Pair, rule: &Nodes) -> f64 {
     let pa = points(&p.a, p.na, rule);
     let pb = points(&p.b, p.nb, rule);
     let area: f64 = pa.iter().map(|x| x.1).sum();
@@ -340,9 +378,9 @@ const EDGES: [f64; 14] = [
 fn sample(
     seed: u64,
     count: usize,
-    rules: &[Vec<(f64, f64)>],
+    rules: &[Nodes],
     boxes_only: bool,
-) -> Vec<(f64, f64, [f64; COMPARED])> {
+) -> Vec<(f64, f64, [f64; COMPARED + 1])> {
     let mut r = Rng(seed);
     let mut rows = Vec::new();
     while rows.len() < count {
@@ -361,10 +399,11 @@ fn sample(
         if reference.is_nan() || reference <= 0.0 || (reference - check).abs() > 1e-12 * reference {
             continue;
         }
-        let mut e = [0.0; COMPARED];
-        for (n, e) in e.iter_mut().enumerate() {
+        let mut e = [0.0; COMPARED + 1];
+        for (n, e) in e.iter_mut().take(COMPARED).enumerate() {
             *e = (q(&p, &rules[n + 1]) - reference) / reference;
         }
+        e[COMPARED] = (q(&p, &rules[17]) - reference) / reference;
         rows.push((sep, clear, e));
     }
     rows
@@ -384,9 +423,11 @@ fn main() {
         .nth(1)
         .and_then(|s| s.parse().ok())
         .unwrap_or(20000);
-    let rules: Vec<Vec<(f64, f64)>> = (0..=16)
-        .map(|n| if n == 0 { vec![] } else { gauss(n) })
+    // Products of 0 to 16 points per parameter, then Radon's 7 points.
+    let mut rules: Vec<Nodes> = (0..=16)
+        .map(|n| if n == 0 { vec![] } else { product(n) })
         .collect();
+    rules.push(radon());
     {
         let boxes_only = std::env::args().nth(2).as_deref() == Some("boxes");
         let cal = sample(1, count, &rules, boxes_only);
@@ -431,11 +472,43 @@ fn main() {
             let row: Vec<String> = w.iter().map(|x| format!("{x:.2}")).collect();
             println!("    {e:5.2} [{}]", row.join(", "));
         }
+        // Radon's 7 points (index COMPARED): its envelope by clearance,
+        // and the fresh pairs' largest ratio to it.
+        let radon: Vec<f64> = EDGES
+            .iter()
+            .map(|&e| {
+                up(cal
+                    .iter()
+                    .filter(|r| r.1 >= e)
+                    .fold(0.0_f64, |m, r| m.max(r.2[COMPARED].abs())))
+            })
+            .collect();
+        let mut ratio = vec![0.0_f64; EDGES.len()];
+        for (_, c, errs) in &fresh {
+            if let Some(k) = EDGES.iter().rposition(|&e| *c >= e)
+                && radon[k] >= 1e-9
+            {
+                ratio[k] = ratio[k].max(errs[COMPARED].abs() / radon[k]);
+            }
+        }
+        println!(
+            "Radon's 7 points: envelope by clearance (calibration), largest fresh error / envelope:"
+        );
+        for ((e, r), w) in EDGES.iter().zip(&radon).zip(&ratio) {
+            println!("    {e:5.2} {r:.1e} {w:.2}");
+        }
         // The comparison of three orders: where `S |Q(n) − Q(n − 1)|`
         // (`S` 2 from separation 2, else 8) falls short of the error of
-        // `Q(n)`, the factor on `|Q(n) − Q(n − 2)|` that covers it.
+        // `Q(n)`, the factor on `|Q(n) − Q(n − 2)|` that covers it, at
+        // clearances from 1/4.
         let mut need = [0.0_f64; COMPARED];
-        for (sep, _, e) in cal.iter().chain(&fresh) {
+        for (sep, clear, e) in cal.iter().chain(&fresh) {
+            // The crate compares orders only from clearance 1/4 (nearer,
+            // the orders' errors stall and jump: factors up to 2.6 were
+            // needed there).
+            if *clear < 0.25 {
+                continue;
+            }
             let safety = if *sep >= 2.0 { 2.0 } else { 8.0 };
             for n in 2..COMPARED {
                 let err = e[n].abs();
@@ -448,7 +521,7 @@ fn main() {
         }
         let row: Vec<String> = need.iter().skip(2).map(|x| format!("{x:.3}")).collect();
         println!(
-            "{} pairs: the factor on |Q(n) - Q(n - 2)| needed where S |Q(n) - Q(n - 1)| is short, n = 3..{COMPARED}: [{}]",
+            "{} pairs: the factor on |Q(n) - Q(n - 2)| needed where S |Q(n) - Q(n - 1)| is short (clearance >= 1/4), n = 3..{COMPARED}: [{}]",
             cal.len() + fresh.len(),
             row.join(", ")
         );

@@ -29,8 +29,10 @@
 //! away from it, which sets the rule's geometric rate.
 //!
 //! Otherwise: `Q(n)` is computed from `n = n₀` up; the first `n ≥ n₀ + 2`
-//! with `SAFETY · max(|Q(n) − Q(n − 1)|, |Q(n) − Q(n − 2)|) ≤ relative ·
-//! Q(n)` returns `Q(n)` with that bound (plus a rounding allowance). Where
+//! with `max(SAFETY · |Q(n) − Q(n − 1)|, TWO_STEP · |Q(n) − Q(n − 2)|) ≤
+//! relative · Q(n)` returns `Q(n)` with that bound (plus a rounding
+//! allowance; `TWO_STEP` 1), from clearance 1/4 (nearer, the orders'
+//! errors stall and jump; those pairs go to the contour sum). Where
 //! the error falls by at least `SAFETY` per order (geometric convergence
 //! with ratio `1 / SAFETY` or better), the difference bounds the error of
 //! the better rule; two lower orders, not one, because Gauss rules of
@@ -138,13 +140,18 @@ const SAFETY: f32 = 2.0;
 /// The factor for nearer pairs.
 const NEAR_SAFETY: f32 = 8.0;
 
+/// The least clearance at which orders are compared (nearer pairs go to
+/// the contour sum: below it, calibration pairs needed factors up to 2.6
+/// on `|Q(n) − Q(n − 2)|`).
+const COMPARE_FROM: f32 = 0.25;
+
 /// The factor on `|Q(n) − Q(n − 2)|` in the estimate (where the errors of
 /// `Q(n − 1)` and `Q(n)` agree by chance, the difference of the two lower
-/// orders bounds them: on 40 000 calibration pairs at separations from 1,
-/// where `SAFETY |Q(n) − Q(n − 1)|` fell short of the error, a factor of
-/// at most 0.17 was needed: `cargo run --release --example
-/// pair_rule_envelope 20000`).
-const TWO_STEP: f32 = 0.5;
+/// orders bounds them: on 200 000 calibration pairs at separations from 1
+/// and clearances from [`COMPARE_FROM`], where `SAFETY |Q(n) − Q(n − 1)|`
+/// fell short of the error, a factor of at most 0.17 was needed: `cargo
+/// run --release --example pair_rule_envelope 100000`, last line).
+const TWO_STEP: f32 = 1.0;
 
 /// The rounding allowance of the estimate, relative to the value (`2⁻¹⁹`:
 /// the kernel's few operations, the lane sums and the compensated total).
@@ -594,7 +601,8 @@ pub(crate) fn separated(
     let n0 = start_order(separation, relative);
     // One order alone where the envelope already bounds its error (pairs
     // of clearance at least `EDGES[0]`).
-    let envelope = envelope_order(clearance(a, b, dist), relative, MAX_ORDER);
+    let clear = clearance(a, b, dist);
+    let envelope = envelope_order(clear, relative, MAX_ORDER);
     if let Some((n, bound)) = envelope {
         let value = q(n, &mut kernels)?;
         return Some(Rule {
@@ -602,6 +610,11 @@ pub(crate) fn separated(
             error: (bound / (1.0 - bound) + ROUNDING) * value,
             kernels,
         });
+    }
+    // Nearly touching spheres: the orders' errors stall and jump there;
+    // left to the contour sum.
+    if !(clear >= COMPARE_FROM) {
+        return None;
     }
     // Nearer pairs converge more slowly at first: a wider margin.
     let safety = if separation >= 2.0 {
@@ -636,35 +649,36 @@ pub(crate) fn separated(
 const EDGES: [f32; 10] = [1.0, 1.5, 2.0, 3.0, 4.0, 6.0, 8.0, 12.0, 16.0, 24.0];
 
 /// `ENVELOPE[k][n − 1]`: the largest relative error `|Q(n) − F| / F` of
-/// the `n`-point product rule seen on 40 000 pairs (random convex polygons
+/// the `n`-point product rule seen on 100 000 pairs (random convex polygons
 /// of 3 to 6 vertices, aspect down to 1 : 20, sizes up to 10 : 1 apart,
 /// tilted up to grazing, each wholly in front of the other; and patches
 /// of split boxes, parallel and perpendicular; all at separations from 1)
 /// at clearances from `EDGES[k]` up, against the `f64` rule of 16 points
 /// (itself within `1e-12` of 15 points), rounded up to two digits: `cargo
-/// run --release --example pair_rule_envelope 40000`. The rule's error
+/// run --release --example pair_rule_envelope 100000` (about 4 minutes;
+/// 40 000 pairs gave an envelope up to 3 times lower). The rule's error
 /// falls geometrically with the order at a rate set by the clearance:
 /// each parameter line of a piece is a segment no longer than the longest
 /// side `ℓ`, and the kernel's poles along it lie at least the gap `g`
 /// away, so the rule converges as `(ℓ / 4 g)^(2n)` or faster.
 #[allow(clippy::excessive_precision)]
 const ENVELOPE: [[f32; 6]; 10] = [
-    [4.9e-1, 1.8e-2, 2.8e-4, 5.4e-6, 9.0e-8, 1.5e-9],
+    [5.8e-1, 3.5e-2, 8.6e-4, 1.1e-5, 1.6e-7, 5.1e-9],
     [4.2e-1, 1.8e-2, 1.9e-4, 1.9e-6, 3.4e-8, 3.7e-10],
-    [2.9e-1, 3.3e-3, 2.8e-5, 1.5e-7, 1.3e-9, 1.4e-11],
-    [2.3e-1, 1.2e-3, 5.1e-6, 3.8e-8, 1.3e-10, 6.1e-13],
-    [2.3e-1, 8.9e-4, 1.3e-6, 7.2e-9, 9.0e-12, 6.0e-14],
-    [2.3e-1, 3.3e-4, 4.6e-7, 5.7e-10, 6.6e-13, 5.2e-14],
-    [2.3e-1, 2.8e-4, 1.7e-7, 8.3e-11, 5.7e-14, 5.2e-14],
-    [1.8e-1, 5.0e-5, 3.2e-8, 9.3e-12, 5.1e-14, 5.1e-14],
-    [1.8e-1, 5.0e-5, 8.1e-9, 1.4e-12, 4.9e-14, 4.8e-14],
-    [3.6e-2, 4.5e-6, 1.5e-9, 9.1e-14, 4.9e-14, 4.8e-14],
+    [3.7e-1, 3.3e-3, 2.8e-5, 2.1e-7, 1.3e-9, 1.7e-11],
+    [3.7e-1, 1.2e-3, 5.1e-6, 3.8e-8, 1.3e-10, 6.1e-13],
+    [3.7e-1, 9.9e-4, 2.7e-6, 7.6e-9, 3.1e-11, 1.1e-13],
+    [3.7e-1, 3.3e-4, 4.6e-7, 5.7e-10, 6.6e-13, 6.4e-14],
+    [3.7e-1, 2.8e-4, 1.7e-7, 1.1e-10, 8.7e-14, 6.4e-14],
+    [3.7e-1, 5.9e-5, 3.2e-8, 9.3e-12, 6.1e-14, 6.4e-14],
+    [3.7e-1, 5.9e-5, 1.1e-8, 1.4e-12, 6.1e-14, 6.4e-14],
+    [3.7e-1, 1.3e-5, 1.8e-9, 9.1e-14, 4.9e-14, 4.9e-14],
 ];
 
-/// The factor on [`ENVELOPE`] in the a-priori bound (40 000 fresh pairs,
-/// another seed of the same generator, reached at most 2.89 times the
+/// The factor on [`ENVELOPE`] in the a-priori bound (100 000 fresh pairs,
+/// another seed of the same generator, reached at most 3.41 times the
 /// envelope at clearances from 1: `cargo run --release --example
-/// pair_rule_envelope 40000`).
+/// pair_rule_envelope 100000`).
 const ENVELOPE_SAFETY: f32 = 8.0;
 
 /// The clearance of a pair: the gap between the patches' bounding spheres
