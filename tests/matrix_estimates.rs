@@ -362,3 +362,52 @@ fn subdivided_cube_closes() {
 fn subdivided_box_closes() {
     enclosure([1.0, 2.0, 3.0], if cfg!(debug_assertions) { 2 } else { 3 });
 }
+
+/// Two parallel rectangles facing each other, 0.81 apart and offset,
+/// nearer than the a-priori bound takes: the product rule's orders 3 and 4
+/// agree within 1e-8 and are both 1.1e-5 off (Gauss errors in pairs), so
+/// the comparison of two successive orders alone reported 1.9e-6 (the
+/// rounding allowance) for an error of 1.1e-5 at every tolerance (found by
+/// `MATRIX_SCAN=400` in the near-parallel family); the value is now
+/// compared with the two orders below it.
+#[test]
+fn successive_orders_agreeing_by_chance() {
+    let v = Vec3::new;
+    let r = vec![
+        v(1.307_225_8, 0.901_118_16, -1.714_117_6),
+        v(1.978_672_7, 0.901_118_16, -1.714_117_6),
+        v(1.978_672_7, 1.719_030_7, -1.714_117_6),
+        v(1.307_225_8, 1.719_030_7, -1.714_117_6),
+    ];
+    let s = vec![
+        v(1.558_826, 0.438_316_02, -0.901_035_4),
+        v(1.558_826, 0.825_845_2, -0.901_035_4),
+        v(2.324_731_3, 0.825_845_2, -0.901_035_4),
+        v(2.324_731_3, 0.438_316_02, -0.901_035_4),
+    ];
+    assert!(check_pair(&r, &s, Family::NearParallel).is_some());
+}
+
+/// A triangle and a slightly tilted quadrilateral 0.04 to 0.07 above it,
+/// an edge of each passing within about 0.04 of the other's in space
+/// (nearer than the product rule takes: the contour sum): the 12-point
+/// rule along the edges was not 2⁻¹² of the 6-point one's error there, and
+/// the estimate `|Q₁₂ − Q₆| / 16` was 7.5e-5 for an error of 8.4e-5 at
+/// `1e-2` (found by `MATRIX_SCAN=1000` in the near-and-tilted family); the
+/// factor is now 1/8.
+#[test]
+fn contour_sum_beside_a_near_crossing_edge() {
+    let v = Vec3::new;
+    let r = vec![
+        v(-0.914_762, 2.109_124_2, 0.340_839_9),
+        v(-0.279_436_23, 1.229_720_8, 0.340_839_9),
+        v(-0.149_229_54, 2.141_145_2, 0.340_839_9),
+    ];
+    let s = vec![
+        v(-0.463_120_52, 1.767_343_9, 0.409_569),
+        v(-0.180_129_36, 1.656_190_8, 0.390_475_54),
+        v(-0.250_372_1, 1.312_848_9, 0.378_005_62),
+        v(-0.589_458_94, 1.383_889, 0.398_000_63),
+    ];
+    assert!(check_pair(&r, &s, Family::NearTilted).is_some());
+}
