@@ -2,6 +2,7 @@
 //! exact occluded point factor integrated over the receiver by adaptive
 //! triangle quadrature, refined where the shadows' edges cross it.
 
+use crate::distance::triangle_boundary_squared;
 use crate::error::Error;
 use crate::math::Libm;
 use crate::occluded::point_to_polygon_occluded;
@@ -44,6 +45,16 @@ const MAX_TRUST: f32 = 1024.0;
 /// shadow edge that the nodes straddle alike.
 const UNVERIFIED: f32 = 4.0;
 
+/// A triangle whose longest side exceeds this times its distance to the
+/// boundary of the source or of an occluder in view is unresolved (see
+/// [`Features::unresolved`]).
+const UNRESOLVED_RATIO: f32 = 16.0;
+
+/// `2⁻²¹`: a triangle nearer a boundary than this times the largest
+/// coordinate of the two touches it (their corners are rounded by a few
+/// ulp).
+const TOUCHING: f32 = 1.0 / 2_097_152.0;
+
 /// The rounding allowance relative to the value (as in
 /// [`polygon_to_polygon_with`](crate::polygon_to_polygon_with)'s estimate,
 /// `2⁻¹⁹`, plus the point factor's own, measured within `2⁻²⁰` by
@@ -60,7 +71,73 @@ struct Leaf {
     value: f32,
     /// Its error estimate.
     error: f32,
+    /// The floor under `error` of an unresolved triangle
+    /// ([`Features::unresolved`]), else 0.
+    floor: f32,
     depth: u8,
+}
+
+/// What the point factor's features are near: the boundaries of the
+/// source and of the occluders in view, as polygons in the receiver's
+/// frame of reference (`nr` its unit normal).
+pub(crate) trait Features {
+    /// Whether the triangle `t` is unresolved: its longest side `h`
+    /// exceeds 16 times its distance `d` to a feature's boundary, or it
+    /// touches a boundary at a point.
+    ///
+    /// The point factor is analytic away from the source's edges and the
+    /// shadows' edges and varies on the scale `d` near them (a gap `g`
+    /// far below the triangle puts a step of width `g` under an edge),
+    /// which the nodes of a larger triangle can miss altogether. About a
+    /// point where the triangle touches a boundary (a source corner on the
+    /// receiver, a lateral source edge leaving a shared corner, an
+    /// occluder's corner resting on the receiver, an edge piercing the
+    /// receiver's plane) the point factor is homogeneous of degree 0: it
+    /// takes its whole range of values over every triangle at the point,
+    /// however small, and a rule and its children can agree by chance.
+    /// A contact along a line (a shared edge, an occluder's foot cut along
+    /// by the roots) is self-similar along the line, which the comparison
+    /// follows as the triangles shrink; its ends are points.
+    fn unresolved(&mut self, t: &[Vec3; 3]) -> Result<bool, Error>;
+}
+
+/// A triangle's longest side, squared.
+fn longest_squared(t: &[Vec3; 3]) -> f32 {
+    let [a, b, c] = *t;
+    (b - a)
+        .length_squared()
+        .max((c - b).length_squared())
+        .max((a - c).length_squared())
+}
+
+/// Whether the triangle `t` (unit normal `nt`) is unresolved against the
+/// boundary of polygon `p` ([`Features::unresolved`]).
+fn unresolved_against(t: &[Vec3; 3], nt: Vec3, p: &[Vec3]) -> bool {
+    let h2 = longest_squared(t);
+    // The contact is judged within the rounding of both: a long edge's
+    // distances are rounded on its own scale.
+    let touch = t.iter().chain(p).fold(0.0_f32, |m, v| m.max(v.max_abs())) * TOUCHING;
+    if !(h2.is_finite() && touch.is_finite()) {
+        return false;
+    }
+    let touch2 = touch * touch;
+    let (all, rest) = triangle_boundary_squared(t, nt, p, touch);
+    if all > touch2 {
+        return h2 > UNRESOLVED_RATIO * UNRESOLVED_RATIO * all;
+    }
+    if h2 > UNRESOLVED_RATIO * UNRESOLVED_RATIO * rest {
+        return true;
+    }
+    // Touching: at a point when a vertex of `p` lies on the triangle, or
+    // an edge crosses its plane on it.
+    let [t0, _, _] = *t;
+    let on = |x: Vec3| triangle_boundary_squared(t, nt, &[x], touch).0 <= touch2;
+    let pn = p.iter().skip(1).chain(p.iter().take(1));
+    p.iter().zip(pn).any(|(&c, &d)| {
+        let (hc, hd) = (nt.dot(c - t0), nt.dot(d - t0));
+        let crosses = (hc > touch && hd < -touch) || (hc < -touch && hd > touch);
+        on(c) || (crosses && on(c + (d - c) * (hc / (hc - hd))))
+    })
 }
 
 /// The rule `|T| Σ wₖ f(xₖ)` on a triangle.
@@ -88,12 +165,18 @@ fn split(t: &[Vec3; 3]) -> [[Vec3; 3]; 4] {
 }
 
 /// A leaf for triangle `t` whose own rule gave `q`.
-fn leaf(
+///
+/// An unresolved triangle ([`Features::unresolved`]) of area `a` and mean
+/// point factor `m = value / a` carries at least `a · max(m, 1 − m)`: the
+/// point factor lies in `[0, 1]`, so the triangle's true integral lies in
+/// `[0, a]`.
+fn leaf<U: Features + ?Sized>(
     t: [Vec3; 3],
     q: f32,
     trust: f32,
     depth: u8,
     f: &mut impl FnMut(Vec3) -> Result<f32, Error>,
+    features: &mut U,
     evaluations: &mut u32,
 ) -> Result<Leaf, Error> {
     let mut children = [0.0_f32; 4];
@@ -101,11 +184,23 @@ fn leaf(
         *slot = rule(c, f, evaluations)?;
     }
     let value = children.iter().sum::<f32>();
+    let floor = if features.unresolved(&t)? {
+        let a = tri_area(&t);
+        let m = if a > 0.0 {
+            (value / a).clamp(0.0, 1.0)
+        } else {
+            0.0
+        };
+        a * m.max(1.0 - m)
+    } else {
+        0.0
+    };
     Ok(Leaf {
         t,
         children,
         value,
-        error: trust * (q - value).abs(),
+        error: (trust * (q - value).abs()).max(floor),
+        floor,
         depth,
     })
 }
@@ -113,11 +208,12 @@ fn leaf(
 /// Refines a retired leaf depth first until its estimate meets `target`
 /// (split among its children), the depth limit or the budget: its value
 /// and estimate.
-fn refine_local(
+fn refine_local<U: Features + ?Sized>(
     l: Leaf,
     target: f32,
     budget: u32,
     f: &mut impl FnMut(Vec3) -> Result<f32, Error>,
+    features: &mut U,
     evaluations: &mut u32,
 ) -> Result<(f32, f32), Error> {
     if (l.error <= target && l.depth >= MIN_DEPTH)
@@ -130,7 +226,7 @@ fn refine_local(
     let mut kids: [Option<Leaf>; 4] = [None; 4];
     let mut moved = 0.0_f32;
     for ((slot, c), &q) in kids.iter_mut().zip(children.iter()).zip(l.children.iter()) {
-        let k = leaf(*c, q, 1.0, l.depth + 1, f, evaluations)?;
+        let k = leaf(*c, q, 1.0, l.depth + 1, f, features, evaluations)?;
         moved += k.value;
         *slot = Some(k);
     }
@@ -138,10 +234,10 @@ fn refine_local(
     let (mut value, mut error) = (0.0_f32, 0.0_f32);
     for k in kids.into_iter().flatten() {
         let k = Leaf {
-            error: k.error * trust + extra,
+            error: (k.error * trust + extra).max(k.floor),
             ..k
         };
-        let (v, e) = refine_local(k, 0.25 * target, budget, f, evaluations)?;
+        let (v, e) = refine_local(k, 0.25 * target, budget, f, features, evaluations)?;
         value += v;
         error += e;
     }
@@ -215,12 +311,13 @@ fn cut_roots(roots: &mut heapless::Vec<[Vec3; 3], ROOTS>, k: Vec3, o: Vec3) -> R
 /// The adaptive quadrature of a point factor `f` over a receiver
 /// (validated, unit normal `nr`), cut first along the planes `cuts`
 /// (unit normal, point) where `f` jumps: `(1/A) ∫ f dA` with its estimate.
-pub(crate) fn integrate(
+pub(crate) fn integrate<U: Features + ?Sized>(
     receiver: &[Vec3],
     nr: Vec3,
     cuts: &[(Vec3, Vec3)],
     tolerance: &Tolerance,
     mut events: impl FnMut(&mut heapless::Vec<[Vec3; 3], ROOTS>) -> Result<(), Error>,
+    features: &mut U,
     mut f: impl FnMut(Vec3) -> Result<f32, Error>,
 ) -> Result<Estimate, Error> {
     let mut roots: heapless::Vec<[Vec3; 3], ROOTS> = heapless::Vec::new();
@@ -237,7 +334,7 @@ pub(crate) fn integrate(
     let mut area = 0.0_f32;
     for t in &roots {
         let q = rule(t, &mut f, &mut evaluations)?;
-        let l = leaf(*t, q, UNVERIFIED, 0, &mut f, &mut evaluations)?;
+        let l = leaf(*t, q, UNVERIFIED, 0, &mut f, features, &mut evaluations)?;
         area += tri_area(t);
         leaves.push(l).map_err(|_| Error::ShadowCapacity)?;
     }
@@ -281,14 +378,22 @@ pub(crate) fn integrate(
             .zip(children.iter())
             .zip(parent.children.iter())
         {
-            let l = leaf(*c, q, 1.0, parent.depth + 1, &mut f, &mut evaluations)?;
+            let l = leaf(
+                *c,
+                q,
+                1.0,
+                parent.depth + 1,
+                &mut f,
+                features,
+                &mut evaluations,
+            )?;
             moved += l.value;
             *slot = Some(l);
         }
         let (trust, extra) = verified(&parent, moved);
         for l in new.into_iter().flatten() {
             let l = Leaf {
-                error: l.error * trust + extra,
+                error: (l.error * trust + extra).max(l.floor),
                 ..l
             };
             if leaves.is_full()
@@ -301,7 +406,7 @@ pub(crate) fn integrate(
                 // its share of the tolerance.
                 let r = leaves.swap_remove(j);
                 let target = 0.25 * tolerance.relative * total * tri_area(&r.t) / area;
-                let (v, e) = refine_local(r, target, budget, &mut f, &mut evaluations)?;
+                let (v, e) = refine_local(r, target, budget, &mut f, features, &mut evaluations)?;
                 retired_value += v;
                 retired_error += e;
             }
@@ -466,10 +571,16 @@ pub fn polygon_to_polygon_occluded<P: AsRef<[Vec3]>>(
 /// the rule's asymptotics do not hold: each root's estimate is taken 4
 /// times, and a split that moves the value further than its parent's
 /// estimate predicted scales its children's estimates up by the excess
-/// (times 4, at most 1024) and adds a quarter of the move to each. Leaves
-/// are kept in a fixed array of 96 (smallest estimates retired beyond
-/// it) and split at most 16 levels deep. The estimate adds `2⁻¹⁸ F` for
-/// rounding.
+/// (times 4, at most 1024) and adds a quarter of the move to each. A
+/// triangle whose longest side exceeds 16 times its distance to the
+/// boundary of the source or of an occluder in view, or that touches one
+/// of them at a point (a source corner on the receiver's edge, a lateral
+/// source edge leaving a shared corner, an occluder's corner on the
+/// receiver), is unresolved: its estimate is at least `a · max(m, 1 − m)`
+/// (`a` its area, `m` its mean point factor), as the point factor there
+/// can take its whole range between the nodes. Leaves are kept in a fixed
+/// array of 512 (smallest estimates retired beyond it) and split at most
+/// 16 levels deep. The estimate adds `2⁻¹⁸ F` for rounding.
 ///
 /// A receiver whose vertices all see part of the source unoccluded and
 /// none of it past one convex occluder alone lies in that occluder's
@@ -504,7 +615,7 @@ pub fn polygon_to_polygon_occluded_with<O: Occluders + ?Sized>(
     tolerance: &Tolerance,
 ) -> Result<Estimate, Error> {
     let nr = polygon_normal::<Libm>(receiver)?;
-    polygon_normal::<Libm>(source)?;
+    let ns = polygon_normal::<Libm>(source)?;
     if !(tolerance.relative > 0.0
         && tolerance.relative.is_finite()
         && tolerance.max_evaluations > 0)
@@ -545,7 +656,50 @@ pub fn polygon_to_polygon_occluded_with<O: Occluders + ?Sized>(
             Ok(false)
         })
     };
-    integrate(receiver, nr, &cuts, tolerance, events, |x| {
+    let (lo, hi) = bounds(receiver, source);
+    let mut features = Boundaries {
+        nr,
+        ns,
+        source,
+        occluders,
+        lo,
+        hi,
+    };
+    integrate(receiver, nr, &cuts, tolerance, events, &mut features, |x| {
         point_to_polygon_occluded_by(x, nr, source, occluders)
     })
+}
+
+/// The features of an occluded pair: the source's boundary and those of
+/// the occluders near the pair's box that reach between the receiver's
+/// plane and the source's (one wholly behind either plane never blocks).
+struct Boundaries<'a, O: ?Sized> {
+    nr: Vec3,
+    ns: Vec3,
+    source: &'a [Vec3],
+    occluders: &'a O,
+    lo: Vec3,
+    hi: Vec3,
+}
+
+impl<O: Occluders + ?Sized> Features for Boundaries<'_, O> {
+    fn unresolved(&mut self, t: &[Vec3; 3]) -> Result<bool, Error> {
+        if unresolved_against(t, self.nr, self.source) {
+            return Ok(true);
+        }
+        let (nr, ns) = (self.nr, self.ns);
+        let (Some(&r0), Some(&s0)) = (t.first(), self.source.first()) else {
+            return Ok(false);
+        };
+        let mut found = false;
+        self.occluders.visit_near(self.lo, self.hi, |o| {
+            let behind = |n: Vec3, p: Vec3| o.iter().all(|&v| n.dot(v - p) <= 0.0);
+            if behind(nr, r0) || behind(ns, s0) {
+                return Ok(false);
+            }
+            found = unresolved_against(t, nr, o);
+            Ok(found)
+        })?;
+        Ok(found)
+    }
 }

@@ -118,56 +118,104 @@ impl Stats {
     }
 }
 
-#[test]
-fn coaxial_plates_with_a_plate_between() {
-    let mut rng = Rng(0x0CC1_2026_0001);
-    let mut stats = Stats {
+/// A receiver, a source and a plate between them, all parallel, with the
+/// reference factor (corner formulas, breakpoints resolved).
+fn coaxial_case(rng: &mut Rng) -> (Vec<Vec3>, Vec<Vec3>, Vec<Vec3>, f64) {
+    let r32 = |x: f64| x as f32 as f64;
+    let h = r32(rng.range(0.5, 2.0));
+    let (rx1, ry1) = (r32(rng.range(-1.0, 0.0)), r32(rng.range(-1.0, 0.0)));
+    let (rx2, ry2) = (
+        r32(rx1 + rng.range(0.3, 1.5)),
+        r32(ry1 + rng.range(0.3, 1.5)),
+    );
+    let (x1, y1) = (r32(rng.range(-1.0, 0.0)), r32(rng.range(-1.0, 0.0)));
+    let (x2, y2) = (r32(x1 + rng.range(0.3, 1.5)), r32(y1 + rng.range(0.3, 1.5)));
+    let g = r32(h * rng.range(0.2, 0.8));
+    let (a1, b1) = (r32(rng.range(-0.8, 0.2)), r32(rng.range(-0.8, 0.2)));
+    let (a2, b2) = (r32(a1 + rng.range(0.1, 0.8)), r32(b1 + rng.range(0.1, 0.8)));
+    let receiver = up(rx1 as f32, rx2 as f32, ry1 as f32, ry2 as f32, 0.0);
+    let source = down(x1 as f32, x2 as f32, y1 as f32, y2 as f32, h as f32);
+    let plate = up(a1 as f32, a2 as f32, b1 as f32, b2 as f32, g as f32);
+    let k = h / g;
+    let point = |px: f64, py: f64| {
+        let (sa, sb) = (px + (a1 - px) * k, px + (a2 - px) * k);
+        let (ta, tb) = (py + (b1 - py) * k, py + (b2 - py) * k);
+        rect(x1 - px, x2 - px, y1 - py, y2 - py, h)
+            - rect(
+                x1.max(sa) - px,
+                x2.min(sb) - px,
+                y1.max(ta) - py,
+                y2.min(tb) - py,
+                h,
+            )
+    };
+    // Where a shadow edge passes a source edge: px + (a − px) k = x.
+    let bx: Vec<f64> = [x1, x2]
+        .iter()
+        .flat_map(|&x| [a1, a2].map(|a| (x - a * k) / (1.0 - k)))
+        .collect();
+    let by: Vec<f64> = [y1, y2]
+        .iter()
+        .flat_map(|&y| [b1, b2].map(|b| (y - b * k) / (1.0 - k)))
+        .collect();
+    let area = (rx2 - rx1) * (ry2 - ry1);
+    let want = integrate((rx1, rx2, ry1, ry2), &bx, &by, point) / area;
+    (receiver, source, plate, want)
+}
+
+/// A receiver, a source parallel to it and a wall standing on the
+/// receiver (a jump at its foot), with the reference factor.
+fn wall_case(rng: &mut Rng) -> (Vec<Vec3>, Vec<Vec3>, Vec<Vec3>, f64) {
+    let r32 = |x: f64| x as f32 as f64;
+    let h = r32(rng.range(0.8, 2.0));
+    let (rx1, ry1) = (-0.5, r32(rng.range(-1.0, 0.0)));
+    let (rx2, ry2) = (0.5, r32(ry1 + rng.range(0.3, 1.5)));
+    let (x1, y1) = (r32(rng.range(-1.0, 0.5)), r32(rng.range(-1.0, 0.0)));
+    let (x2, y2) = (r32(x1 + rng.range(0.3, 1.5)), r32(y1 + rng.range(0.3, 1.5)));
+    // The wall x = c, from the floor to height w, far longer than the
+    // pair in y (its ends cast no shadow on the source).
+    let c = r32(rng.range(-0.3, 0.3));
+    let w = r32(h * rng.range(0.2, 0.8));
+    let receiver = up(rx1 as f32, rx2 as f32, ry1 as f32, ry2 as f32, 0.0);
+    let source = down(x1 as f32, x2 as f32, y1 as f32, y2 as f32, h as f32);
+    let wall = vec![
+        Vec3::new(c as f32, -50.0, 0.0),
+        Vec3::new(c as f32, 50.0, 0.0),
+        Vec3::new(c as f32, 50.0, w as f32),
+        Vec3::new(c as f32, -50.0, w as f32),
+    ];
+    let k = h / w;
+    let point = |px: f64, py: f64| {
+        let bound = px + (c - px) * k;
+        let (lo, hi) = if px < c {
+            (x1, x2.min(bound))
+        } else {
+            (x1.max(bound), x2)
+        };
+        rect(lo - px, hi - px, y1 - py, y2 - py, h)
+    };
+    let bx = vec![c, (x1 - c * k) / (1.0 - k), (x2 - c * k) / (1.0 - k)];
+    let area = (rx2 - rx1) * (ry2 - ry1);
+    let want = integrate((rx1, rx2, ry1, ry2), &bx, &[], point) / area;
+    (receiver, source, wall, want)
+}
+
+fn stats() -> Stats {
+    Stats {
         worst: 0.0,
         worst_ratio: 0.0,
         evaluations: 0,
         cases: 0,
         unconverged: 0,
-    };
+    }
+}
+
+#[test]
+fn coaxial_plates_with_a_plate_between() {
+    let mut rng = Rng(0x0CC1_2026_0001);
+    let mut stats = stats();
     for _ in 0..CASES {
-        let r32 = |x: f64| x as f32 as f64;
-        let h = r32(rng.range(0.5, 2.0));
-        let (rx1, ry1) = (r32(rng.range(-1.0, 0.0)), r32(rng.range(-1.0, 0.0)));
-        let (rx2, ry2) = (
-            r32(rx1 + rng.range(0.3, 1.5)),
-            r32(ry1 + rng.range(0.3, 1.5)),
-        );
-        let (x1, y1) = (r32(rng.range(-1.0, 0.0)), r32(rng.range(-1.0, 0.0)));
-        let (x2, y2) = (r32(x1 + rng.range(0.3, 1.5)), r32(y1 + rng.range(0.3, 1.5)));
-        let g = r32(h * rng.range(0.2, 0.8));
-        let (a1, b1) = (r32(rng.range(-0.8, 0.2)), r32(rng.range(-0.8, 0.2)));
-        let (a2, b2) = (r32(a1 + rng.range(0.1, 0.8)), r32(b1 + rng.range(0.1, 0.8)));
-        let receiver = up(rx1 as f32, rx2 as f32, ry1 as f32, ry2 as f32, 0.0);
-        let source = down(x1 as f32, x2 as f32, y1 as f32, y2 as f32, h as f32);
-        let plate = up(a1 as f32, a2 as f32, b1 as f32, b2 as f32, g as f32);
-        let k = h / g;
-        let point = |px: f64, py: f64| {
-            let (sa, sb) = (px + (a1 - px) * k, px + (a2 - px) * k);
-            let (ta, tb) = (py + (b1 - py) * k, py + (b2 - py) * k);
-            rect(x1 - px, x2 - px, y1 - py, y2 - py, h)
-                - rect(
-                    x1.max(sa) - px,
-                    x2.min(sb) - px,
-                    y1.max(ta) - py,
-                    y2.min(tb) - py,
-                    h,
-                )
-        };
-        // Where a shadow edge passes a source edge: px + (a − px) k = x.
-        let bx: Vec<f64> = [x1, x2]
-            .iter()
-            .flat_map(|&x| [a1, a2].map(|a| (x - a * k) / (1.0 - k)))
-            .collect();
-        let by: Vec<f64> = [y1, y2]
-            .iter()
-            .flat_map(|&y| [b1, b2].map(|b| (y - b * k) / (1.0 - k)))
-            .collect();
-        let area = (rx2 - rx1) * (ry2 - ry1);
-        let want = integrate((rx1, rx2, ry1, ry2), &bx, &by, point) / area;
+        let (receiver, source, plate, want) = coaxial_case(&mut rng);
         let got = polygon_to_polygon_occluded_with(
             &receiver,
             &source,
@@ -183,51 +231,55 @@ fn coaxial_plates_with_a_plate_between() {
 #[test]
 fn a_wall_standing_on_the_receiver() {
     let mut rng = Rng(0x0CC1_2026_0002);
-    let mut stats = Stats {
-        worst: 0.0,
-        worst_ratio: 0.0,
-        evaluations: 0,
-        cases: 0,
-        unconverged: 0,
-    };
+    let mut stats = stats();
     for _ in 0..CASES {
-        let r32 = |x: f64| x as f32 as f64;
-        let h = r32(rng.range(0.8, 2.0));
-        let (rx1, ry1) = (-0.5, r32(rng.range(-1.0, 0.0)));
-        let (rx2, ry2) = (0.5, r32(ry1 + rng.range(0.3, 1.5)));
-        let (x1, y1) = (r32(rng.range(-1.0, 0.5)), r32(rng.range(-1.0, 0.0)));
-        let (x2, y2) = (r32(x1 + rng.range(0.3, 1.5)), r32(y1 + rng.range(0.3, 1.5)));
-        // The wall x = c, from the floor to height w, far longer than the
-        // pair in y (its ends cast no shadow on the source).
-        let c = r32(rng.range(-0.3, 0.3));
-        let w = r32(h * rng.range(0.2, 0.8));
-        let receiver = up(rx1 as f32, rx2 as f32, ry1 as f32, ry2 as f32, 0.0);
-        let source = down(x1 as f32, x2 as f32, y1 as f32, y2 as f32, h as f32);
-        let wall = vec![
-            Vec3::new(c as f32, -50.0, 0.0),
-            Vec3::new(c as f32, 50.0, 0.0),
-            Vec3::new(c as f32, 50.0, w as f32),
-            Vec3::new(c as f32, -50.0, w as f32),
-        ];
-        let k = h / w;
-        let point = |px: f64, py: f64| {
-            let bound = px + (c - px) * k;
-            let (lo, hi) = if px < c {
-                (x1, x2.min(bound))
-            } else {
-                (x1.max(bound), x2)
-            };
-            rect(lo - px, hi - px, y1 - py, y2 - py, h)
-        };
-        let bx = vec![c, (x1 - c * k) / (1.0 - k), (x2 - c * k) / (1.0 - k)];
-        let area = (rx2 - rx1) * (ry2 - ry1);
-        let want = integrate((rx1, rx2, ry1, ry2), &bx, &[], point) / area;
+        let (receiver, source, wall, want) = wall_case(&mut rng);
         let got =
             polygon_to_polygon_occluded_with(&receiver, &source, &[&wall[..]], &Tolerance::DEFAULT)
                 .unwrap();
         stats.add(got, want, &(&receiver, &source, &wall));
     }
     stats.print("a wall standing on the receiver (a jump at its foot)");
+}
+
+/// The estimate bounds the error at every tolerance from `1e-2` to
+/// `1e-5` on the two shadowed families (the shadows' kinks, a wall's
+/// foot), not only at the default.
+#[test]
+fn shadowed_pairs_are_honest_at_every_tolerance() {
+    let cases = if cfg!(debug_assertions) { 1 } else { 30 };
+    for relative in [1e-2_f32, 1e-3, 1e-4, 1e-5] {
+        let tolerance = Tolerance::new(relative, 1_000_000);
+        let mut rng = Rng(0x0CC1_2026_0003);
+        let (mut worst, mut worst_case) = (0.0_f64, String::new());
+        for i in 0..2 * cases {
+            let (receiver, source, occluder, want) = if i % 2 == 0 {
+                coaxial_case(&mut rng)
+            } else {
+                wall_case(&mut rng)
+            };
+            let got =
+                polygon_to_polygon_occluded_with(&receiver, &source, &[&occluder[..]], &tolerance)
+                    .unwrap();
+            let err = (got.value as f64 - want).abs();
+            let ratio = err / got.error as f64;
+            if ratio > worst {
+                worst = ratio;
+                worst_case = format!(
+                    "{got:?} against {want} for {:?}",
+                    (&receiver, &source, &occluder)
+                );
+            }
+            assert!(
+                ratio <= 1.0,
+                "at {relative:e}: estimate {got:?} below the error {err:e} for {:?}",
+                (&receiver, &source, &occluder)
+            );
+        }
+        println!(
+            "shadowed pairs at {relative:e}: worst error / estimate {worst:.3} ({worst_case})"
+        );
+    }
 }
 
 /// A receiver wholly in one convex occluder's umbra gives exactly 0 from
