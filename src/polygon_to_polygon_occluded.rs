@@ -55,6 +55,103 @@ const UNRESOLVED_RATIO: f32 = 16.0;
 /// ulp).
 const TOUCHING: f32 = 1.0 / 2_097_152.0;
 
+/// How many times its radius a root's centroid must be from the lines and
+/// planes where the point factor's formula is singular for the product
+/// rules ([`Features::separated`]).
+const SEPARATION: f32 = 2.0;
+
+/// The factor on the difference of two product rules' orders taken as
+/// the estimate of the higher ([`smooth`]).
+const SMOOTH_TRUST: f32 = 4.0;
+
+/// Gauss–Legendre rules on `[0, 1]`, `(node, weight)`, of 3 to 6 points
+/// (nodes and weights rounded from their `f64` values).
+const GAUSS: [&[(f32, f32)]; 4] = [
+    &[
+        (0.112_701_66, 0.277_777_8),
+        (0.5, 0.444_444_45),
+        (0.887_298_35, 0.277_777_8),
+    ],
+    &[
+        (0.069_431_84, 0.173_927_42),
+        (0.330_009_5, 0.326_072_58),
+        (0.669_990_5, 0.326_072_58),
+        (0.930_568_15, 0.173_927_42),
+    ],
+    &[
+        (0.046_910_077, 0.118_463_44),
+        (0.230_765_35, 0.239_314_34),
+        (0.5, 0.284_444_44),
+        (0.769_234_66, 0.239_314_34),
+        (0.953_089_9, 0.118_463_44),
+    ],
+    &[
+        (0.033_765_24, 0.085_662_246),
+        (0.169_395_3, 0.180_380_79),
+        (0.380_690_4, 0.233_956_97),
+        (0.619_309_6, 0.233_956_97),
+        (0.830_604_7, 0.180_380_79),
+        (0.966_234_74, 0.085_662_246),
+    ],
+];
+
+/// The collapsed product rule `∫_T f ≈ 2|T| Σᵢ Σⱼ wᵢ wⱼ uᵢ f(a + uᵢ (b − a)
+/// + uᵢ vⱼ (c − b))` (Duffy's square, Gauss–Legendre both ways).
+fn product(
+    t: &[Vec3; 3],
+    gauss: &[(f32, f32)],
+    f: &mut impl FnMut(Vec3) -> Result<f32, Error>,
+    evaluations: &mut u32,
+) -> Result<f32, Error> {
+    let [a, b, c] = *t;
+    let (e1, e2) = (b - a, c - b);
+    let mut s = 0.0_f32;
+    for &(u, wu) in gauss {
+        let mut inner = 0.0_f32;
+        for &(v, wv) in gauss {
+            inner += wv * f(a + e1 * u + e2 * (u * v))?;
+        }
+        s += wu * u * inner;
+    }
+    *evaluations = evaluations.saturating_add(gauss.len().saturating_mul(gauss.len()) as u32);
+    Ok(2.0 * tri_area(t) * s)
+}
+
+/// The integral over one root by product rules of rising order (3 to 6
+/// points a side), successive orders compared: accepted when
+/// `4 |Q_{n+1} − Q_n| ≤ relative · Q_{n+1}`, the higher order's value
+/// returned with that estimate. Only for a root that is
+/// [`separated`](Features::separated): the point factor is then analytic
+/// on a neighbourhood of it (the roots are cut along every event), the
+/// rules converge geometrically, and the difference of two orders bounds
+/// the lower's error, which bounds the higher's. `None` (the root goes to
+/// the adaptive loop, the evaluations counted) when the orders do not
+/// agree or the budget would end.
+fn smooth(
+    t: &[Vec3; 3],
+    f: &mut impl FnMut(Vec3) -> Result<f32, Error>,
+    tolerance: &Tolerance,
+    evaluations: &mut u32,
+) -> Result<Option<(f32, f32)>, Error> {
+    let Some((first, rest)) = GAUSS.split_first() else {
+        return Ok(None);
+    };
+    let mut low = product(t, first, f, evaluations)?;
+    for gauss in rest {
+        let cost = (gauss.len() * gauss.len()) as u32;
+        if evaluations.saturating_add(cost) > tolerance.max_evaluations {
+            return Ok(None);
+        }
+        let high = product(t, gauss, f, evaluations)?;
+        let error = SMOOTH_TRUST * (high - low).abs();
+        if error <= tolerance.relative * high {
+            return Ok(Some((high, error)));
+        }
+        low = high;
+    }
+    Ok(None)
+}
+
 /// The rounding allowance relative to the value (as in
 /// [`polygon_to_polygon_with`](crate::polygon_to_polygon_with)'s estimate,
 /// `2⁻¹⁹`, plus the point factor's own, measured within `2⁻²⁰` by
@@ -99,6 +196,11 @@ pub(crate) trait Features {
     /// by the roots) is self-similar along the line, which the comparison
     /// follows as the triangles shrink; its ends are points.
     fn unresolved(&mut self, t: &[Vec3; 3]) -> Result<bool, Error>;
+
+    /// Whether the point factor is analytic on a neighbourhood of the
+    /// root triangle `t` that the product rules' convergence can count on
+    /// (see [`smooth`]).
+    fn separated(&mut self, t: &[Vec3; 3]) -> Result<bool, Error>;
 }
 
 /// A triangle's longest side, squared.
@@ -261,10 +363,11 @@ fn verified(parent: &Leaf, moved: f32) -> (f32, f32) {
 
 /// Cuts the triangles of `roots` along the plane through `v` and the
 /// edge `a → b` where it crosses them, if the result fits (else leaves
-/// them as they are: the cut only helps the quadrature).
-fn cut_event(roots: &mut heapless::Vec<[Vec3; 3], ROOTS>, v: Vec3, a: Vec3, b: Vec3) {
+/// them as they are: the cut only helps the quadrature). Whether the
+/// roots are now cut along it (or it crosses none of them).
+fn cut_event(roots: &mut heapless::Vec<[Vec3; 3], ROOTS>, v: Vec3, a: Vec3, b: Vec3) -> bool {
     let Some(k) = crate::scale::unit::<Libm>((a - v).cross(b - v)) else {
-        return;
+        return false;
     };
     let h = |x: Vec3| k.dot(x - v);
     let straddling = roots
@@ -275,9 +378,7 @@ fn cut_event(roots: &mut heapless::Vec<[Vec3; 3], ROOTS>, v: Vec3, a: Vec3, b: V
         })
         .count();
     // Each straddling triangle becomes at most three.
-    if roots.len() + 2 * straddling <= ROOTS {
-        let _ = cut_roots(roots, k, v);
-    }
+    straddling == 0 || (roots.len() + 2 * straddling <= ROOTS && cut_roots(roots, k, v).is_ok())
 }
 
 /// Cuts the triangles of `roots` by the plane `k · (x − o) = 0`.
@@ -316,7 +417,7 @@ pub(crate) fn integrate<U: Features + ?Sized>(
     nr: Vec3,
     cuts: &[(Vec3, Vec3)],
     tolerance: &Tolerance,
-    mut events: impl FnMut(&mut heapless::Vec<[Vec3; 3], ROOTS>) -> Result<(), Error>,
+    mut events: impl FnMut(&mut heapless::Vec<[Vec3; 3], ROOTS>) -> Result<bool, Error>,
     features: &mut U,
     mut f: impl FnMut(Vec3) -> Result<f32, Error>,
 ) -> Result<Estimate, Error> {
@@ -328,20 +429,30 @@ pub(crate) fn integrate<U: Features + ?Sized>(
     for &(k, o) in cuts {
         cut_roots(&mut roots, k, o)?;
     }
-    events(&mut roots)?;
+    let complete = events(&mut roots)?;
     let mut evaluations = 0_u32;
     let mut leaves: heapless::Vec<Leaf, LEAVES> = heapless::Vec::new();
     let mut area = 0.0_f32;
+    let (mut retired_value, mut retired_error) = (0.0_f32, 0.0_f32);
     for t in &roots {
+        area += tri_area(t);
+        // A root where the point factor is analytic by product rules,
+        // retired with its estimate; the others to the adaptive loop.
+        if complete
+            && features.separated(t)?
+            && let Some((v, e)) = smooth(t, &mut f, tolerance, &mut evaluations)?
+        {
+            retired_value += v;
+            retired_error += e;
+            continue;
+        }
         let q = rule(t, &mut f, &mut evaluations)?;
         let l = leaf(*t, q, UNVERIFIED, 0, &mut f, features, &mut evaluations)?;
-        area += tri_area(t);
         leaves.push(l).map_err(|_| Error::ShadowCapacity)?;
     }
     if !(area > 0.0) {
         return Err(Error::ZeroArea);
     }
-    let (mut retired_value, mut retired_error) = (0.0_f32, 0.0_f32);
     let budget = tolerance.max_evaluations;
     let converged = loop {
         let total: f32 = retired_value + leaves.iter().map(|l| l.value).sum::<f32>();
@@ -644,19 +755,22 @@ pub fn polygon_to_polygon_occluded_with<O: Occluders + ?Sized>(
     // factor, cut along while the roots have room.
     let events = |roots: &mut heapless::Vec<[Vec3; 3], ROOTS>| {
         let (lo, hi) = bounds(receiver, source);
+        let mut complete = true;
         occluders.visit_near(lo, hi, |o| {
             for (i, &v) in source.iter().enumerate() {
                 let w = source.get(i + 1).or(source.first()).copied().unwrap_or(v);
                 for (j, &a) in o.iter().enumerate() {
                     let b = o.get(j + 1).or(o.first()).copied().unwrap_or(a);
-                    cut_event(roots, v, a, b);
-                    cut_event(roots, a, v, w);
+                    complete &= cut_event(roots, v, a, b);
+                    complete &= cut_event(roots, a, v, w);
                 }
             }
             Ok(false)
-        })
+        })?;
+        Ok(complete)
     };
     let (lo, hi) = bounds(receiver, source);
+    let smooth = cuts.is_empty() && smooth_pair(receiver, nr, source, ns, occluders, lo, hi)?;
     let mut features = Boundaries {
         nr,
         ns,
@@ -664,6 +778,7 @@ pub fn polygon_to_polygon_occluded_with<O: Occluders + ?Sized>(
         occluders,
         lo,
         hi,
+        smooth,
     };
     integrate(receiver, nr, &cuts, tolerance, events, &mut features, |x| {
         point_to_polygon_occluded_by(x, nr, source, occluders)
@@ -676,6 +791,8 @@ pub fn polygon_to_polygon_occluded_with<O: Occluders + ?Sized>(
 struct Boundaries<'a, O: ?Sized> {
     nr: Vec3,
     ns: Vec3,
+    /// Whether the pair admits the product rules ([`smooth_pair`]).
+    smooth: bool,
     source: &'a [Vec3],
     occluders: &'a O,
     lo: Vec3,
@@ -702,4 +819,103 @@ impl<O: Occluders + ?Sized> Features for Boundaries<'_, O> {
         })?;
         Ok(found)
     }
+
+    /// With the pair smooth ([`smooth_pair`]): the root's centroid `c` is
+    /// at least [`SEPARATION`] times its radius `ρ` (the largest distance
+    /// from `c` to a corner) from every line through an edge of the source
+    /// or of the occluder, and, in the receiver's plane, from every plane
+    /// parallel to the source through a vertex of the occluder. Those are
+    /// where the formula of
+    /// the visible region (fixed in the root: it is cut along every
+    /// event) is singular: an edge seen end-on, a shadow's vertex thrown
+    /// to infinity.
+    fn separated(&mut self, t: &[Vec3; 3]) -> Result<bool, Error> {
+        if !self.smooth {
+            return Ok(false);
+        }
+        let [a, b, c] = *t;
+        let centre = (a + b + c) * (1.0 / 3.0);
+        let radius = t
+            .iter()
+            .fold(0.0_f32, |m, &v| m.max((v - centre).length_squared()));
+        let reach = SEPARATION * SEPARATION * radius;
+        let clear = |p: &[Vec3]| {
+            let pn = p.iter().skip(1).chain(p.iter().take(1));
+            p.iter().zip(pn).all(|(&u, &w)| {
+                let e = w - u;
+                let l2 = e.length_squared();
+                l2 > 0.0 && (centre - u).cross(e).length_squared() >= reach * l2
+            })
+        };
+        if !clear(self.source) {
+            return Ok(false);
+        }
+        let ns = self.ns;
+        // The planes parallel to the source meet the receiver's plane
+        // along lines, at a distance `|h| / |tangent|` from the centre in
+        // it (none when the two planes are parallel).
+        let tangent = (ns - self.nr * self.nr.dot(ns)).length_squared();
+        let mut ok = true;
+        self.occluders.visit_near(self.lo, self.hi, |o| {
+            ok = clear(o)
+                && o.iter().all(|&v| {
+                    let h = ns.dot(centre - v);
+                    h * h >= reach * tangent
+                });
+            Ok(!ok)
+        })?;
+        Ok(ok)
+    }
+}
+
+/// Whether the pair's point factor is piecewise analytic with its pieces
+/// cut out by the events alone: no occluder stands on the receiver
+/// (checked by the caller), the receiver lies wholly in front of the
+/// source and the source wholly in front of the receiver (no clip by
+/// either plane), and exactly one occluder is in view, wholly between the
+/// two planes (not cut by the slab; with two, their shadows' crossings
+/// would be events too), with the receiver and the source each on one
+/// side of its plane (touching it at most).
+fn smooth_pair<O: Occluders + ?Sized>(
+    receiver: &[Vec3],
+    nr: Vec3,
+    source: &[Vec3],
+    ns: Vec3,
+    occluders: &O,
+    lo: Vec3,
+    hi: Vec3,
+) -> Result<bool, Error> {
+    let (Some(&r0), Some(&s0)) = (receiver.first(), source.first()) else {
+        return Ok(false);
+    };
+    let scale = (hi - lo).max_abs();
+    let margin = scale * (1.0 / 65_536.0);
+    let front = |p: &[Vec3], n: Vec3, o: Vec3| p.iter().all(|&v| n.dot(v - o) > margin);
+    if !(front(receiver, ns, s0) && front(source, nr, r0)) {
+        return Ok(false);
+    }
+    let mut count = 0_u32;
+    let mut between = true;
+    occluders.visit_near(lo, hi, |o| {
+        let behind = |n: Vec3, p: Vec3| o.iter().all(|&v| n.dot(v - p) <= 0.0);
+        if behind(nr, r0) || behind(ns, s0) {
+            return Ok(false);
+        }
+        count += 1;
+        between &= front(o, nr, r0) && front(o, ns, s0);
+        // The receiver and the source each on one side of the occluder's
+        // plane, touching it at most (crossing it, the shadow thins to
+        // nothing and comes back: a kink).
+        if let (Ok(no), Some(&o0)) = (polygon_normal::<Libm>(o), o.first()) {
+            let side = |p: &[Vec3]| {
+                p.iter().all(|&v| no.dot(v - o0) >= -margin)
+                    || p.iter().all(|&v| no.dot(v - o0) <= margin)
+            };
+            between &= side(receiver) && side(source);
+        } else {
+            between = false;
+        }
+        Ok(count > 1 || !between)
+    })?;
+    Ok(count == 1 && between)
 }
