@@ -366,8 +366,11 @@ fn verified(parent: &Leaf, moved: f32) -> (f32, f32) {
 /// them as they are: the cut only helps the quadrature). Whether the
 /// roots are now cut along it (or it crosses none of them).
 fn cut_event(roots: &mut heapless::Vec<[Vec3; 3], ROOTS>, v: Vec3, a: Vec3, b: Vec3) -> bool {
+    // `v` on the line `a b` (or `a = b`): no plane, and no event: the
+    // line's projection from any point passes through `v` (on the
+    // source's plane) and the segment's stays on one side of it.
     let Some(k) = crate::scale::unit::<Libm>((a - v).cross(b - v)) else {
-        return false;
+        return true;
     };
     let h = |x: Vec3| k.dot(x - v);
     let straddling = roots
@@ -824,8 +827,8 @@ impl<O: Occluders + ?Sized> Features for Boundaries<'_, O> {
     /// at least [`SEPARATION`] times its radius `ρ` (the largest distance
     /// from `c` to a corner) from every line through an edge of the source
     /// or of the occluder, and, in the receiver's plane, from every plane
-    /// parallel to the source through a vertex of the occluder. Those are
-    /// where the formula of
+    /// parallel to the source through a vertex of the occluder whose
+    /// shadow falls on the source. Those are where the formula of
     /// the visible region (fixed in the root: it is cut along every
     /// event) is singular: an edge seen end-on, a shadow's vertex thrown
     /// to infinity.
@@ -850,17 +853,41 @@ impl<O: Occluders + ?Sized> Features for Boundaries<'_, O> {
         if !clear(self.source) {
             return Ok(false);
         }
-        let ns = self.ns;
+        let (ns, source) = (self.ns, self.source);
+        let Some(&s0) = source.first() else {
+            return Ok(false);
+        };
         // The planes parallel to the source meet the receiver's plane
         // along lines, at a distance `|h| / |tangent|` from the centre in
         // it (none when the two planes are parallel).
         let tangent = (ns - self.nr * self.nr.dot(ns)).length_squared();
+        let depth = ns.dot(centre - s0);
+        let convex = is_convex(source, ns);
+        // Whether the shadow of occluder vertex `v` seen from the centre
+        // falls on the source (is a vertex of the visible region there,
+        // and so throughout the root: the roots are cut along the events
+        // where it crosses a source edge). One that falls outside, or
+        // behind the centre's parallel plane (cut off by the slab), is
+        // no vertex of the region in the root and its plane is no
+        // singularity there.
+        let on_source = |v: Vec3| {
+            let dv = ns.dot(v - s0);
+            if !(depth - dv > 0.0) || !convex {
+                return !convex;
+            }
+            let p = centre + (v - centre) * (depth / (depth - dv));
+            let sn = source.iter().skip(1).chain(source.iter().take(1));
+            source
+                .iter()
+                .zip(sn)
+                .all(|(&u, &w)| ns.dot((w - u).cross(p - u)) >= 0.0)
+        };
         let mut ok = true;
         self.occluders.visit_near(self.lo, self.hi, |o| {
             ok = clear(o)
                 && o.iter().all(|&v| {
                     let h = ns.dot(centre - v);
-                    h * h >= reach * tangent
+                    h * h >= reach * tangent || !on_source(v)
                 });
             Ok(!ok)
         })?;
