@@ -95,6 +95,7 @@ point_to_polygon|point_to_polygon|6144|9216|512|768|quad=1200;clipped quad=1800|
 kernel + disk + polygon + clip_polygon|point_to_point,point_to_disk,point_to_polygon,clip_polygon|10240|14336|-|-|-|-
 point_to_disk_exact|point_to_disk_exact|4096|6144|512|768|exact front=600;exact straddling=2500;exact straddling small=2500|exact front=12000
 polygon_to_polygon (on top of point_to_polygon)|point_to_polygon,polygon_to_polygon - point_to_polygon|4096|6144|2048|2048|-|-
+point_to_polygon_occluded (on top of point_to_polygon)|point_to_polygon,point_to_polygon_occluded - point_to_polygon|4096|6144|-|-|-|-
 '
 # Recorded ceilings (a ratchet): for a figure still over its budget, the
 # most it may measure until it is brought within the budget. One line per
@@ -122,7 +123,13 @@ polygon_to_polygon (on top of point_to_polygon)|point_to_polygon,polygon_to_poly
 # After merging both: polygon_to_polygon's static stack bound with issue
 # 16's 52-byte leaves (48 before) is 6824~ / 7068~ B (this script on the
 # merged main); its ceilings are those + 2 %.
+# Issue 19 (branch occlusion4): point_to_polygon_occluded's flash on top of
+# point_to_polygon (the goal 4 / 6 KiB), first recorded: 17664 / 17940 B
+# (probes FORMFACTOR_PROBE_ONLY=point_to_polygon[,point_to_polygon_occluded]
+# built as this script builds them), ceilings + 2 %.
 CEILINGS='
+point_to_polygon_occluded (on top of point_to_polygon) flash M4F=18018
+point_to_polygon_occluded (on top of point_to_polygon) flash M0=18299
 point_to_point flash M4F=2289
 point_to_point flash M0=4766
 point_to_point stack painted M4F=478
