@@ -696,6 +696,26 @@ pub fn polygon_to_polygon_occluded<P: AsRef<[Vec3]>>(
 /// array of 512 (smallest estimates retired beyond it) and split at most
 /// 16 levels deep. The estimate adds `2⁻¹⁸ F` for rounding.
 ///
+/// Where the point factor is analytic on a root (one occluder in view,
+/// wholly between the two planes; the receiver and the source unclipped
+/// by each other's plane and each on one side of the occluder's; no
+/// occluder standing on the receiver; every event cut; the root's centre
+/// at least two of its radii from the lines through the source's and the
+/// occluder's edges and from the planes parallel to the source through
+/// the occluder's vertices whose shadows fall on the source), the root
+/// takes collapsed Gauss–Legendre product rules of 3 to 6 points a side
+/// instead, accepted when `4 |Q_{n+1} − Q_n| ≤ relative · Q_{n+1}` (that
+/// bound its estimate); a root whose orders do not agree goes to the
+/// adaptive loop. The cube of `examples/occluded_cube.rs` (4 × 4 patches
+/// a face, a floating plate) needs 442 038 point factors with them,
+/// 1 004 878 without (`cargo run --release --example occluded_cube`).
+///
+/// Cost: [`Estimate::evaluations`] occluded point factors (each as
+/// [`point_to_polygon_occluded`](crate::point_to_polygon_occluded)
+/// costs), at most `max_evaluations` past the first pass over the roots
+/// (at most 128: the receiver's ear triangles cut along the events), plus
+/// the events' cuts, `O(n_s · n_o)` planes per occluder in view.
+///
 /// A receiver whose vertices all see part of the source unoccluded and
 /// none of it past one convex occluder alone lies in that occluder's
 /// umbra (a convex set): the result is then `0.0` exactly, error 0, from
