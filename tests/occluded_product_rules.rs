@@ -2,9 +2,9 @@
 //! receiver's pieces where the occluded point factor is analytic) against
 //! an independent `f64` reference on tilted pairs, where the pieces are cut
 //! by the events and the singular planes matter: a floor patch under a
-//! floating plate, the source a wall patch or a ceiling patch of a unit
-//! cube (the View3D comparison case), random sizes and places, partly
-//! shadowed pairs only. The reference integrates the `f64` occluded point
+//! floating plate or a wall patch below its plane (or touching it), the
+//! source a wall patch or a ceiling patch of a unit cube (the View3D
+//! comparison case), random sizes and places, partly shadowed pairs only. The reference integrates the `f64` occluded point
 //! factor of `tests/occlusion/reference.rs` (its own booleans) over the
 //! receiver by adaptive Gauss–Legendre (6 x 6 against the four children's)
 //! on each of 12 x 12 cells. The estimate must bound the error at 1e-3
@@ -98,16 +98,34 @@ fn tilted_pairs_past_a_plate_are_honest() {
     let mut tried = 0;
     while shadowed < cases && tried < 20 * cases {
         tried += 1;
-        // A floor patch and a wall (x = 1, facing -x) or ceiling patch.
+        // A floor patch, or a patch of the wall x = 0 (facing +x), below
+        // the plate's plane or touching it (the cube's patches do), and a
+        // patch of the wall x = 1 (facing -x) or of the ceiling.
+        let on_wall = rng.unit() < 0.5;
         let (q, x0, y0) = (rng.range(0.1, 0.4), rng.unit(), rng.unit());
         let (x0, y0) = (r32(x0 * (1.0 - q)), r32(y0 * (1.0 - q)));
         let q32 = r32(q);
-        let r = vec![
-            v(x0, y0, 0.0),
-            v(x0 + q32, y0, 0.0),
-            v(x0 + q32, y0 + q32, 0.0),
-            v(x0, y0 + q32, 0.0),
-        ];
+        let r = if on_wall {
+            // (y, z) = (x0, y0), or the top edge on z = 0.5.
+            let z0 = if rng.unit() < 0.5 {
+                0.5 - q32
+            } else {
+                r32(rng.range(0.0, 0.5 - q))
+            };
+            vec![
+                v(0.0, x0, z0),
+                v(0.0, x0 + q32, z0),
+                v(0.0, x0 + q32, z0 + q32),
+                v(0.0, x0, z0 + q32),
+            ]
+        } else {
+            vec![
+                v(x0, y0, 0.0),
+                v(x0 + q32, y0, 0.0),
+                v(x0 + q32, y0 + q32, 0.0),
+                v(x0, y0 + q32, 0.0),
+            ]
+        };
         let (p, a, b) = (r32(rng.range(0.1, 0.4)), rng.unit(), rng.unit());
         let (a, b) = (r32(a * (1.0 - p as f64)), r32(b * (1.0 - p as f64)));
         let s = if rng.unit() < 0.5 {
@@ -127,10 +145,18 @@ fn tilted_pairs_past_a_plate_are_honest() {
         };
         let open = formfactor::polygon_to_polygon(&r, &s).unwrap() as f64;
         let s64 = poly64(&s);
-        let n = V3::new(0.0, 0.0, 1.0);
-        let f = |x: f64, y: f64| reference::occluded(V3::new(x, y, 0.0), n, &s64, &occluders);
+        let (n, at): (V3, fn(f64, f64) -> V3) = if on_wall {
+            (V3::new(1.0, 0.0, 0.0), |a, b| V3::new(0.0, a, b))
+        } else {
+            (V3::new(0.0, 0.0, 1.0), |a, b| V3::new(a, b, 0.0))
+        };
+        let f = |a: f64, b: f64| reference::occluded(at(a, b), n, &s64, &occluders);
         let area = q32 as f64 * q32 as f64;
-        let (x0, y0, q) = (x0 as f64, y0 as f64, q32 as f64);
+        let (x0, y0, q) = if on_wall {
+            (r[0].y as f64, r[0].z as f64, q32 as f64)
+        } else {
+            (x0 as f64, y0 as f64, q32 as f64)
+        };
         let want = reference(x0, y0, q, &f) / area;
         // Partly shadowed only.
         if !(want > 1e-3 * open && want < open * (1.0 - 1e-4)) {
