@@ -58,7 +58,7 @@ const TOUCHING: f32 = 1.0 / 2_097_152.0;
 /// How many times its radius a root's centroid must be from the lines and
 /// planes where the point factor's formula is singular for the product
 /// rules ([`Features::separated`]).
-const SEPARATION: f32 = 2.0;
+const SEPARATION: f32 = 1.5;
 
 /// The factor on the difference of two product rules' orders taken as
 /// the estimate of the higher ([`smooth`]).
@@ -700,14 +700,14 @@ pub fn polygon_to_polygon_occluded<P: AsRef<[Vec3]>>(
 /// wholly between the two planes; the receiver and the source unclipped
 /// by each other's plane and each on one side of the occluder's; no
 /// occluder standing on the receiver; every event cut; the root's centre
-/// at least two of its radii from the lines through the source's and the
+/// at least 1.5 of its radii from the lines through the source's and the
 /// occluder's edges and from the planes parallel to the source through
 /// the occluder's vertices whose shadows fall on the source), the root
 /// takes collapsed Gauss–Legendre product rules of 3 to 6 points a side
 /// instead, accepted when `4 |Q_{n+1} − Q_n| ≤ relative · Q_{n+1}` (that
 /// bound its estimate); a root whose orders do not agree goes to the
 /// adaptive loop. The cube of `examples/occluded_cube.rs` (4 × 4 patches
-/// a face, a floating plate) needs 442 038 point factors with them,
+/// a face, a floating plate) needs 368 507 point factors with them,
 /// 1 004 878 without (`cargo run --release --example occluded_cube`).
 ///
 /// Cost: [`Estimate::evaluations`] occluded point factors (each as
