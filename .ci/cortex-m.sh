@@ -130,10 +130,12 @@ point_to_polygon_occluded (on top of point_to_polygon)|point_to_polygon,point_to
 # Issue 19 (branch occlusion4): point_to_polygon_occluded's flash on top of
 # point_to_polygon (the goal 4 / 6 KiB), first recorded: 17664 / 17940 B
 # (probes FORMFACTOR_PROBE_ONLY=point_to_polygon[,point_to_polygon_occluded]
-# built as this script builds them), ceilings + 2 %.
+# built as this script builds them), ceilings + 2 %; raised after the
+# merge with issue 16's located errors (the occluder's index on the error
+# path): 18184 / 18300 B (this script on the merged main), + 2 %.
 CEILINGS='
-point_to_polygon_occluded (on top of point_to_polygon) flash M4F=18018
-point_to_polygon_occluded (on top of point_to_polygon) flash M0=18299
+point_to_polygon_occluded (on top of point_to_polygon) flash M4F=18548
+point_to_polygon_occluded (on top of point_to_polygon) flash M0=18666
 point_to_point flash M4F=2289
 point_to_point flash M0=4766
 point_to_point stack painted M4F=478
