@@ -4,9 +4,9 @@ use crate::error::Error;
 use crate::kahan::KahanSum;
 use crate::math::{Backend, Libm};
 use crate::plane::{ReceiverFrame, check_vertices, polygon_normal};
-use crate::point_to_point::{HEADROOM, Separation, pair};
+use crate::point_to_point::{Pair, cosines};
 use crate::point_to_polygon::unit_interval;
-use crate::scale::{exponent_of, length, unit};
+use crate::scale::{length, unit};
 use crate::vec3::Vec3;
 use crate::visibility::{Visibility, checked_fraction};
 
@@ -168,16 +168,13 @@ pub(crate) fn sampled<M: Backend>(
             if !(m > 0.0) {
                 return Ok(0.0);
             }
-            let e = exponent_of(m);
-            let sep = Separation {
-                hi: c.scaled_by_pow2(e.saturating_neg()),
-                lo: Vec3::ZERO,
-                k: e,
+            // Finite unit normals and a non-zero separation: no error.
+            let mut p = Pair::ZERO;
+            let g = if cosines::<M>(Vec3::ZERO, nr, c, ns, area, &mut p) == 0 {
+                p.disk(area)
+            } else {
+                0.0
             };
-            // The unit normals with the scaled path's headroom (exact).
-            let g = pair::<M>(nr * HEADROOM, ns * HEADROOM, sep.hi, Some(&sep.lo))
-                .at(sep.k)
-                .disk(area);
             if g == 0.0 {
                 return Ok(0.0);
             }

@@ -4,9 +4,8 @@ use core::f32::consts::PI;
 
 use crate::error::Error;
 use crate::math::{Backend, Libm};
-use crate::point_to_point::{Pair, pair, scaled_pair};
-use crate::point_to_polygon::unit_interval;
-use crate::scale::{finite_non_negative, greater, mul_pow2, nan, positive};
+use crate::point_to_point::{Pair, cosines, status};
+use crate::scale::{greater, positive, pow2};
 use crate::vec3::Vec3;
 use crate::visibility::{Visibility, checked_fraction};
 
@@ -107,8 +106,7 @@ pub fn point_to_disk_visible<V: Visibility + ?Sized>(
     Ok(f * v)
 }
 
-/// The disk approximation, generic over the math backend: the plain path
-/// where it applies, the scaled one ([`disk_scaled`]) for everything else.
+/// The disk approximation, generic over the math backend.
 #[inline]
 pub(crate) fn disk<M: Backend>(
     receiver: Vec3,
@@ -117,55 +115,49 @@ pub(crate) fn disk<M: Backend>(
     disk_normal: Vec3,
     area: f32,
 ) -> Result<f32, Error> {
-    let p = pair::<M>(receiver_normal, disk_normal, center - receiver, None);
-    if nan(p.m) || !finite_non_negative(area) {
-        return disk_scaled(receiver, receiver_normal, center, disk_normal, area);
-    }
-    Ok(p.disk(area))
-}
-
-/// The disk for inputs the plain path leaves: errors, extreme scales,
-/// grazing angles. Out of line and shared by every backend.
-#[cold]
-#[inline(never)]
-fn disk_scaled(
-    receiver: Vec3,
-    receiver_normal: Vec3,
-    center: Vec3,
-    disk_normal: Vec3,
-    area: f32,
-) -> Result<f32, Error> {
-    let mut p = Pair::UNDECIDED;
-    scaled_pair(receiver, receiver_normal, center, disk_normal, area, &mut p)?;
+    let mut p = Pair::ZERO;
+    status(cosines::<M>(
+        receiver,
+        receiver_normal,
+        center,
+        disk_normal,
+        area,
+        &mut p,
+    ))?;
     Ok(p.disk(area))
 }
 
 impl Pair {
     /// The disk approximation `cos θr cos θs · A / (π d² + A)` for `area`
-    /// measured in the caller's units (the separation being `d · 2^k`).
+    /// measured in the caller's units (the separation being `d' · 2^k`).
     #[inline(never)]
     pub(crate) fn disk(&self, area: f32) -> f32 {
-        let k = self.k;
         if !(positive(self.m) && positive(area)) {
             return 0.0;
         }
         // A / (π d² + A) with ρ = A / d², the true d² being d2 · 2^(2k):
         // ρ / (ρ + π) for small ρ (subnormal ρ stays exact), 1 / (1 + π / ρ)
-        // for large ρ (an infinite ρ gives 1).
-        // Scale before dividing when scaling up, after when scaling down, so
-        // that neither step underflows (a subnormal area beside a tiny
-        // separation) before the other restores the range.
-        let up = k.saturating_mul(-2);
-        let rho = if up > 0 {
-            mul_pow2(area, up) / self.d2
+        // for large ρ (an infinite ρ gives 1). `2^-k` twice (clamped to a
+        // normal factor: beyond, ρ is below 2⁻¹²⁰, F below the absolute
+        // allowance); scale before dividing when scaling up, after when
+        // scaling down, so that neither step underflows (a subnormal area
+        // beside a tiny separation) before the other restores the range.
+        let f = pow2(self.k.saturating_neg());
+        let rho = if greater(f, 1.0) {
+            area * f * f / self.d2
         } else {
-            mul_pow2(area / self.d2, up)
+            area / self.d2 * f * f
         };
         let g = if greater(1.0, rho) {
             rho / (rho + PI)
         } else {
             1.0 / (1.0 + PI / rho)
         };
-        unit_interval(mul_pow2(self.m, self.e) * g)
+        // Positive, and at most 1 but for the rounding of the cosines.
+        let f = self.m * UNLIFT * g;
+        if greater(f, 1.0) { 1.0 } else { f }
     }
 }
+
+/// `2⁻⁶⁴`, undoing the scale of [`Pair`]'s `m`.
+const UNLIFT: f32 = 5.421_011e-20;

@@ -6,8 +6,7 @@ use crate::compensated::{difference, dot_split};
 use crate::error::Error;
 use crate::math::{Backend, Libm};
 use crate::scale::{
-    ZERO, at_least, max_exponent, mul_pow2, nan, negative, positive, split_exponent,
-    zero as is_zero,
+    ZERO, at_least, finite, finite3, max_exponent, negative, positive, pow2, zero as is_zero,
 };
 use crate::vec3::Vec3;
 
@@ -69,209 +68,177 @@ pub fn point_to_point(
     kernel::<Libm>(receiver, receiver_normal, source, source_normal)
 }
 
-/// A separation `(hi + lo) · 2^k`, exactly, with the largest component of
-/// `hi` in `[1, 2)`.
-pub(crate) struct Separation {
-    pub(crate) hi: Vec3,
-    pub(crate) lo: Vec3,
-    pub(crate) k: i32,
-}
+/// `2⁶⁴`: the scale of the cosine product in [`Pair`], so that cosines
+/// down to `2⁻²³` keep their product normal at any scale.
+const LIFT: f32 = 18_446_744_073_709_551_616.0;
 
-/// The cosine pair of the kernel's or the disk's inputs, validated and
-/// scaled exactly by powers of two (both normals with their largest
-/// component in `[1, 2)`, the separation as [`Separation`]), compensated
-/// where the plain products cancel. Checks, in order: every input finite
-/// ([`Error::NonFinite`]), `area` not negative ([`Error::NegativeArea`];
-/// the kernel passes 0), both normals non-zero, the points distinct.
-#[inline(never)]
-pub(crate) fn scaled_pair(
-    receiver: Vec3,
-    receiver_normal: Vec3,
-    source: Vec3,
-    source_normal: Vec3,
-    area: f32,
-    out: &mut Pair,
-) -> Result<(), Error> {
-    // Every input finite: `x · 0` is 0 for finite `x`, NaN otherwise.
-    let zero = receiver * 0.0 + receiver_normal * 0.0 + source * 0.0 + source_normal * 0.0;
-    if !is_zero(zero.x + zero.y + zero.z + area * 0.0) {
-        return Err(Error::NonFinite);
-    }
-    if negative(area) {
-        return Err(Error::NegativeArea);
-    }
-    let (er, es) = (max_exponent(receiver_normal), max_exponent(source_normal));
-    if er == ZERO || es == ZERO {
-        return Err(Error::ZeroNormal);
-    }
-    // Both normals with their largest component in [2¹⁰⁰, 2¹⁰¹).
-    let nr = receiver_normal.scaled_by_pow2(100_i32.saturating_sub(er));
-    let ns = source_normal.scaled_by_pow2(100_i32.saturating_sub(es));
-    // The separation `(hi + lo) · 2^k`, exactly, `hi` with its largest
-    // component in [1, 2). Prescale only when the difference overflows: a
-    // prescale would round subnormal components, which may be all there is
-    // to a separation (a factor of 1 is exact).
-    let (f, pre) = if (source - receiver).is_finite() {
-        (1.0, 0)
-    } else {
-        (0.25, -2)
-    };
-    let (hi, lo) = difference(source * f, receiver * f);
-    let e = max_exponent(hi);
-    if e == ZERO {
-        return Err(Error::CoincidentPoints);
-    }
-    let (hi, lo) = (
-        hi.scaled_by_pow2(e.saturating_neg()),
-        lo.scaled_by_pow2(e.saturating_neg()),
-    );
-    // Written through `out`: a returned `Result<Pair, _>` is moved by
-    // `memcpy` on 32-bit ARM, which then links 730 bytes of it.
-    *out = pair::<Libm>(nr, ns, hi, Some(&lo)).at(e.saturating_sub(pre));
-    Ok(())
-}
-
-hf_abi! {
-    /// A cosine numerator `n · d` from the plain dot product where the product
-    /// is well conditioned: its terms' magnitudes sum to at most
-    /// [`CONDITION`] times the result, so the rounding of the products, of the
-    /// sum and of `d` itself (about `3 ε` of that sum) stays a few ε of the
-    /// result; and the result is far from the subnormal range. Elsewhere the
-    /// compensated product with the separation's low part `lo`, or NaN
-    /// when there is none (the plain path then gives way to the scaled one).
-    /// Out of line: one copy for both cosines.
-    #[inline(never)]
-    fn numerator(n: Vec3, d: Vec3, lo: Option<&Vec3>) -> f32 {
-        let (x, y, z) = (n.x * d.x, n.y * d.y, n.z * d.z);
-        let s = x + y + z;
-        if at_least(s.abs(), TINY) && at_least(s.abs() * CONDITION, x.abs() + y.abs() + z.abs()) {
-            return s;
-        }
-        match lo {
-            Some(lo) => dot_split(n, d, *lo),
-            None => f32::NAN,
-        }
-    }
-}
-
-/// `2¹⁰⁰`, the headroom of the scaled path's normals.
-pub(crate) const HEADROOM: f32 = 1.267_650_6e30;
-
-/// The largest ratio of `Σ |nᵢ dᵢ|` to `|n · d|` for which the plain dot
-/// product is kept (see [`numerator`]).
-const CONDITION: f32 = 2.0;
-
-/// `2⁻¹⁰⁰`: plain cosine numerators below it go to the scaled path.
+/// `2⁻¹⁰⁰`: plain cosine numerators below it take the compensated product.
 const TINY: f32 = 7.888_609e-31;
 
-/// Whether a squared length lies in `[2^-2b, 2^2b]`, compared on the bits
-/// (non-negative floats order as their bits; NaN and infinity are above).
+/// Why [`cosines`] gave up, as a code (0: it did not).
+const NON_FINITE: u32 = 1;
+const NEGATIVE_AREA: u32 = 2;
+const ZERO_NORMAL: u32 = 3;
+const COINCIDENT: u32 = 4;
+
+/// The error of a [`cosines`] code.
 #[inline]
-fn in_range(x2: f32, b: u32) -> bool {
-    let bits = x2.to_bits();
-    let lo = (127 - 2 * b) << 23;
-    let hi = (127 + 2 * b) << 23;
-    bits.wrapping_sub(lo) <= hi - lo
+pub(crate) fn status(code: u32) -> Result<(), Error> {
+    match code {
+        0 => Ok(()),
+        NON_FINITE => Err(Error::NonFinite),
+        NEGATIVE_AREA => Err(Error::NegativeArea),
+        ZERO_NORMAL => Err(Error::ZeroNormal),
+        _ => Err(Error::CoincidentPoints),
+    }
 }
 
-/// `cos θr · cos θs = m · 2^e` of two normals and a separation `d`
-/// (`cos θr = nr · d / (|nr| |d|)`, `cos θs = −ns · d / (|ns| |d|)`), and
-/// `d2 = |d|²`. `m = 0` when either side faces away (or is edge-on), NaN
-/// when the plain path (no `lo`) cannot decide: an input out of
-/// range (also NaN, infinity, zero) or a cosine that cancels.
+/// `cos θr · cos θs · 2⁶⁴ = m` of two normals and a separation
+/// (`cos θr = nr · d / (|nr| |d|)`, `cos θs = −ns · d / (|ns| |d|)`), with
+/// the separation `d = d' · 2^k` and `d2 = |d'|²` (`d'` with its largest
+/// component in `[1, 2)`, or in `[2⁻²², 4)` at the ends of the range).
+/// `m = 0` when either side faces away (or is edge-on).
 #[derive(Clone, Copy)]
 #[repr(C)]
 pub(crate) struct Pair {
     pub(crate) m: f32,
-    pub(crate) e: i32,
     pub(crate) d2: f32,
-    /// The separation was scaled by `2^-k` (0 on the plain path).
     pub(crate) k: i32,
 }
 
+/// The exponent `s` of the power of two that brings a vector whose
+/// largest component has the exponent `e` ([`max_exponent`]) into
+/// `[1, 2)`, clamped to one normal factor: `-e`, or `-126` above `2¹²⁷`
+/// (largest component then in `[2, 4)`) and `127` for a subnormal vector
+/// (then in `[2⁻²², 1)`). The product by `2^s` is exact.
+#[inline]
+fn lift(e: i32) -> i32 {
+    e.saturating_neg().clamp(-126, 127)
+}
+
+/// A cosine numerator `n · d` from the plain dot product when it is well
+/// conditioned (its terms' magnitudes sum to at most twice the result, so
+/// the rounding of the products, of the sum and of `d` itself stays a few
+/// ε of it) and far from the subnormal range; `None` otherwise.
+#[inline]
+fn conditioned(n: Vec3, d: Vec3) -> Option<f32> {
+    let (x, y, z) = (n.x * d.x, n.y * d.y, n.z * d.z);
+    let s = x + y + z;
+    (at_least(s.abs(), TINY) && at_least(s.abs() * 2.0, x.abs() + y.abs() + z.abs())).then_some(s)
+}
+
+/// The two cosine numerators `nr · d` and `−ns · d`.
+#[repr(C)]
+struct Numerators {
+    r: f32,
+    s: f32,
+}
+
 hf_abi! {
-    /// The cosine pair (see [`Pair`]). Without `lo`, the plain path on the
-    /// inputs as given, which requires `|nr|, |ns|` in `[2⁻²⁰, 2²⁰]` and `|d|`
-    /// in `[2⁻¹⁵, 2¹⁵]`: then no step below under- or overflows, and the
-    /// result is bit for bit that of the scaled path (whose inputs differ by
-    /// powers of two only). With `lo`, the scaled inputs of [`Scaled`].
+    /// [`Numerators`] of `d = (source · f − receiver · f) · 2^e` when one
+    /// of them cancels: the separation formed exactly (two-sum,
+    /// `hi + lo`), scaled as [`cosines`] scales it, and the compensated dot
+    /// products. Cold and out of line: only grazing directions come here.
+    #[cold]
     #[inline(never)]
-    pub(crate) fn pair<M: Backend>(nr: Vec3, ns: Vec3, d: Vec3, lo: Option<&Vec3>) -> Pair {
-        // The scaled path's normals carry 2¹⁰⁰ of headroom (so that a component
-        // 2²²⁶ times smaller than the largest, which may be all that meets the
-        // separation, stays normal); their lengths are taken without it.
-        let (f, headroom) = if lo.is_some() {
-            (1.0 / HEADROOM, 200)
+    fn compensated(nr: Vec3, ns: Vec3, receiver: Vec3, source: Vec3, f: f32, e: i32) -> Numerators {
+        let (hi, lo) = difference(source * f, receiver * f);
+        let (hi, lo) = (hi * pow2(e), lo * pow2(e));
+        Numerators {
+            r: dot_split(nr, hi, lo),
+            s: dot_split(-ns, hi, lo),
+        }
+    }
+}
+
+hf_abi! {
+    /// The cosine pair of the kernel's or the disk's inputs (see [`Pair`]),
+    /// written to `out`; a non-zero return is the code of the error
+    /// ([`status`]). Checks, in order: every input finite
+    /// ([`Error::NonFinite`]), `area` not negative ([`Error::NegativeArea`];
+    /// the kernel passes 0), both normals non-zero ([`Error::ZeroNormal`]),
+    /// the points distinct ([`Error::CoincidentPoints`]).
+    ///
+    /// One path for every input: both normals and the separation scaled
+    /// exactly by powers of two (their largest components in `[1, 2)`), so
+    /// nothing under- or overflows at any scale and scaling a scene by
+    /// `2^k` scales `d` by exactly `2^k`; the cosine numerators by plain
+    /// `f32` products where well conditioned, by the compensated product
+    /// on the exact separation ([`compensated`]) where they cancel.
+    #[inline(never)]
+    pub(crate) fn cosines<M: Backend>(
+        receiver: Vec3,
+        nr: Vec3,
+        source: Vec3,
+        ns: Vec3,
+        area: f32,
+        out: &mut Pair,
+    ) -> u32 {
+        // The separation, prescaled by 1/4 only when the difference of
+        // finite points overflows (a prescale would round subnormal
+        // components, which may be all there is to a separation); a
+        // non-finite point leaves it non-finite either way.
+        let (mut f, mut pre) = (1.0, 0_i32);
+        let mut d = source - receiver;
+        if !finite3(d) {
+            (f, pre) = (0.25, 2);
+            d = source * f - receiver * f;
+        }
+        if !(finite3(d) && finite3(nr) && finite3(ns) && finite(area)) {
+            return NON_FINITE;
+        }
+        if negative(area) {
+            return NEGATIVE_AREA;
+        }
+        let (er, es) = (max_exponent(nr), max_exponent(ns));
+        if er == ZERO || es == ZERO {
+            return ZERO_NORMAL;
+        }
+        // fl(source − receiver) is zero only for equal points.
+        let e = max_exponent(d);
+        if e == ZERO {
+            return COINCIDENT;
+        }
+        let e = lift(e);
+        let (nr, ns, d) = (nr * pow2(lift(er)), ns * pow2(lift(es)), d * pow2(e));
+        let Numerators { r: cr, s: cs } = match (conditioned(nr, d), conditioned(-ns, d)) {
+            (Some(r), Some(s)) => Numerators { r, s },
+            _ => compensated(nr, ns, receiver, source, f, e),
+        };
+        let d2 = d.length_squared();
+        let k = pre.saturating_sub(e);
+        let m = if positive(cr) && positive(cs) {
+            // Components below 4: cr, cs < 48 and |nr|², |ns|², d2 < 48, no
+            // overflow; and above 2⁻²² in the largest: a product of cosines
+            // down to 2⁻²³ each stays normal.
+            cr * (cs * LIFT) / M::sqrt(nr.length_squared() * ns.length_squared()) / d2
         } else {
-            (1.0, 0)
+            0.0
         };
-        // The numerators first (the only calls): fewer values then live across
-        // them, a smaller frame. They are pure, so an input out of range only
-        // costs their work before the check below discards it.
-        let (cr, cs) = (numerator(nr, d, lo), numerator(-ns, d, lo));
-        let (nr2, ns2, d2) = (
-            (nr * f).length_squared(),
-            (ns * f).length_squared(),
-            d.length_squared(),
-        );
-        let undecided = Pair {
-            d2,
-            ..Pair::UNDECIDED
-        };
-        if lo.is_none() && !(in_range(nr2, 20) && in_range(ns2, 20) && in_range(d2, 15)) {
-            return undecided;
-        }
-        if nan(cr) || nan(cs) {
-            return undecided;
-        }
-        if !(positive(cr) && positive(cs)) {
-            return Pair {
-                m: 0.0,
-                e: 0,
-                d2,
-                k: 0,
-            };
-        }
-        // Mantissas in [1, 2) and exponents apart: the product of two tiny
-        // cosines does not underflow before the caller's scaling.
-        let (mr, er) = split_exponent(cr);
-        let (ms, es) = split_exponent(cs);
-        Pair {
-            m: mr * ms / M::sqrt(nr2 * ns2) / d2,
-            e: er.saturating_add(es).saturating_sub(headroom),
-            d2,
-            k: 0,
-        }
+        *out = Pair { m, d2, k };
+        0
     }
 }
 
 impl Pair {
-    /// The plain path's answer when it cannot decide.
-    pub(crate) const UNDECIDED: Pair = Pair {
-        m: f32::NAN,
-        e: 0,
-        d2: 0.0,
+    /// The pair before [`cosines`] writes it.
+    pub(crate) const ZERO: Pair = Pair {
+        m: 0.0,
+        d2: 1.0,
         k: 0,
     };
 
-    /// The pair of a separation scaled by `2^-k`.
-    #[inline]
-    pub(crate) fn at(self, k: i32) -> Pair {
-        Pair { k, ..self }
-    }
-
-    /// The kernel `m 2^e / (π d2) · 2^(2k)`. Out of line: one copy for
-    /// both paths.
+    /// The kernel `m 2⁻⁶⁴ / (π d2) · 2^(-2k)`, as `m / (π d2)` times
+    /// `2^(-k-32)` twice: both factors alike, so the product rounds once
+    /// (unless subnormal). For `|d|` above `2⁹⁴` the factor is clamped to
+    /// `2⁻¹²⁶`, where the kernel is below `2⁻¹⁸⁸` and rounds to 0 either way.
     #[inline(never)]
     fn kernel(&self) -> Result<f32, Error> {
-        let k = self.k;
         if is_zero(self.m) {
             return Ok(0.0);
         }
-        let value = mul_pow2(
-            self.m / (PI * self.d2),
-            self.e.saturating_sub(k.saturating_mul(2)),
-        );
+        let f = pow2(self.k.saturating_add(32).saturating_neg());
+        let value = self.m / (PI * self.d2) * f * f;
         if value.is_finite() {
             Ok(value)
         } else {
@@ -280,8 +247,7 @@ impl Pair {
     }
 }
 
-/// The kernel, generic over the math backend: the plain path where it
-/// applies, the scaled one ([`kernel_scaled`]) for everything else.
+/// The kernel, generic over the math backend.
 #[inline]
 pub(crate) fn kernel<M: Backend>(
     receiver: Vec3,
@@ -289,31 +255,14 @@ pub(crate) fn kernel<M: Backend>(
     source: Vec3,
     source_normal: Vec3,
 ) -> Result<f32, Error> {
-    let p = pair::<M>(receiver_normal, source_normal, source - receiver, None);
-    if nan(p.m) {
-        return kernel_scaled(receiver, receiver_normal, source, source_normal);
-    }
-    p.kernel()
-}
-
-/// The kernel for inputs the plain path leaves: errors, extreme scales,
-/// grazing angles. Out of line and shared by every backend.
-#[cold]
-#[inline(never)]
-fn kernel_scaled(
-    receiver: Vec3,
-    receiver_normal: Vec3,
-    source: Vec3,
-    source_normal: Vec3,
-) -> Result<f32, Error> {
-    let mut p = Pair::UNDECIDED;
-    scaled_pair(
+    let mut p = Pair::ZERO;
+    status(cosines::<M>(
         receiver,
         receiver_normal,
         source,
         source_normal,
         0.0,
         &mut p,
-    )?;
+    ))?;
     p.kernel()
 }

@@ -26,7 +26,7 @@ pub(crate) fn exponent_of(m: f32) -> i32 {
 
 /// `2^e` for `e ∈ [-126, 127]` (clamped), exactly.
 #[inline]
-fn pow2(e: i32) -> f32 {
+pub(crate) fn pow2(e: i32) -> f32 {
     let e = e.clamp(-126, 127);
     // e + 127 ∈ [1, 254]: a normal biased exponent.
     f32::from_bits((e.saturating_add(127) as u32) << 23)
@@ -70,17 +70,18 @@ hf_abi! {
     }
 }
 
-hf_abi! {
-    /// The exponent `e` of the largest component of a finite `v` (the one
-    /// that `v · 2^-e` brings into `[1, 2)`), or [`ZERO`] for the zero vector.
-    /// Out of line: one copy serves every caller.
-    #[inline(never)]
-    pub(crate) fn max_exponent(v: Vec3) -> i32 {
-        let (x, y, z) = (v.x.abs(), v.y.abs(), v.z.abs());
-        let m = if greater(x, y) { x } else { y };
-        let m = if greater(z, m) { z } else { m };
-        if zero(m) { ZERO } else { split_exponent(m).1 }
+/// The exponent `e` of the largest component of a finite `v`, from its
+/// exponent field (`v · 2^-e` has its largest component in `[1, 2)`), or
+/// [`ZERO`] for the zero vector; `-127` when every component is
+/// subnormal. On the integer bits: no float comparison.
+#[inline]
+pub(crate) fn max_exponent(v: Vec3) -> i32 {
+    let (x, y, z) = (v.x.to_bits(), v.y.to_bits(), v.z.to_bits());
+    if (x | y | z) & 0x7fff_ffff == 0 {
+        return ZERO;
     }
+    let b = |w: u32| (w >> 23) & 0xff;
+    (b(x).max(b(y)).max(b(z)) as i32).saturating_sub(127)
 }
 
 /// Whether comparisons go through the integer bits: on ARM without an FPU,
@@ -120,16 +121,6 @@ pub(crate) fn positive(x: f32) -> bool {
     }
 }
 
-/// `x` is NaN.
-#[inline]
-pub(crate) fn nan(x: f32) -> bool {
-    if BITWISE {
-        (x.to_bits() & 0x7fff_ffff) > 0x7f80_0000
-    } else {
-        x.is_nan()
-    }
-}
-
 /// `x == 0` (either zero).
 #[inline]
 pub(crate) fn zero(x: f32) -> bool {
@@ -150,13 +141,24 @@ pub(crate) fn negative(x: f32) -> bool {
     }
 }
 
-/// `0 ≤ x ≤ f32::MAX` (`−0` included, NaN not).
+/// `x` is finite (neither NaN nor infinite).
 #[inline]
-pub(crate) fn finite_non_negative(x: f32) -> bool {
+pub(crate) fn finite(x: f32) -> bool {
     if BITWISE {
-        x.to_bits() <= 0x7f7f_ffff || x.to_bits() == 0x8000_0000
+        x.to_bits() & 0x7f80_0000 != 0x7f80_0000
     } else {
-        (0.0..=f32::MAX).contains(&x)
+        zero(x * 0.0)
+    }
+}
+
+/// Every component of `v` is finite (with an FPU, one test of
+/// `x · 0 + y · 0 + z · 0`, which is 0 for finite components only).
+#[inline]
+pub(crate) fn finite3(v: Vec3) -> bool {
+    if BITWISE {
+        finite(v.x) && finite(v.y) && finite(v.z)
+    } else {
+        zero(v.x * 0.0 + v.y * 0.0 + v.z * 0.0)
     }
 }
 
@@ -182,23 +184,6 @@ pub(crate) fn unit_clamp(f: f32) -> f32 {
 
 /// The exponent [`max_exponent`] gives the zero vector.
 pub(crate) const ZERO: i32 = i32::MIN;
-
-/// `x = m · 2^e` with `m ∈ [1, 2)`, for finite `x > 0` (subnormals
-/// included: scaled up by `2⁶⁴` first, exactly).
-#[inline]
-pub(crate) fn split_exponent(x: f32) -> (f32, i32) {
-    // 2⁶⁴, and 2⁻¹²⁶ (the smallest normal f32).
-    const UP: f32 = 18_446_744_073_709_551_616.0;
-    let (y, shift) = if greater(f32::MIN_POSITIVE, x) {
-        (x * UP, 64)
-    } else {
-        (x, 0)
-    };
-    let bits = y.to_bits();
-    let m = f32::from_bits((bits & 0x007f_ffff) | 0x3f80_0000);
-    let biased = ((bits >> 23) & 0xff) as i32;
-    (m, biased.saturating_sub(127).saturating_sub(shift))
-}
 
 /// The unit vector along `v`, or `None` for a zero or non-finite `v`.
 #[inline]
