@@ -101,12 +101,16 @@ hf_abi! {
     /// line: it serves the ill-conditioned inputs only.
     #[inline(never)]
     pub(crate) fn dot_split(a: Vec3, hi: Vec3, lo: Vec3) -> f32 {
-        let (px, ex) = two_product(a.x, hi.x);
-        let (py, ey) = two_product(a.y, hi.y);
-        let (pz, ez) = two_product(a.z, hi.z);
-        let (s, t1) = two_sum(px, py);
-        let (s, t2) = two_sum(s, pz);
-        s + (((t1 + t2) + (ex + ey + ez)) + a.dot(lo))
+        let (x, h): ([f32; 3], [f32; 3]) = (a.into(), hi.into());
+        // One loop: one copy of the error-free product.
+        let (mut s, mut t) = (0.0_f32, a.dot(lo));
+        for (&x, &h) in x.iter().zip(h.iter()) {
+            let (p, e) = two_product(x, h);
+            let (next, u) = two_sum(s, p);
+            s = next;
+            t += e + u;
+        }
+        s + t
     }
 }
 

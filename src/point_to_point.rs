@@ -6,7 +6,8 @@ use crate::compensated::{difference, dot_split};
 use crate::error::Error;
 use crate::math::{Backend, Libm};
 use crate::scale::{
-    ZERO, at_least, finite, finite3, max_exponent, negative, positive, pow2, zero as is_zero,
+    all_finite, at_least, biased_pow2, finite3, negative, normaliser, positive, pow2,
+    zero as is_zero,
 };
 use crate::vec3::Vec3;
 
@@ -106,16 +107,6 @@ pub(crate) struct Pair {
     pub(crate) k: i32,
 }
 
-/// The exponent `s` of the power of two that brings a vector whose
-/// largest component has the exponent `e` ([`max_exponent`]) into
-/// `[1, 2)`, clamped to one normal factor: `-e`, or `-126` above `2¹²⁷`
-/// (largest component then in `[2, 4)`) and `127` for a subnormal vector
-/// (then in `[2⁻²², 1)`). The product by `2^s` is exact.
-#[inline]
-fn lift(e: i32) -> i32 {
-    e.saturating_neg().clamp(-126, 127)
-}
-
 /// A cosine numerator `n · d` from the plain dot product when it is well
 /// conditioned (its terms' magnitudes sum to at most twice the result, so
 /// the rounding of the products, of the sum and of `d` itself stays a few
@@ -135,15 +126,22 @@ struct Numerators {
 }
 
 hf_abi! {
-    /// [`Numerators`] of `d = (source · f − receiver · f) · 2^e` when one
+    /// [`Numerators`] of `d = (source · f − receiver · f) · scale` when one
     /// of them cancels: the separation formed exactly (two-sum,
     /// `hi + lo`), scaled as [`cosines`] scales it, and the compensated dot
     /// products. Cold and out of line: only grazing directions come here.
     #[cold]
     #[inline(never)]
-    fn compensated(nr: Vec3, ns: Vec3, receiver: Vec3, source: Vec3, f: f32, e: i32) -> Numerators {
+    fn compensated(
+        nr: Vec3,
+        ns: Vec3,
+        receiver: Vec3,
+        source: Vec3,
+        f: f32,
+        scale: f32,
+    ) -> Numerators {
         let (hi, lo) = difference(source * f, receiver * f);
-        let (hi, lo) = (hi * pow2(e), lo * pow2(e));
+        let (hi, lo) = (hi * scale, lo * scale);
         Numerators {
             r: dot_split(nr, hi, lo),
             s: dot_split(-ns, hi, lo),
@@ -184,37 +182,39 @@ hf_abi! {
             (f, pre) = (0.25, 2);
             d = source * f - receiver * f;
         }
-        if !(finite3(d) && finite3(nr) && finite3(ns) && finite(area)) {
+        if !all_finite(d, nr, ns, area) {
             return NON_FINITE;
         }
         if negative(area) {
             return NEGATIVE_AREA;
         }
-        let (er, es) = (max_exponent(nr), max_exponent(ns));
-        if er == ZERO || es == ZERO {
+        // Each scaled by 2^(b - 127) (`normaliser`).
+        let (br, bs, bd) = (normaliser(nr), normaliser(ns), normaliser(d));
+        if br == 0 || bs == 0 {
             return ZERO_NORMAL;
         }
         // fl(source − receiver) is zero only for equal points.
-        let e = max_exponent(d);
-        if e == ZERO {
+        if bd == 0 {
             return COINCIDENT;
         }
-        let e = lift(e);
-        let (nr, ns, d) = (nr * pow2(lift(er)), ns * pow2(lift(es)), d * pow2(e));
+        let scale = biased_pow2(bd);
+        let (nr, ns, d) = (nr * biased_pow2(br), ns * biased_pow2(bs), d * scale);
+        // The lengths first: fewer values then live across the call below.
+        let d2 = d.length_squared();
+        let l = M::sqrt(nr.length_squared() * ns.length_squared());
         let Numerators { r: cr, s: cs } = match (conditioned(nr, d), conditioned(-ns, d)) {
             (Some(r), Some(s)) => Numerators { r, s },
-            _ => compensated(nr, ns, receiver, source, f, e),
+            _ => compensated(nr, ns, receiver, source, f, scale),
         };
-        let d2 = d.length_squared();
-        let k = pre.saturating_sub(e);
         let m = if positive(cr) && positive(cs) {
             // Components below 4: cr, cs < 48 and |nr|², |ns|², d2 < 48, no
             // overflow; and above 2⁻²² in the largest: a product of cosines
             // down to 2⁻²³ each stays normal.
-            cr * (cs * LIFT) / M::sqrt(nr.length_squared() * ns.length_squared()) / d2
+            cr * (cs * LIFT) / l / d2
         } else {
             0.0
         };
+        let k = pre.saturating_add(127).saturating_sub(bd);
         *out = Pair { m, d2, k };
         0
     }
@@ -232,7 +232,7 @@ impl Pair {
     /// `2^(-k-32)` twice: both factors alike, so the product rounds once
     /// (unless subnormal). For `|d|` above `2⁹⁴` the factor is clamped to
     /// `2⁻¹²⁶`, where the kernel is below `2⁻¹⁸⁸` and rounds to 0 either way.
-    #[inline(never)]
+    #[inline]
     fn kernel(&self) -> Result<f32, Error> {
         if is_zero(self.m) {
             return Ok(0.0);

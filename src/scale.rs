@@ -70,18 +70,39 @@ hf_abi! {
     }
 }
 
-/// The exponent `e` of the largest component of a finite `v`, from its
-/// exponent field (`v · 2^-e` has its largest component in `[1, 2)`), or
-/// [`ZERO`] for the zero vector; `-127` when every component is
-/// subnormal. On the integer bits: no float comparison.
+/// The power of two `2^s` that brings the largest component of a finite
+/// `v` into `[1, 2)`, as its biased exponent field `127 + s`, clamped to a
+/// normal factor (`[1, 254]`: above `2¹²⁷` the largest component lands in
+/// `[2, 4)`, for a subnormal vector in `[2⁻²², 1)`); 0 for the zero
+/// vector. From the largest exponent field, on the integer bits: no float
+/// comparison. The product by `2^s` is exact.
 #[inline]
-pub(crate) fn max_exponent(v: Vec3) -> i32 {
+pub(crate) fn normaliser(v: Vec3) -> i32 {
     let (x, y, z) = (v.x.to_bits(), v.y.to_bits(), v.z.to_bits());
     if (x | y | z) & 0x7fff_ffff == 0 {
-        return ZERO;
+        return 0;
     }
-    let b = |w: u32| (w >> 23) & 0xff;
-    (b(x).max(b(y)).max(b(z)) as i32).saturating_sub(127)
+    let b = |w: u32| ((w >> 23) & 0xff) as i32;
+    254_i32.saturating_sub(b(x).max(b(y)).max(b(z))).max(1)
+}
+
+/// The power of two whose biased exponent field is `b` (`1..=254`), as
+/// [`normaliser`] gives it.
+#[inline]
+pub(crate) fn biased_pow2(b: i32) -> f32 {
+    f32::from_bits(((b & 0xff) as u32) << 23)
+}
+
+/// Every component of `a`, `b`, `c` finite, and `x`: with an FPU one test
+/// of the sum of every value times 0 (0 for finite values only).
+#[inline]
+pub(crate) fn all_finite(a: Vec3, b: Vec3, c: Vec3, x: f32) -> bool {
+    if BITWISE {
+        finite3(a) && finite3(b) && finite3(c) && finite(x)
+    } else {
+        let z = a * 0.0 + b * 0.0 + c * 0.0;
+        zero(z.x + z.y + z.z + x * 0.0)
+    }
 }
 
 /// Whether comparisons go through the integer bits: on ARM without an FPU,
@@ -181,9 +202,6 @@ pub(crate) fn unit_clamp(f: f32) -> f32 {
         f.max(0.0).min(1.0)
     }
 }
-
-/// The exponent [`max_exponent`] gives the zero vector.
-pub(crate) const ZERO: i32 = i32::MIN;
 
 /// The unit vector along `v`, or `None` for a zero or non-finite `v`.
 #[inline]
