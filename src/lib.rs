@@ -167,7 +167,8 @@
 /// convention passes a `Vec3` (three `f32`, `#[repr(C)]`) in three FPU
 /// registers, where the Rust one passes it through a stack copy. Measured
 /// on the Cortex-M4F `point_to_point` probe of `examples/cortex-m`: the
-/// frames of its scaled path (`scaled_pair`, `pair`, `dot_split`) 176 +
+/// frames of its scaled path of the time (`scaled_pair`, `pair`,
+/// `dot_split`) 176 +
 /// 80 + 108 -> 128 + 88 + 92 B, flash 2264 -> 2236 B. On soft-float ARM
 /// (Cortex-M0) the C convention costs flash (that probe 5400 -> 5528 B), so
 /// there the Rust one stays.

@@ -41,24 +41,27 @@ use crate::vec3::Vec3;
 ///
 /// # Accuracy
 ///
-/// No intermediate overflows or underflows at any scale. Inputs of
-/// ordinary size (normals of length `2⁻²⁰…2²⁰`, points `2⁻¹⁵…2¹⁵` apart)
-/// whose cosines are well conditioned (each cosine's three products
-/// summing in magnitude to at most twice it) are evaluated as given, with
-/// plain `f32` products; all others (extreme scales, grazing angles where
-/// the products cancel, errors) are scaled exactly by powers of two, the
-/// separation formed exactly (two-sum) and the cosines by compensated dot
-/// products, which gives bit for bit the plain result wherever both apply
-/// (so scaling a scene by `2^k` scales the kernel by `2^-2k` exactly).
-/// Against the formula evaluated exactly on the same inputs, within 16 ulp
-/// (measured worst 9.4 ulp over the accuracy report's 100 000 cases,
-/// `examples/accuracy`, and 7.6 ulp at grazing angles, cosines down to
-/// 1e-6). The bound holds
-/// for cosines of at least `2⁻¹⁰⁰` (directions farther than 1e-30 rad from
-/// either surface's plane); below that the products forming a cosine reach
-/// the subnormal range and lose precision, and the kernel, still finite and
-/// non-negative, can be off by more. Checked on 10 000
-/// random and grazing pairs by `tests/point_to_point.rs`.
+/// No intermediate overflows or underflows at any scale: both normals and
+/// the separation are scaled exactly by powers of two (their largest
+/// components into `[1, 2)`), so scaling a scene by `2^k` scales the
+/// kernel by `2^-2k` exactly. Each cosine's numerator is the plain `f32`
+/// dot product where it is well conditioned (its three products summing in
+/// magnitude to at most twice it); where the products cancel (grazing
+/// angles) it is a compensated dot product on the exactly formed
+/// separation (two-sum, error-free products, Ogita–Rump–Oishi's `Dot2`),
+/// whose error is a small multiple of `2⁻⁴⁸ |n| |d|`. Against the formula
+/// evaluated exactly on the same inputs: within 16 ulp for cosines down to
+/// `1e-6` (measured worst 8.4 ulp over the accuracy report's 100 000
+/// cases, `examples/accuracy`, and 6.6 ulp at grazing angles, cosines
+/// 1e-6…1e-1: `cargo test --release --test point_to_point -- --nocapture`);
+/// closer to a plane, within `16 ulp + 2⁻⁴⁶ / c` relative, `c` the
+/// smaller cosine (measured at most 0.11 of the `2⁻⁴⁶ / c` term over
+/// cosines 1e-12…1e-6, the same test: the accuracy beyond 1e-6 is spent on
+/// flash, `docs/firmware.md`). Where the product of the two cosines is
+/// below `2⁻¹⁹⁰`, or every component of a vector is subnormal, the kernel,
+/// still finite and non-negative, can be off by more. Checked on 15 000
+/// random and grazing
+/// pairs by `tests/point_to_point.rs`.
 #[inline]
 pub fn point_to_point(
     receiver: Vec3,
