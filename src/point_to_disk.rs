@@ -120,9 +120,9 @@ pub(crate) fn disk<M: Backend>(
 ) -> Result<f32, Error> {
     let mut p = Pair::ZERO;
     status(cosines::<M>(
-        receiver,
+        &receiver,
         receiver_normal,
-        center,
+        &center,
         disk_normal,
         area,
         &mut p,

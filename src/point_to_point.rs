@@ -138,12 +138,12 @@ hf_abi! {
     fn compensated(
         nr: Vec3,
         ns: Vec3,
-        receiver: Vec3,
-        source: Vec3,
+        receiver: &Vec3,
+        source: &Vec3,
         f: f32,
         scale: f32,
     ) -> Numerators {
-        let (hi, lo) = difference(source * f, receiver * f);
+        let (hi, lo) = difference(*source * f, *receiver * f);
         let (hi, lo) = (hi * scale, lo * scale);
         Numerators {
             r: dot_split(nr, hi, lo),
@@ -168,9 +168,9 @@ hf_abi! {
     /// on the exact separation ([`compensated`]) where they cancel.
     #[inline(never)]
     pub(crate) fn cosines<M: Backend>(
-        receiver: Vec3,
+        receiver: &Vec3,
         nr: Vec3,
-        source: Vec3,
+        source: &Vec3,
         ns: Vec3,
         area: f32,
         out: &mut Pair,
@@ -180,10 +180,10 @@ hf_abi! {
         // components, which may be all there is to a separation); a
         // non-finite point leaves it non-finite either way.
         let (mut f, mut pre) = (1.0, 0_i32);
-        let mut d = source - receiver;
+        let mut d = *source - *receiver;
         if !finite3(d) {
             (f, pre) = (0.25, 2);
-            d = source * f - receiver * f;
+            d = *source * f - *receiver * f;
         }
         if !all_finite(d, nr, ns, area) {
             return NON_FINITE;
@@ -260,9 +260,9 @@ pub(crate) fn kernel<M: Backend>(
 ) -> Result<f32, Error> {
     let mut p = Pair::ZERO;
     status(cosines::<M>(
-        receiver,
+        &receiver,
         receiver_normal,
-        source,
+        &source,
         source_normal,
         0.0,
         &mut p,
