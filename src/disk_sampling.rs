@@ -170,8 +170,8 @@ pub(crate) fn sampled<M: Backend>(
             }
             // Finite unit normals and a non-zero separation: no error.
             let mut p = Pair::ZERO;
-            let g = if cosines::<M>(&Vec3::ZERO, nr, &c, ns, area, &mut p) == 0 {
-                p.disk(area)
+            let g = if cosines(&Vec3::ZERO, nr, &c, ns, area, &mut p) == 0 {
+                p.disk::<M>(area)
             } else {
                 0.0
             };

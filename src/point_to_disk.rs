@@ -119,7 +119,7 @@ pub(crate) fn disk<M: Backend>(
     area: f32,
 ) -> Result<f32, Error> {
     let mut p = Pair::ZERO;
-    status(cosines::<M>(
+    status(cosines(
         &receiver,
         receiver_normal,
         &center,
@@ -127,14 +127,14 @@ pub(crate) fn disk<M: Backend>(
         area,
         &mut p,
     ))?;
-    Ok(p.disk(area))
+    Ok(p.disk::<M>(area))
 }
 
 impl Pair {
     /// The disk approximation `cos θr cos θs · A / (π d² + A)` for `area`
     /// measured in the caller's units (the separation being `d' · 2^k`).
     #[inline(never)]
-    pub(crate) fn disk(&self, area: f32) -> f32 {
+    pub(crate) fn disk<M: Backend>(&self, area: f32) -> f32 {
         if !(positive(self.m) && positive(area)) {
             return 0.0;
         }
@@ -157,7 +157,7 @@ impl Pair {
             1.0 / (1.0 + PI / rho)
         };
         // Positive, and at most 1 but for the rounding of the cosines.
-        let f = self.m * UNLIFT * g;
+        let f = self.cosines::<M>() * UNLIFT * g;
         if greater(f, 1.0) { 1.0 } else { f }
     }
 }

@@ -97,15 +97,19 @@ pub(crate) fn status(code: u32) -> Result<(), Error> {
     }
 }
 
-/// `cos θr · cos θs · 2⁶⁴ = m` of two normals and a separation
-/// (`cos θr = nr · d / (|nr| |d|)`, `cos θs = −ns · d / (|ns| |d|)`), with
-/// the separation `d = d' · 2^k` and `d2 = |d'|²` (`d'` with its largest
-/// component in `[1, 2)`, or in `[2⁻²², 4)` at the ends of the range).
-/// `m = 0` when either side faces away (or is edge-on).
+/// `cos θr · cos θs · 2⁶⁴ = m / (√l2 · d2)` of two normals and a
+/// separation (`cos θr = nr · d / (|nr| |d|)`, `cos θs = −ns · d / (|ns|
+/// |d|)`, `m = (nr · d) (−ns · d) 2⁶⁴`, `l2 = |nr|² |ns|²` on the scaled
+/// vectors), with the separation `d = d' · 2^k` and `d2 = |d'|²` (`d'`
+/// with its largest component in `[1, 2)`, or in `[2⁻²², 4)` at the ends
+/// of the range). `m = 0` when either side faces away (or is edge-on). The
+/// square root is the finisher's ([`Pair::cosines`]), so that
+/// [`cosines`] has one copy for every math backend.
 #[derive(Clone, Copy)]
 #[repr(C)]
 pub(crate) struct Pair {
     pub(crate) m: f32,
+    pub(crate) l2: f32,
     pub(crate) d2: f32,
     pub(crate) k: i32,
 }
@@ -167,7 +171,7 @@ hf_abi! {
     /// `f32` products where well conditioned, by the compensated product
     /// on the exact separation ([`compensated`]) where they cancel.
     #[inline(never)]
-    pub(crate) fn cosines<M: Backend>(
+    pub(crate) fn cosines(
         receiver: &Vec3,
         nr: Vec3,
         source: &Vec3,
@@ -204,7 +208,7 @@ hf_abi! {
         let (nr, ns, d) = (nr * biased_pow2(br), ns * biased_pow2(bs), d * scale);
         // The lengths first: fewer values then live across the call below.
         let d2 = d.length_squared();
-        let l = M::sqrt(nr.length_squared() * ns.length_squared());
+        let l2 = nr.length_squared() * ns.length_squared();
         let Numerators { r: cr, s: cs } = match (conditioned(nr, d), conditioned(-ns, d)) {
             (Some(r), Some(s)) => Numerators { r, s },
             _ => compensated(nr, ns, receiver, source, f, scale),
@@ -213,12 +217,12 @@ hf_abi! {
             // Components below 4: cr, cs < 48 and |nr|², |ns|², d2 < 48, no
             // overflow; and above 2⁻²² in the largest: a product of cosines
             // down to 2⁻²³ each stays normal.
-            cr * (cs * LIFT) / l / d2
+            cr * (cs * LIFT)
         } else {
             0.0
         };
         let k = pre.saturating_add(127).saturating_sub(bd);
-        *out = Pair { m, d2, k };
+        *out = Pair { m, l2, d2, k };
         0
     }
 }
@@ -227,21 +231,28 @@ impl Pair {
     /// The pair before [`cosines`] writes it.
     pub(crate) const ZERO: Pair = Pair {
         m: 0.0,
+        l2: 1.0,
         d2: 1.0,
         k: 0,
     };
+
+    /// `cos θr · cos θs · 2⁶⁴`, from `m`, `l2` and `d2`.
+    #[inline]
+    pub(crate) fn cosines<M: Backend>(&self) -> f32 {
+        self.m / M::sqrt(self.l2) / self.d2
+    }
 
     /// The kernel `m 2⁻⁶⁴ / (π d2) · 2^(-2k)`, as `m / (π d2)` times
     /// `2^(-k-32)` twice: both factors alike, so the product rounds once
     /// (unless subnormal). For `|d|` above `2⁹⁴` the factor is clamped to
     /// `2⁻¹²⁶`, where the kernel is below `2⁻¹⁸⁸` and rounds to 0 either way.
     #[inline]
-    fn kernel(&self) -> Result<f32, Error> {
+    fn kernel<M: Backend>(&self) -> Result<f32, Error> {
         if is_zero(self.m) {
             return Ok(0.0);
         }
         let f = pow2(self.k.saturating_add(32).saturating_neg());
-        let value = self.m / (PI * self.d2) * f * f;
+        let value = self.cosines::<M>() / (PI * self.d2) * f * f;
         if value.is_finite() {
             Ok(value)
         } else {
@@ -259,7 +270,7 @@ pub(crate) fn kernel<M: Backend>(
     source_normal: Vec3,
 ) -> Result<f32, Error> {
     let mut p = Pair::ZERO;
-    status(cosines::<M>(
+    status(cosines(
         &receiver,
         receiver_normal,
         &source,
@@ -267,5 +278,5 @@ pub(crate) fn kernel<M: Backend>(
         0.0,
         &mut p,
     ))?;
-    p.kernel()
+    p.kernel::<M>()
 }
