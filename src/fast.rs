@@ -20,10 +20,10 @@
 //! functions, dominates there: `examples/cortex-m` measures it.
 //!
 //! **Code size.** `point_to_point` and `point_to_disk` here share the
-//! accurate functions' out-of-line path for errors, extreme scales and
-//! grazing angles (which always uses the accurate square root); only their
-//! plain path is their own: beside the accurate function each adds about
-//! 0.6 KB on a Cortex-M4F and 0.7 to 0.8 KB on a Cortex-M0 (from
+//! accurate functions' out-of-line cosine pair (validation, exact scaling,
+//! compensated products for grazing angles); only the finish with its
+//! square root is their own: beside the accurate function each adds about
+//! 0.4 to 0.5 KB on a Cortex-M4F (364 and 476 B; from
 //! `examples/cortex-m`, `FORMFACTOR_PROBE_ONLY=point_to_point,fast::point_to_point
 //! cargo build --release --features fast --bin probe` against
 //! `FORMFACTOR_PROBE_ONLY=point_to_point`, each minus the `empty` probe).

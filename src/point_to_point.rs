@@ -6,7 +6,7 @@ use crate::compensated::{difference, dot_split};
 use crate::error::Error;
 use crate::math::{Backend, Libm};
 use crate::scale::{
-    all_finite, at_least, biased_pow2, finite3, negative, normaliser, positive, pow2,
+    all_finite, at_least, biased_pow2, finite, finite3, negative, normaliser, positive, pow2,
     zero as is_zero,
 };
 use crate::vec3::Vec3;
@@ -253,7 +253,7 @@ impl Pair {
         }
         let f = pow2(self.k.saturating_add(32).saturating_neg());
         let value = self.cosines::<M>() / (PI * self.d2) * f * f;
-        if value.is_finite() {
+        if finite(value) {
             Ok(value)
         } else {
             Err(Error::Overflow)

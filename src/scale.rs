@@ -166,7 +166,10 @@ pub(crate) fn negative(x: f32) -> bool {
 #[inline]
 pub(crate) fn finite(x: f32) -> bool {
     if BITWISE {
-        x.to_bits() & 0x7f80_0000 != 0x7f80_0000
+        // The exponent field all ones, found by carrying out of it: the
+        // plain mask test is turned into a soft-float comparison on
+        // cores without an FPU (`__aeabi_fcmpeq`, `__aeabi_fcmpun`).
+        x.to_bits().wrapping_add(0x0080_0000) & 0x7f80_0000 != 0
     } else {
         zero(x * 0.0)
     }
