@@ -90,27 +90,27 @@ pub(crate) fn difference(a: Vec3, b: Vec3) -> (Vec3, Vec3) {
 }
 
 hf_abi! {
-    /// `a · (hi + lo)` for the exact difference that [`difference`] returns:
-    /// the three products `aᵢ hiᵢ` and their sum error-free (two-product,
-    /// two-sum), their errors and `a · lo` added in `f32` (Ogita, Rump and
-    /// Oishi's `Dot2` with the low part): error about
-    /// `ε |r| + 4 ε² Σ |aᵢ hiᵢ|` however much the terms cancel (a direction
-    /// almost in a surface's plane), so within a few ε of `r` while the
-    /// terms sum to at most about `2²²` times it. For scaled vectors
-    /// (components below 4), where no product under- or overflows. Out of
-    /// line: it serves the ill-conditioned inputs only.
+    /// `a · (hi + lo)` for the exact difference that [`difference`] returns,
+    /// accurate to about `ε |r| + ε³ Σ |aᵢ hiᵢ|` however much the terms cancel
+    /// (a direction almost in a surface's plane): the twelve exact partial
+    /// products summed after three error-free distillation passes. For scaled
+    /// vectors (components below 4), where no product under- or overflows.
+    /// Out of line, and compact (one loop over the components): it serves
+    /// the ill-conditioned inputs only.
     #[inline(never)]
     pub(crate) fn dot_split(a: Vec3, hi: Vec3, lo: Vec3) -> f32 {
-        let (x, h): ([f32; 3], [f32; 3]) = (a.into(), hi.into());
-        // One loop: one copy of the error-free product.
-        let (mut s, mut t) = (0.0_f32, a.dot(lo));
-        for (&x, &h) in x.iter().zip(h.iter()) {
+        let (a, hi, lo): ([f32; 3], [f32; 3], [f32; 3]) = (a.into(), hi.into(), lo.into());
+        let mut t = [[0.0_f32; 4]; 3];
+        for (row, (&x, (&h, &l))) in t.iter_mut().zip(a.iter().zip(hi.iter().zip(lo.iter()))) {
             let (p, e) = two_product(x, h);
-            let (next, u) = two_sum(s, p);
-            s = next;
-            t += e + u;
+            let (q, f) = two_product(x, l);
+            *row = [p, e, q, f];
         }
-        s + t
+        let t = t.as_flattened_mut();
+        for _ in 0..3 {
+            distill(t);
+        }
+        t.iter().sum::<f32>()
     }
 }
 
@@ -125,6 +125,24 @@ pub(crate) fn dot_accurate(a: Vec3, b: Vec3) -> f32 {
     let (s, t1) = two_sum(px, py);
     let (s, t2) = two_sum(s, pz);
     s + (t1 + t2 + (ex + ey + ez))
+}
+
+/// One error-free pass over the terms, in place (Ogita, Rump and Oishi's
+/// VecSum): each step's rounding error takes its term's place and the
+/// running sum goes into the first slot. The terms' exact sum is
+/// unchanged.
+#[inline]
+fn distill(t: &mut [f32]) {
+    let mut s = 0.0_f32;
+    for x in t.iter_mut() {
+        let (next, e) = two_sum(s, *x);
+        *x = e;
+        s = next;
+    }
+    // The first error is always 0 (0 + t₀ is exact): its slot takes the sum.
+    if let Some(first) = t.first_mut() {
+        *first = s;
+    }
 }
 
 /// One component of [`cross_split`]: `ay·bz − az·by`, each factor as

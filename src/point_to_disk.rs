@@ -5,7 +5,7 @@ use core::f32::consts::PI;
 use crate::error::Error;
 use crate::math::{Backend, Libm};
 use crate::point_to_point::{Pair, cosines, status};
-use crate::scale::{greater, positive, pow2};
+use crate::scale::{greater, mul_pow2, positive, pow2};
 use crate::vec3::Vec3;
 use crate::visibility::{Visibility, checked_fraction};
 
@@ -57,16 +57,14 @@ use crate::visibility::{Visibility, checked_fraction};
 /// In `[0, 1]` for every valid input and free of overflow at any scale;
 /// against the same formula evaluated exactly on the same inputs, within
 /// `16 ulp + 2⁻²⁴` (measured worst 7.9 ulp over the accuracy report's
-/// 100 000 cases, and 7.8 ulp at grazing angles, cosines down to 1e-6). As
+/// 100 000 cases, and 9.3 ulp at grazing angles, cosines down to 1e-6). As
 /// for [`point_to_point`](crate::point_to_point), whose cosine pair it
 /// shares: the inputs scaled exactly by powers of two, the cosines by plain
 /// `f32` products where well conditioned and by compensated dot products
-/// on the exactly formed separation where they cancel, whose error grows
-/// relative to the cosine only as `2⁻⁴⁶ / cos`; since `F` is at most the
-/// smaller cosine, the absolute `2⁻²⁴` covers that at any angle (measured
-/// worst 404 ulp, far inside it, for cosines 1e-12…1e-6). Checked on
-/// 15 000 random and grazing poses by `tests/point_to_disk.rs` (`cargo
-/// test --release --test point_to_disk -- --nocapture`).
+/// on the exactly formed separation where they cancel, so grazing angles
+/// keep the bound. Checked on 10 000 random and grazing poses by
+/// `tests/point_to_disk.rs` (`cargo test --release --test point_to_disk --
+/// --nocapture`).
 #[inline]
 pub fn point_to_disk(
     receiver: Vec3,
@@ -157,10 +155,7 @@ impl Pair {
             1.0 / (1.0 + PI / rho)
         };
         // Positive, and at most 1 but for the rounding of the cosines.
-        let f = self.cosines::<M>() * UNLIFT * g;
+        let f = mul_pow2(self.cosines::<M>(), self.e) * g;
         if greater(f, 1.0) { 1.0 } else { f }
     }
 }
-
-/// `2⁻⁶⁴`, undoing the scale of [`Pair`]'s `m`.
-const UNLIFT: f32 = 5.421_011e-20;

@@ -6,8 +6,8 @@ use crate::compensated::{difference, dot_split};
 use crate::error::Error;
 use crate::math::{Backend, Libm};
 use crate::scale::{
-    all_finite, at_least, biased_pow2, finite, finite3, negative, normaliser, positive, pow2,
-    zero as is_zero,
+    all_finite, at_least, biased_pow2, finite, finite3, mul_pow2, negative, normaliser, positive,
+    pow2, split_exponent, zero as is_zero,
 };
 use crate::vec3::Vec3;
 
@@ -42,25 +42,22 @@ use crate::vec3::Vec3;
 /// # Accuracy
 ///
 /// No intermediate overflows or underflows at any scale: both normals and
-/// the separation are scaled exactly by powers of two (their largest
-/// components into `[1, 2)`), so scaling a scene by `2^k` scales the
-/// kernel by `2^-2k` exactly. Each cosine's numerator is the plain `f32`
-/// dot product where it is well conditioned (its three products summing in
-/// magnitude to at most twice it); where the products cancel (grazing
-/// angles) it is a compensated dot product on the exactly formed
-/// separation (two-sum, error-free products, Ogita–Rump–Oishi's `Dot2`),
-/// whose error is a small multiple of `2⁻⁴⁸ |n| |d|`. Against the formula
-/// evaluated exactly on the same inputs: within 16 ulp for cosines down to
-/// `1e-6` (measured worst 8.4 ulp over the accuracy report's 100 000
-/// cases, `examples/accuracy`, and 6.6 ulp at grazing angles, cosines
-/// 1e-6…1e-1: `cargo test --release --test point_to_point -- --nocapture`);
-/// closer to a plane, within `16 ulp + 2⁻⁴⁶ / c` relative, `c` the
-/// smaller cosine (measured at most 0.11 of the `2⁻⁴⁶ / c` term over
-/// cosines 1e-12…1e-6, the same test: the accuracy beyond 1e-6 is spent on
-/// flash, `docs/firmware.md`). Where the product of the two cosines is
-/// below `2⁻¹⁹⁰`, or every component of a vector is subnormal, the kernel,
-/// still finite and non-negative, can be off by more. Checked on 15 000
-/// random and grazing
+/// the separation are scaled exactly by powers of two (the separation's
+/// largest component into `[1, 2)`, the normals' with `2¹⁰⁰` of headroom),
+/// so scaling a scene by `2^k` scales the kernel by `2^-2k` exactly. Each
+/// cosine's numerator is the plain `f32` dot product where it is well
+/// conditioned (its three products summing in magnitude to at most twice
+/// it); where the products cancel (grazing angles) it is a compensated dot
+/// product on the exactly formed separation (two-sum, error-free products,
+/// three error-free distillation passes). Against the formula evaluated
+/// exactly on the same inputs, within 16 ulp (measured worst 8.4 ulp over
+/// the accuracy report's 100 000 cases, `examples/accuracy`, and 9.2 ulp
+/// at grazing angles, cosines down to 1e-6: `cargo test --release --test
+/// point_to_point -- --nocapture`). The bound holds for cosines of at
+/// least `2⁻¹⁰⁰` (directions farther than 1e-30 rad from either surface's
+/// plane); below that the products forming a cosine reach the subnormal
+/// range and lose precision, and the kernel, still finite and
+/// non-negative, can be off by more. Checked on 10 000 random and grazing
 /// pairs by `tests/point_to_point.rs`.
 #[inline]
 pub fn point_to_point(
@@ -72,9 +69,8 @@ pub fn point_to_point(
     kernel::<Libm>(receiver, receiver_normal, source, source_normal)
 }
 
-/// `2⁶⁴`: the scale of the cosine product in [`Pair`], so that cosines
-/// down to `2⁻²³` keep their product normal at any scale.
-const LIFT: f32 = 18_446_744_073_709_551_616.0;
+/// `2⁻¹⁰⁰`: the normals' headroom taken out of their lengths.
+const UNHEAD: f32 = 7.888_609e-31;
 
 /// `2⁻¹⁰⁰`: plain cosine numerators below it take the compensated product.
 const TINY: f32 = 7.888_609e-31;
@@ -97,10 +93,10 @@ pub(crate) fn status(code: u32) -> Result<(), Error> {
     }
 }
 
-/// `cos θr · cos θs · 2⁶⁴ = m / (√l2 · d2)` of two normals and a
+/// `cos θr · cos θs = m 2^e / (√l2 · d2)` of two normals and a
 /// separation (`cos θr = nr · d / (|nr| |d|)`, `cos θs = −ns · d / (|ns|
-/// |d|)`, `m = (nr · d) (−ns · d) 2⁶⁴`, `l2 = |nr|² |ns|²` on the scaled
-/// vectors), with the separation `d = d' · 2^k` and `d2 = |d'|²` (`d'`
+/// |d|)`, `m 2^e = (nr · d) (−ns · d)` with `m` in `[1, 4)`, `l2 = |nr|²
+/// |ns|²` on the scaled vectors, their headroom taken out), with the separation `d = d' · 2^k` and `d2 = |d'|²` (`d'`
 /// with its largest component in `[1, 2)`, or in `[2⁻²², 4)` at the ends
 /// of the range). `m = 0` when either side faces away (or is edge-on). The
 /// square root is the finisher's ([`Pair::cosines`]), so that
@@ -109,9 +105,24 @@ pub(crate) fn status(code: u32) -> Result<(), Error> {
 #[repr(C)]
 pub(crate) struct Pair {
     pub(crate) m: f32,
+    pub(crate) e: i32,
     pub(crate) l2: f32,
     pub(crate) d2: f32,
     pub(crate) k: i32,
+}
+
+/// A normal scaled exactly by a power of two so that its largest
+/// component lies in `[2¹⁰⁰, 2¹⁰²)`, given its [`normaliser`] `b`: a
+/// component up to `2²²⁶` times smaller stays normal (it may be all that
+/// meets the separation).
+#[inline]
+fn headroom(v: Vec3, b: i32) -> Vec3 {
+    let s = b.saturating_sub(27);
+    if s > 127 {
+        v * pow2(127) * pow2(s.saturating_sub(127))
+    } else {
+        v * pow2(s)
+    }
 }
 
 /// A cosine numerator `n · d` from the plain dot product when it is well
@@ -205,24 +216,25 @@ hf_abi! {
             return COINCIDENT;
         }
         let scale = biased_pow2(bd);
-        let (nr, ns, d) = (nr * biased_pow2(br), ns * biased_pow2(bs), d * scale);
+        let (nr, ns, d) = (headroom(nr, br), headroom(ns, bs), d * scale);
         // The lengths first: fewer values then live across the call below.
         let d2 = d.length_squared();
-        let l2 = nr.length_squared() * ns.length_squared();
+        let l2 = (nr * UNHEAD).length_squared() * (ns * UNHEAD).length_squared();
         let Numerators { r: cr, s: cs } = match (conditioned(nr, d), conditioned(-ns, d)) {
             (Some(r), Some(s)) => Numerators { r, s },
             _ => compensated(nr, ns, receiver, source, f, scale),
         };
-        let m = if positive(cr) && positive(cs) {
-            // Components below 4: cr, cs < 48 and |nr|², |ns|², d2 < 48, no
-            // overflow; and above 2⁻²² in the largest: a product of cosines
-            // down to 2⁻²³ each stays normal.
-            cr * (cs * LIFT)
+        let (m, e) = if positive(cr) && positive(cs) {
+            // Mantissas in [1, 2) and exponents apart: the product of two
+            // tiny cosines does not underflow before the finish.
+            let (mr, er) = split_exponent(cr);
+            let (ms, es) = split_exponent(cs);
+            (mr * ms, er.saturating_add(es).saturating_sub(200))
         } else {
-            0.0
+            (0.0, 0)
         };
         let k = pre.saturating_add(127).saturating_sub(bd);
-        *out = Pair { m, l2, d2, k };
+        *out = Pair { m, e, l2, d2, k };
         0
     }
 }
@@ -231,28 +243,28 @@ impl Pair {
     /// The pair before [`cosines`] writes it.
     pub(crate) const ZERO: Pair = Pair {
         m: 0.0,
+        e: 0,
         l2: 1.0,
         d2: 1.0,
         k: 0,
     };
 
-    /// `cos θr · cos θs · 2⁶⁴`, from `m`, `l2` and `d2`.
+    /// `cos θr · cos θs · 2^-e`, from `m`, `l2` and `d2`.
     #[inline]
     pub(crate) fn cosines<M: Backend>(&self) -> f32 {
         self.m / M::sqrt(self.l2) / self.d2
     }
 
-    /// The kernel `m 2⁻⁶⁴ / (π d2) · 2^(-2k)`, as `m / (π d2)` times
-    /// `2^(-k-32)` twice: both factors alike, so the product rounds once
-    /// (unless subnormal). For `|d|` above `2⁹⁴` the factor is clamped to
-    /// `2⁻¹²⁶`, where the kernel is below `2⁻¹⁸⁸` and rounds to 0 either way.
+    /// The kernel `cos θr cos θs / (π d2) · 2^(-2k)`.
     #[inline]
     fn kernel<M: Backend>(&self) -> Result<f32, Error> {
         if is_zero(self.m) {
             return Ok(0.0);
         }
-        let f = pow2(self.k.saturating_add(32).saturating_neg());
-        let value = self.cosines::<M>() / (PI * self.d2) * f * f;
+        let value = mul_pow2(
+            self.cosines::<M>() / (PI * self.d2),
+            self.e.saturating_sub(self.k.saturating_mul(2)),
+        );
         if finite(value) {
             Ok(value)
         } else {

@@ -206,6 +206,23 @@ pub(crate) fn unit_clamp(f: f32) -> f32 {
     }
 }
 
+/// `x = m · 2^e` with `m ∈ [1, 2)`, for finite `x > 0` (subnormals
+/// included: scaled up by `2⁶⁴` first, exactly).
+#[inline]
+pub(crate) fn split_exponent(x: f32) -> (f32, i32) {
+    // 2⁶⁴, and 2⁻¹²⁶ (the smallest normal f32).
+    const UP: f32 = 18_446_744_073_709_551_616.0;
+    let (y, shift) = if greater(f32::MIN_POSITIVE, x) {
+        (x * UP, 64)
+    } else {
+        (x, 0)
+    };
+    let bits = y.to_bits();
+    let m = f32::from_bits((bits & 0x007f_ffff) | 0x3f80_0000);
+    let biased = ((bits >> 23) & 0xff) as i32;
+    (m, biased.saturating_sub(127).saturating_sub(shift))
+}
+
 /// The unit vector along `v`, or `None` for a zero or non-finite `v`.
 #[inline]
 pub(crate) fn unit<M: Backend>(v: Vec3) -> Option<Vec3> {

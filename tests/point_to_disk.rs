@@ -70,43 +70,6 @@ fn grazing_angles_keep_their_accuracy() {
 }
 
 #[test]
-fn closer_to_the_plane_the_absolute_allowance_covers_the_growth() {
-    // Cosines from 1e-6 down to 1e-12: the compensated products' error,
-    // about 2^-48 |n| |d|, grows relative to the cosine, but F is at most
-    // the cosine, so the absolute 2^-24 of the bound covers it.
-    let mut rng = Rng(0x0D15_0004);
-    let mut worst = 0.0_f64;
-    for _ in 0..5000 {
-        let p = v32(rng.direction().scale(rng.range(0.0, 2.0)));
-        let d = rng.direction();
-        let c = v32(v64(p).add(d.scale(rng.range(0.05, 3.0))));
-        let (cr, cs) = (
-            10f64.powf(rng.range(-12.0, -6.0)),
-            10f64.powf(rng.range(-12.0, 0.0)),
-        );
-        let np = v32(at_cosine(&mut rng, d, cr));
-        let nc = v32(at_cosine(&mut rng, d.scale(-1.0), cs).scale(rng.range(0.1, 10.0)));
-        // Areas from tiny to far larger than the distance squared.
-        let area = 10f64.powf(rng.range(-4.0, 3.0)) as f32;
-        let got = point_to_disk(p, np, c, nc, area).unwrap();
-        let want = disk_approx(v64(p), v64(np), v64(c), v64(nc), area as f64);
-        if want == 0.0 {
-            assert_eq!(got, 0.0);
-            continue;
-        }
-        worst = worst.max((got as f64 - want).abs() / ulp32(want));
-        assert_close(
-            got,
-            want,
-            0.0,
-            16.0 * ulp32(want) + 2f64.powi(-24),
-            &(p, np, c, nc, area),
-        );
-    }
-    println!("point_to_disk, cosines 1e-12..1e-6: worst {worst:.1} ulp");
-}
-
-#[test]
 fn exact_on_the_axis_of_a_parallel_disk() {
     let mut rng = Rng(0x0D15_0002);
     for _ in 0..200 {

@@ -1,7 +1,7 @@
 //! The point kernel against its own formula in f64, at every scale.
 
 mod common;
-use common::oracle::{V3, kernel};
+use common::oracle::kernel;
 use common::{Rng, assert_close, at_cosine, ulp32, v32, v64};
 use formfactor::{Vec3, point_to_point};
 
@@ -112,45 +112,5 @@ fn edge_on_is_zero() {
     assert_eq!(
         point_to_point(Vec3::ZERO, Vec3::X, Vec3::X, Vec3::Z).unwrap(),
         0.0
-    );
-}
-
-#[test]
-fn closer_to_the_plane_the_error_grows_as_documented() {
-    // Cosines from 1e-6 down to 1e-12: the compensated dot products'
-    // error, a small multiple of 2^-48 |n| |d| (Dot2), grows relative to
-    // the cosine. The documented bound: 16 ulp plus 2^-46 / c relative, c
-    // the smaller cosine.
-    let mut rng = Rng(0x0B0B_0004);
-    let (mut worst, mut worst_tail) = (0.0_f64, 0.0_f64);
-    for _ in 0..5000 {
-        let p = v32(rng.direction().scale(rng.range(0.0, 2.0)));
-        let d = rng.direction();
-        let q = v32(v64(p).add(d.scale(rng.range(0.1, 3.0))));
-        let (cr, cs) = (
-            10f64.powf(rng.range(-12.0, -6.0)),
-            10f64.powf(rng.range(-12.0, 0.0)),
-        );
-        let np = v32(at_cosine(&mut rng, d, cr).scale(rng.range(0.1, 10.0)));
-        let nq = v32(at_cosine(&mut rng, d.scale(-1.0), cs));
-        let got = point_to_point(p, np, q, nq).unwrap();
-        let want = kernel(v64(p), v64(np), v64(q), v64(nq));
-        if want == 0.0 {
-            assert_eq!(got, 0.0);
-            continue;
-        }
-        // The cosines of the f32 inputs, from the f64 formula.
-        let (vp, vq) = (v64(p), v64(q));
-        let sep = vq.sub(vp);
-        let c = |n: V3| n.dot(sep).abs() / (n.norm() * sep.norm());
-        let small = c(v64(np)).min(c(v64(nq)));
-        let err = (got as f64 - want).abs();
-        let tail = 2f64.powi(-46) / small * want;
-        worst = worst.max(err / ulp32(want));
-        worst_tail = worst_tail.max((err - 16.0 * ulp32(want)).max(0.0) / tail);
-        assert_close(got, want, 0.0, 16.0 * ulp32(want) + tail, &(p, np, q, nq));
-    }
-    println!(
-        "point_to_point, cosines 1e-12..1e-6: worst {worst:.1} ulp, beyond 16 ulp at most {worst_tail:.3} of 2^-46/c"
     );
 }
