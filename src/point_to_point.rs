@@ -6,8 +6,8 @@ use crate::compensated::{difference, dot_split};
 use crate::error::Error;
 use crate::math::{Backend, Libm};
 use crate::scale::{
-    all_finite, at_least, biased_pow2, finite, finite3, mul_pow2, negative, normaliser, positive,
-    pow2, split_exponent, zero as is_zero,
+    at_least, biased_pow2, finite, mul_pow2, negative, normaliser, positive, pow2, split_exponent,
+    top_exponent, zero as is_zero, zero3,
 };
 use crate::vec3::Vec3;
 
@@ -196,25 +196,29 @@ hf_abi! {
         // non-finite point leaves it non-finite either way.
         let (mut f, mut pre) = (1.0, 0_i32);
         let mut d = *source - *receiver;
-        if !finite3(d) {
+        let mut td = top_exponent(d);
+        if td == 255 {
             (f, pre) = (0.25, 2);
             d = *source * f - *receiver * f;
+            td = top_exponent(d);
         }
-        if !all_finite(d, nr, ns, area) {
+        // An exponent field of 255 is a NaN or an infinity.
+        let (tr, ts) = (top_exponent(nr), top_exponent(ns));
+        if td == 255 || tr == 255 || ts == 255 || !finite(area) {
             return NON_FINITE;
         }
         if negative(area) {
             return NEGATIVE_AREA;
         }
-        // Each scaled by 2^(b - 127) (`normaliser`).
-        let (br, bs, bd) = (normaliser(nr), normaliser(ns), normaliser(d));
-        if br == 0 || bs == 0 {
+        if zero3(nr) || zero3(ns) {
             return ZERO_NORMAL;
         }
         // fl(source − receiver) is zero only for equal points.
-        if bd == 0 {
+        if zero3(d) {
             return COINCIDENT;
         }
+        // Each scaled by 2^(b - 127) (`normaliser`).
+        let (br, bs, bd) = (normaliser(tr), normaliser(ts), normaliser(td));
         let scale = biased_pow2(bd);
         let (nr, ns, d) = (headroom(nr, br), headroom(ns, bs), d * scale);
         // The lengths first: fewer values then live across the call below.

@@ -70,20 +70,29 @@ hf_abi! {
     }
 }
 
-/// The power of two `2^s` that brings the largest component of a finite
-/// `v` into `[1, 2)`, as its biased exponent field `127 + s`, clamped to a
-/// normal factor (`[1, 254]`: above `2¹²⁷` the largest component lands in
-/// `[2, 4)`, for a subnormal vector in `[2⁻²², 1)`); 0 for the zero
-/// vector. From the largest exponent field, on the integer bits: no float
-/// comparison. The product by `2^s` is exact.
+/// The largest exponent field of `v`'s components (`255`: a component is
+/// NaN or infinite), on the integer bits: no float comparison.
 #[inline]
-pub(crate) fn normaliser(v: Vec3) -> i32 {
-    let (x, y, z) = (v.x.to_bits(), v.y.to_bits(), v.z.to_bits());
-    if (x | y | z) & 0x7fff_ffff == 0 {
-        return 0;
-    }
-    let b = |w: u32| ((w >> 23) & 0xff) as i32;
-    254_i32.saturating_sub(b(x).max(b(y)).max(b(z))).max(1)
+pub(crate) fn top_exponent(v: Vec3) -> i32 {
+    let b = |x: f32| ((x.to_bits() >> 23) & 0xff) as i32;
+    b(v.x).max(b(v.y)).max(b(v.z))
+}
+
+/// Every component of `v` is `±0`, on the integer bits.
+#[inline]
+pub(crate) fn zero3(v: Vec3) -> bool {
+    (v.x.to_bits() | v.y.to_bits() | v.z.to_bits()) & 0x7fff_ffff == 0
+}
+
+/// The power of two `2^s` that brings the largest component of a finite,
+/// non-zero `v` whose largest exponent field is `top` ([`top_exponent`])
+/// into `[1, 2)`, as its biased exponent field `127 + s`, clamped to a
+/// normal factor (`[1, 254]`: above `2¹²⁷` the largest component lands in
+/// `[2, 4)`, for a subnormal vector in `[2⁻²², 1)`). The product by `2^s`
+/// is exact.
+#[inline]
+pub(crate) fn normaliser(top: i32) -> i32 {
+    254_i32.saturating_sub(top).max(1)
 }
 
 /// The power of two whose biased exponent field is `b` (`1..=254`), as
@@ -91,18 +100,6 @@ pub(crate) fn normaliser(v: Vec3) -> i32 {
 #[inline]
 pub(crate) fn biased_pow2(b: i32) -> f32 {
     f32::from_bits(((b & 0xff) as u32) << 23)
-}
-
-/// Every component of `a`, `b`, `c` finite, and `x`: with an FPU one test
-/// of the sum of every value times 0 (0 for finite values only).
-#[inline]
-pub(crate) fn all_finite(a: Vec3, b: Vec3, c: Vec3, x: f32) -> bool {
-    if BITWISE {
-        finite3(a) && finite3(b) && finite3(c) && finite(x)
-    } else {
-        let z = a * 0.0 + b * 0.0 + c * 0.0;
-        zero(z.x + z.y + z.z + x * 0.0)
-    }
 }
 
 /// Whether comparisons go through the integer bits: on ARM without an FPU,
@@ -172,17 +169,6 @@ pub(crate) fn finite(x: f32) -> bool {
         x.to_bits().wrapping_add(0x0080_0000) & 0x7f80_0000 != 0
     } else {
         zero(x * 0.0)
-    }
-}
-
-/// Every component of `v` is finite (with an FPU, one test of
-/// `x · 0 + y · 0 + z · 0`, which is 0 for finite components only).
-#[inline]
-pub(crate) fn finite3(v: Vec3) -> bool {
-    if BITWISE {
-        finite(v.x) && finite(v.y) && finite(v.z)
-    } else {
-        zero(v.x * 0.0 + v.y * 0.0 + v.z * 0.0)
     }
 }
 
