@@ -56,7 +56,7 @@ use crate::visibility::{Visibility, checked_fraction};
 ///
 /// In `[0, 1]` for every valid input and free of overflow at any scale;
 /// against the same formula evaluated exactly on the same inputs, within
-/// `16 ulp + 2⁻²⁴` (measured worst 7.9 ulp over the accuracy report's
+/// `16 ulp + 2⁻²⁴` (measured worst 9.3 ulp over the accuracy report's
 /// 100 000 cases, and 9.3 ulp at grazing angles, cosines down to 1e-6). As
 /// for [`point_to_point`](crate::point_to_point), whose cosine pair it
 /// shares: the inputs scaled exactly by powers of two, the cosines by plain

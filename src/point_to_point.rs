@@ -50,7 +50,7 @@ use crate::vec3::Vec3;
 /// it); where the products cancel (grazing angles) it is a compensated dot
 /// product on the exactly formed separation (two-sum, error-free products,
 /// three error-free distillation passes). Against the formula evaluated
-/// exactly on the same inputs, within 16 ulp (measured worst 8.4 ulp over
+/// exactly on the same inputs, within 16 ulp (measured worst 8.5 ulp over
 /// the accuracy report's 100 000 cases, `examples/accuracy`, and 9.2 ulp
 /// at grazing angles, cosines down to 1e-6: `cargo test --release --test
 /// point_to_point -- --nocapture`). The bound holds for cosines of at
