@@ -72,6 +72,10 @@ pub fn point_to_point(
 /// `2⁻¹⁰⁰`: the normals' headroom taken out of their lengths.
 const UNHEAD: f32 = 7.888_609e-31;
 
+/// `2⁶⁰`: cosine numerators (with the normals' headroom) from which their
+/// product is formed directly.
+const LOW: f32 = 1_152_921_504_606_846_976.0;
+
 /// `2⁻¹⁰⁰`: plain cosine numerators below it take the compensated product.
 const TINY: f32 = 7.888_609e-31;
 
@@ -95,8 +99,9 @@ pub(crate) fn status(code: u32) -> Result<(), Error> {
 
 /// `cos θr · cos θs = m 2^e / (√l2 · d2)` of two normals and a
 /// separation (`cos θr = nr · d / (|nr| |d|)`, `cos θs = −ns · d / (|ns|
-/// |d|)`, `m 2^e = (nr · d) (−ns · d)` with `m` in `[1, 4)`, `l2 = |nr|²
-/// |ns|²` on the scaled vectors, their headroom taken out), with the separation `d = d' · 2^k` and `d2 = |d'|²` (`d'`
+/// |d|)`, `m 2^e = (nr · d) (−ns · d) 2⁻²⁰⁰` on the scaled vectors, the
+/// normals' headroom taken out, `l2 = |nr|² |ns|²` likewise), with the
+/// separation `d = d' · 2^k` and `d2 = |d'|²` (`d'`
 /// with its largest component in `[1, 2)`, or in `[2⁻²², 4)` at the ends
 /// of the range). `m = 0` when either side faces away (or is edge-on). The
 /// square root is the finisher's ([`Pair::cosines`]), so that
@@ -228,7 +233,12 @@ hf_abi! {
             (Some(r), Some(s)) => Numerators { r, s },
             _ => compensated(nr, ns, receiver, source, f, scale),
         };
-        let (m, e) = if positive(cr) && positive(cs) {
+        let (m, e) = if at_least(cr, LOW) && at_least(cs, LOW) {
+            // Both numerators at least 2⁶⁰ (cosines above about 2⁻⁴²): the
+            // product without its headroom is normal, the same bits as the
+            // split below.
+            (cr * UNHEAD * (cs * UNHEAD), 0)
+        } else if positive(cr) && positive(cs) {
             // Mantissas in [1, 2) and exponents apart: the product of two
             // tiny cosines does not underflow before the finish.
             let (mr, er) = split_exponent(cr);
