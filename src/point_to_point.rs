@@ -233,19 +233,19 @@ hf_abi! {
             (Some(r), Some(s)) => Numerators { r, s },
             _ => compensated(nr, ns, receiver, source, f, scale),
         };
-        let (m, e) = if at_least(cr, LOW) && at_least(cs, LOW) {
+        let (m, e) = if !(positive(cr) && positive(cs)) {
+            (0.0, 0)
+        } else if at_least(cr, LOW) && at_least(cs, LOW) {
             // Both numerators at least 2⁶⁰ (cosines above about 2⁻⁴²): the
             // product without its headroom is normal, the same bits as the
             // split below.
             (cr * UNHEAD * (cs * UNHEAD), 0)
-        } else if positive(cr) && positive(cs) {
+        } else {
             // Mantissas in [1, 2) and exponents apart: the product of two
             // tiny cosines does not underflow before the finish.
             let (mr, er) = split_exponent(cr);
             let (ms, es) = split_exponent(cs);
             (mr * ms, er.saturating_add(es).saturating_sub(200))
-        } else {
-            (0.0, 0)
         };
         let k = pre.saturating_add(127).saturating_sub(bd);
         *out = Pair { m, e, l2, d2, k };
