@@ -130,6 +130,18 @@ fn headroom(v: Vec3, b: i32) -> Vec3 {
     }
 }
 
+/// `x ≥ b` for a positive `b` and any `x` not NaN: on the bits as signed
+/// integers on cores without an FPU (a negative `x` is a negative integer),
+/// a float comparison elsewhere.
+#[inline]
+fn above(x: f32, b: f32) -> bool {
+    if cfg!(all(target_arch = "arm", not(target_abi = "eabihf"))) {
+        (x.to_bits() as i32) >= (b.to_bits() as i32)
+    } else {
+        x >= b
+    }
+}
+
 /// A cosine numerator `n · d` from the plain dot product when it is well
 /// conditioned (its terms' magnitudes sum to at most twice the result, so
 /// the rounding of the products, of the sum and of `d` itself stays a few
@@ -233,19 +245,19 @@ hf_abi! {
             (Some(r), Some(s)) => Numerators { r, s },
             _ => compensated(nr, ns, receiver, source, f, scale),
         };
-        let (m, e) = if !(positive(cr) && positive(cs)) {
-            (0.0, 0)
-        } else if at_least(cr, LOW) && at_least(cs, LOW) {
+        let (m, e) = if above(cr, LOW) && above(cs, LOW) {
             // Both numerators at least 2⁶⁰ (cosines above about 2⁻⁴²): the
             // product without its headroom is normal, the same bits as the
             // split below.
             (cr * UNHEAD * (cs * UNHEAD), 0)
-        } else {
+        } else if positive(cr) && positive(cs) {
             // Mantissas in [1, 2) and exponents apart: the product of two
             // tiny cosines does not underflow before the finish.
             let (mr, er) = split_exponent(cr);
             let (ms, es) = split_exponent(cs);
             (mr * ms, er.saturating_add(es).saturating_sub(200))
+        } else {
+            (0.0, 0)
         };
         let k = pre.saturating_add(127).saturating_sub(bd);
         *out = Pair { m, e, l2, d2, k };
