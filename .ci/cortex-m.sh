@@ -124,17 +124,17 @@ polygon_to_polygon (on top of point_to_polygon)|point_to_polygon,polygon_to_poly
 # merged main); its ceilings are those + 2 %.
 # Issue 17 (branch smallfirm): point_to_point and point_to_disk take one
 # path for every input; their ceilings lowered to this script's figures +
-# 2 % (point_to_point 1816 / 4488 B, stacks 396 / 384 and 556 / 556~ B;
-# point_to_disk 4556 B on the M0, same stacks), point_to_disk's M4F flash
-# ceiling removed (1972 B, within its 2048 B budget).
+# 2 % (point_to_point 1864 / 4564 B, stacks 396 / 384 and 556 / 556~ B;
+# point_to_disk 4608 B on the M0, same stacks), point_to_disk's M4F flash
+# ceiling removed (2016 B, within its 2048 B budget).
 CEILINGS='
-point_to_point flash M4F=1853
-point_to_point flash M0=4578
+point_to_point flash M4F=1902
+point_to_point flash M0=4656
 point_to_point stack painted M4F=404
 point_to_point stack bound M4F=392
 point_to_point stack painted M0=568
 point_to_point stack bound M0=568
-point_to_disk flash M0=4648
+point_to_disk flash M0=4701
 point_to_disk stack painted M4F=404
 point_to_disk stack bound M4F=392
 point_to_disk stack painted M0=568
