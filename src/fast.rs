@@ -23,7 +23,7 @@
 //! accurate functions' out-of-line cosine pair (validation, exact scaling,
 //! compensated products for grazing angles); only the finish with its
 //! square root is their own: beside the accurate function each adds about
-//! 0.4 to 0.5 KB on a Cortex-M4F (364 and 476 B; from
+//! 0.4 to 0.5 KB on a Cortex-M4F (380 and 512 B; from
 //! `examples/cortex-m`, `FORMFACTOR_PROBE_ONLY=point_to_point,fast::point_to_point
 //! cargo build --release --features fast --bin probe` against
 //! `FORMFACTOR_PROBE_ONLY=point_to_point`, each minus the `empty` probe).
