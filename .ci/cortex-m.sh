@@ -133,21 +133,25 @@ point_to_polygon_occluded (on top of point_to_polygon)|point_to_polygon,point_to
 # built as this script builds them), ceilings + 2 %; raised after the
 # merge with issue 16's located errors (the occluder's index on the error
 # path): 18184 / 18300 B (this script on the merged main), + 2 %.
+# Issue 17 (branch smallfirm): point_to_point and point_to_disk take one
+# path for every input; their ceilings lowered to this script's figures +
+# 2 % (point_to_point 1864 / 4564 B, stacks 396 / 384 and 556 / 556~ B;
+# point_to_disk 4608 B on the M0, same stacks), point_to_disk's M4F flash
+# ceiling removed (2016 B, within its 2048 B budget).
 CEILINGS='
 point_to_polygon_occluded (on top of point_to_polygon) flash M4F=18548
 point_to_polygon_occluded (on top of point_to_polygon) flash M0=18666
-point_to_point flash M4F=2289
-point_to_point flash M0=4766
-point_to_point stack painted M4F=478
-point_to_point stack bound M4F=474
-point_to_point stack painted M0=690
-point_to_point stack bound M0=674
-point_to_disk flash M4F=2591
-point_to_disk flash M0=4950
-point_to_disk stack painted M4F=494
-point_to_disk stack bound M4F=490
-point_to_disk stack painted M0=698
-point_to_disk stack bound M0=682
+point_to_point flash M4F=1902
+point_to_point flash M0=4656
+point_to_point stack painted M4F=404
+point_to_point stack bound M4F=392
+point_to_point stack painted M0=568
+point_to_point stack bound M0=568
+point_to_disk flash M0=4701
+point_to_disk stack painted M4F=404
+point_to_disk stack bound M4F=392
+point_to_disk stack painted M0=568
+point_to_disk stack bound M0=568
 point_to_polygon flash M4F=11812
 point_to_polygon flash M0=18711
 point_to_polygon stack painted M4F=800

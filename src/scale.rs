@@ -26,7 +26,7 @@ pub(crate) fn exponent_of(m: f32) -> i32 {
 
 /// `2^e` for `e ∈ [-126, 127]` (clamped), exactly.
 #[inline]
-fn pow2(e: i32) -> f32 {
+pub(crate) fn pow2(e: i32) -> f32 {
     let e = e.clamp(-126, 127);
     // e + 127 ∈ [1, 254]: a normal biased exponent.
     f32::from_bits((e.saturating_add(127) as u32) << 23)
@@ -70,17 +70,36 @@ hf_abi! {
     }
 }
 
-hf_abi! {
-    /// The exponent `e` of the largest component of a finite `v` (the one
-    /// that `v · 2^-e` brings into `[1, 2)`), or [`ZERO`] for the zero vector.
-    /// Out of line: one copy serves every caller.
-    #[inline(never)]
-    pub(crate) fn max_exponent(v: Vec3) -> i32 {
-        let (x, y, z) = (v.x.abs(), v.y.abs(), v.z.abs());
-        let m = if greater(x, y) { x } else { y };
-        let m = if greater(z, m) { z } else { m };
-        if zero(m) { ZERO } else { split_exponent(m).1 }
-    }
+/// The largest exponent field of `v`'s components (`255`: a component is
+/// NaN or infinite), on the integer bits: no float comparison.
+#[inline]
+pub(crate) fn top_exponent(v: Vec3) -> i32 {
+    let b = |x: f32| ((x.to_bits() >> 23) & 0xff) as i32;
+    b(v.x).max(b(v.y)).max(b(v.z))
+}
+
+/// Every component of `v` is `±0`, on the integer bits.
+#[inline]
+pub(crate) fn zero3(v: Vec3) -> bool {
+    (v.x.to_bits() | v.y.to_bits() | v.z.to_bits()) & 0x7fff_ffff == 0
+}
+
+/// The power of two `2^s` that brings the largest component of a finite,
+/// non-zero `v` whose largest exponent field is `top` ([`top_exponent`])
+/// into `[1, 2)`, as its biased exponent field `127 + s`, clamped to a
+/// normal factor (`[1, 254]`: above `2¹²⁷` the largest component lands in
+/// `[2, 4)`, for a subnormal vector in `[2⁻²², 1)`). The product by `2^s`
+/// is exact.
+#[inline]
+pub(crate) fn normaliser(top: i32) -> i32 {
+    254_i32.saturating_sub(top).max(1)
+}
+
+/// The power of two whose biased exponent field is `b` (`1..=254`), as
+/// [`normaliser`] gives it.
+#[inline]
+pub(crate) fn biased_pow2(b: i32) -> f32 {
+    f32::from_bits(((b & 0xff) as u32) << 23)
 }
 
 /// Whether comparisons go through the integer bits: on ARM without an FPU,
@@ -120,16 +139,6 @@ pub(crate) fn positive(x: f32) -> bool {
     }
 }
 
-/// `x` is NaN.
-#[inline]
-pub(crate) fn nan(x: f32) -> bool {
-    if BITWISE {
-        (x.to_bits() & 0x7fff_ffff) > 0x7f80_0000
-    } else {
-        x.is_nan()
-    }
-}
-
 /// `x == 0` (either zero).
 #[inline]
 pub(crate) fn zero(x: f32) -> bool {
@@ -150,13 +159,16 @@ pub(crate) fn negative(x: f32) -> bool {
     }
 }
 
-/// `0 ≤ x ≤ f32::MAX` (`−0` included, NaN not).
+/// `x` is finite (neither NaN nor infinite).
 #[inline]
-pub(crate) fn finite_non_negative(x: f32) -> bool {
+pub(crate) fn finite(x: f32) -> bool {
     if BITWISE {
-        x.to_bits() <= 0x7f7f_ffff || x.to_bits() == 0x8000_0000
+        // The exponent field all ones, found by carrying out of it: the
+        // plain mask test is turned into a soft-float comparison on
+        // cores without an FPU (`__aeabi_fcmpeq`, `__aeabi_fcmpun`).
+        x.to_bits().wrapping_add(0x0080_0000) & 0x7f80_0000 != 0
     } else {
-        (0.0..=f32::MAX).contains(&x)
+        zero(x * 0.0)
     }
 }
 
@@ -179,9 +191,6 @@ pub(crate) fn unit_clamp(f: f32) -> f32 {
         f.max(0.0).min(1.0)
     }
 }
-
-/// The exponent [`max_exponent`] gives the zero vector.
-pub(crate) const ZERO: i32 = i32::MIN;
 
 /// `x = m · 2^e` with `m ∈ [1, 2)`, for finite `x > 0` (subnormals
 /// included: scaled up by `2⁶⁴` first, exactly).
