@@ -568,11 +568,7 @@ fn edge_sharing_plates_at_a_small_angle() {
         v(0.0, 0.196_019_93, 0.039_735_21),
         v(0.3, 0.196_019_93, 0.039_735_21),
     ];
-    let want = surface::polygon_to_polygon(&poly64(&r), &poly64(&s), 1e-9);
-    for relative in [1e-2_f32, 1e-3, 1e-4, 1e-5] {
-        let e = polygon_to_polygon_with(&r, &s, &Tolerance::new(relative, 200_000)).unwrap();
-        assert_honest(&e, want, relative, &format!("11.5 degrees at {relative:e}"));
-    }
+    honest_at_loose_tolerances(&r, &s, "11.5 degrees");
 }
 
 /// Fuzz finding 12, the same cause in CI's run (`polygon_to_polygon`
@@ -593,11 +589,7 @@ fn lateral_edge_leaving_a_shared_corner() {
         v(0.0, 0.127_725_6, 0.153_903_11),
         v(0.3, 0.127_725_6, 0.153_903_11),
     ];
-    let want = surface::polygon_to_polygon(&poly64(&r), &poly64(&s), 1e-9);
-    for relative in [1e-2_f32, 1e-3, 1e-4, 1e-5] {
-        let e = polygon_to_polygon_with(&r, &s, &Tolerance::new(relative, 200_000)).unwrap();
-        assert_honest(&e, want, relative, &format!("50 degrees at {relative:e}"));
-    }
+    honest_at_loose_tolerances(&r, &s, "50 degrees");
 }
 
 /// Finding 12's other form (found by the scan below): a source whose
@@ -617,10 +609,16 @@ fn source_corner_on_the_receivers_edge() {
         0.0,
         0.163_489_4,
     );
-    let want = surface::polygon_to_polygon(&poly64(&r), &poly64(&s), 1e-9);
+    honest_at_loose_tolerances(&r, &s, "95 degrees");
+}
+
+/// [`assert_honest`] on the pair `r → s` at `relative` 1e-2..1e-5, against
+/// the `f64` nested quadrature.
+fn honest_at_loose_tolerances(r: &[Vec3], s: &[Vec3], what: &str) {
+    let want = surface::polygon_to_polygon(&poly64(r), &poly64(s), 1e-9);
     for relative in [1e-2_f32, 1e-3, 1e-4, 1e-5] {
-        let e = polygon_to_polygon_with(&r, &s, &Tolerance::new(relative, 200_000)).unwrap();
-        assert_honest(&e, want, relative, &format!("95 degrees at {relative:e}"));
+        let e = polygon_to_polygon_with(r, s, &Tolerance::new(relative, 200_000)).unwrap();
+        assert_honest(&e, want, relative, &format!("{what} at {relative:e}"));
     }
 }
 
