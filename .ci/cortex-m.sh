@@ -138,6 +138,11 @@ point_to_polygon_occluded (on top of point_to_polygon)|point_to_polygon,point_to
 # 2 % (point_to_point 1864 / 4564 B, stacks 396 / 384 and 556 / 556~ B;
 # point_to_disk 4608 B on the M0, same stacks), point_to_disk's M4F flash
 # ceiling removed (2016 B, within its 2048 B budget).
+# After merging the session's five branches (a clean clone's .ci/run):
+# point_to_polygon's flash, painted stacks, M0 bound and clipped-quad
+# count, and the kernel + disk + polygon + clip_polygon flash lowered to
+# their figures + 2 % (11144 / 18128, 772 / 1044, 1188~, 2716, 15492 /
+# 22328); the rest stays where figure + 2 % is above its ceiling.
 CEILINGS='
 point_to_polygon_occluded (on top of point_to_polygon) flash M4F=18548
 point_to_polygon_occluded (on top of point_to_polygon) flash M0=18666
@@ -152,17 +157,17 @@ point_to_disk stack painted M4F=404
 point_to_disk stack bound M4F=392
 point_to_disk stack painted M0=568
 point_to_disk stack bound M0=568
-point_to_polygon flash M4F=11812
-point_to_polygon flash M0=18711
-point_to_polygon stack painted M4F=800
+point_to_polygon flash M4F=11367
+point_to_polygon flash M0=18491
+point_to_polygon stack painted M4F=788
 point_to_polygon stack bound M4F=955
-point_to_polygon stack painted M0=1106
-point_to_polygon stack bound M0=1237
+point_to_polygon stack painted M0=1065
+point_to_polygon stack bound M0=1212
 point_to_polygon instructions quad M4F=1691
-point_to_polygon instructions clipped quad M4F=2776
+point_to_polygon instructions clipped quad M4F=2771
 point_to_polygon instructions quad M0=54240
-kernel + disk + polygon + clip_polygon flash M4F=16451
-kernel + disk + polygon + clip_polygon flash M0=23159
+kernel + disk + polygon + clip_polygon flash M4F=15802
+kernel + disk + polygon + clip_polygon flash M0=22775
 polygon_to_polygon (on top of point_to_polygon) flash M4F=12640
 polygon_to_polygon (on top of point_to_polygon) flash M0=15068
 point_to_disk_exact flash M4F=9115
