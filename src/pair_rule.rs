@@ -56,7 +56,7 @@ use crate::vec3::Vec3;
 /// 1, for 1 to [`MAX_ORDER`] points (the `f64` values to 9 digits, each
 /// parsed to the nearest `f32`).
 #[allow(clippy::excessive_precision)]
-const GAUSS: [&[(f32, f32)]; 8] = [
+pub(crate) const GAUSS: [&[(f32, f32)]; 8] = [
     &[(0.5, 1.0)],
     &[(0.211_324_87, 0.5), (0.788_675_13, 0.5)],
     &[

@@ -64,35 +64,13 @@ const SEPARATION: f32 = 1.5;
 /// the estimate of the higher ([`smooth`]).
 const SMOOTH_TRUST: f32 = 4.0;
 
-/// Gauss–Legendre rules on `[0, 1]`, `(node, weight)`, of 3 to 6 points
-/// (nodes and weights rounded from their `f64` values).
+/// Gauss–Legendre rules on `[0, 1]`, `(node, weight)`, of 3 to 6 points:
+/// the pair rule's table ([`crate::pair_rule`]), one copy in the crate.
 const GAUSS: [&[(f32, f32)]; 4] = [
-    &[
-        (0.112_701_66, 0.277_777_8),
-        (0.5, 0.444_444_45),
-        (0.887_298_35, 0.277_777_8),
-    ],
-    &[
-        (0.069_431_84, 0.173_927_42),
-        (0.330_009_5, 0.326_072_58),
-        (0.669_990_5, 0.326_072_58),
-        (0.930_568_15, 0.173_927_42),
-    ],
-    &[
-        (0.046_910_077, 0.118_463_44),
-        (0.230_765_35, 0.239_314_34),
-        (0.5, 0.284_444_44),
-        (0.769_234_66, 0.239_314_34),
-        (0.953_089_9, 0.118_463_44),
-    ],
-    &[
-        (0.033_765_24, 0.085_662_246),
-        (0.169_395_3, 0.180_380_79),
-        (0.380_690_4, 0.233_956_97),
-        (0.619_309_6, 0.233_956_97),
-        (0.830_604_7, 0.180_380_79),
-        (0.966_234_74, 0.085_662_246),
-    ],
+    crate::pair_rule::GAUSS[2],
+    crate::pair_rule::GAUSS[3],
+    crate::pair_rule::GAUSS[4],
+    crate::pair_rule::GAUSS[5],
 ];
 
 /// The collapsed product rule `∫_T f ≈ 2|T| Σᵢ Σⱼ wᵢ wⱼ uᵢ f(a + uᵢ (b − a)
